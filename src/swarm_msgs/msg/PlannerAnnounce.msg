@@ -1,0 +1,13 @@
+# A planner announces itself on /planner_pool/announce (transient local).
+uint8 STATE_STARTING = 0
+uint8 STATE_IDLE = 1
+uint8 STATE_BUSY = 2
+uint8 STATE_SHUTDOWN = 3
+
+builtin_interfaces/Time stamp       # when this announcement was made (wall or sim time)
+string name                         # planner name, e.g. "planner_3"
+string action_name                  # fully qualified action, e.g. /planner_pool/planner_3/plan_triplet
+uint8 state                         # one of STATE_*
+string terrain_hash                 # content hash of the layers this planner uses
+string host                         # host name the planner runs on
+uint32 goals_done                   # number of goals completed so far

@@ -1,0 +1,10 @@
+# An agent's acknowledgement on /swarm/ack.
+uint8 FLAG_SYNC_REQUESTED = 1       # the agent must sync (angular change > pi/8 or period elapsed)
+uint8 FLAG_WAYPOINT_REACHED = 2     # the agent reached a waypoint in this window
+uint8 FLAG_FINISHED = 4             # the agent finished its route and was removed
+
+uint32 uav_id                       # who acknowledges
+uint64 tick                         # last step index this agent has completed
+uint64 epoch                        # epoch of the tick being acknowledged
+uint8 flags                         # bit set of FLAG_*
+uint64 sync_tick                    # with FLAG_SYNC_REQUESTED: first step at which the agent had to sync

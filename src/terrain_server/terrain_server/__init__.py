@@ -1,0 +1,1 @@
+"""Terrain server: DEM loading, intervisibility, hideability and cost layers (ROS-free core)."""

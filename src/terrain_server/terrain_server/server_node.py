@@ -1,0 +1,149 @@
+"""terrain_server node: loads or computes the layers, serves GetTerrain and QueryVisibility,
+and latches a MarkerArray of the terrain and threats with /tf_static for Foxglove."""
+import math
+import sys
+
+import numpy as np
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from geometry_msgs.msg import Point
+from swarm_msgs.msg import GridInfo, Threat as ThreatMsg
+from swarm_msgs.srv import GetTerrain, QueryVisibility
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
+
+from .errors import TerrainInputError
+from .layers import load_or_compute
+from .markers import static_transform, terrain_marker_array
+from .scenario import TerrainSettings, build_terrain, load_threats
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+PARAMETERS = {
+    # name: (default, description)
+    "terrain_source": ("synthetic", "'synthetic' (seeded fractal), 'plateaus' (thesis 5.1.1) or a DEM file path"),
+    "cell_size": (750.0, "planning grid cell size, metres"),
+    "synthetic_rows": (120, "rows of a synthetic terrain"),
+    "synthetic_cols": (120, "columns of a synthetic terrain"),
+    "synthetic_relief": (1200.0, "relief of the fractal terrain, metres"),
+    "synthetic_base": (300.0, "lowest elevation of the fractal terrain, metres MSL"),
+    "synthetic_seed": (1, "seed of the fractal terrain"),
+    "threats_file": ("", "YAML file with a 'threats:' list; empty for none"),
+    "clearance": (60.0, "set clearance of the vehicles, metres AGL"),
+    "hideability_radius": (7500.0, "hideability radius R, metres"),
+    "observer_height": (2.0, "eye height of hideability observers, metres AGL"),
+    "curvature_coeff": (0.75, "earth curvature/refraction coefficient (0.75 = radio horizon)"),
+    "cache_dir": ("cache/terrain", "directory of the layer cache; empty disables it"),
+    "frame_id": ("map", "frame of every published position"),
+}
+
+
+def grid_info(grid):
+    return GridInfo(origin_x=grid.origin_x, origin_y=grid.origin_y, cell_size=grid.cell_size,
+                    rows=grid.rows, cols=grid.cols, crs=grid.crs,
+                    crs_origin_x=grid.crs_origin_x, crs_origin_y=grid.crs_origin_y)
+
+
+def threat_msgs(threats):
+    return [ThreatMsg(name=t.name, position=Point(x=t.x, y=t.y), antenna_height=t.antenna_height,
+                      detect_radius=t.detect_radius, kill_radius=t.kill_radius, lethality=t.lethality)
+            for t in threats]
+
+
+class TerrainServer(Node):
+    def __init__(self):
+        super().__init__("terrain_server")
+        for name, (default, text) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text))
+        p = {name: self.get_parameter(name).value for name in PARAMETERS}
+        settings = TerrainSettings(
+            source=p["terrain_source"], cell_size=float(p["cell_size"]),
+            synthetic_rows=int(p["synthetic_rows"]), synthetic_cols=int(p["synthetic_cols"]),
+            synthetic_relief=float(p["synthetic_relief"]), synthetic_base=float(p["synthetic_base"]),
+            synthetic_seed=int(p["synthetic_seed"]), threats_file=p["threats_file"],
+            clearance=float(p["clearance"]), hideability_radius=float(p["hideability_radius"]),
+            observer_height=float(p["observer_height"]), curvature_coeff=float(p["curvature_coeff"]))
+        self.frame_id = p["frame_id"]
+        log = self.get_logger()
+        terrain = build_terrain(settings)
+        for note in terrain.notes:
+            log.info(note)
+        threats = load_threats(settings.threats_file, terrain)
+        self.layers = load_or_compute(terrain, threats, settings.layer_params(), p["cache_dir"], log.info)
+        log.info(self.layers.summary())
+
+        self.create_service(GetTerrain, "~/get_terrain", self.on_get_terrain)
+        self.create_service(QueryVisibility, "~/query_visibility", self.on_query_visibility)
+        stamp = self.get_clock().now().to_msg()
+        self.markers_pub = self.create_publisher(MarkerArray, "/terrain/markers", LATCHED)
+        self.tf_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
+        self.tf_pub.publish(TFMessage(transforms=[static_transform("world", self.frame_id, stamp)]))
+        self.markers_pub.publish(terrain_marker_array(self.layers, self.frame_id, stamp))
+        log.info("ready: serving ~/get_terrain and ~/query_visibility")
+
+    def on_get_terrain(self, request, response):
+        L = self.layers
+        response.success = True
+        response.message = L.summary()
+        response.grid = grid_info(L.grid)
+        response.content_hash = L.content_hash
+        response.clearance = L.params.clearance
+        response.hideability_radius = L.params.hideability_radius
+        response.observer_height = L.params.observer_height
+        response.threats = threat_msgs(L.threats)
+        if request.include_layers:
+            for name in ("elevation", "detect", "kill", "terrain", "masked_agl"):
+                setattr(response, name, np.ascontiguousarray(getattr(L, name), np.float32).ravel())
+        return response
+
+    def on_query_visibility(self, request, response):
+        try:
+            clearance = request.clearance if request.clearance >= 0 else self.layers.params.clearance
+            if not math.isfinite(clearance):
+                raise TerrainInputError(f"clearance: must be finite, got {request.clearance}")
+            if not request.points:
+                raise TerrainInputError("points: empty request")
+            points = [(p.x, p.y) for p in request.points]
+            if request.mode == QueryVisibility.Request.MODE_POINTS:
+                result = self.layers.query_points(points, clearance)
+            elif request.mode == QueryVisibility.Request.MODE_SEGMENTS:
+                result = self.layers.query_segments(points, clearance)
+            else:
+                raise TerrainInputError(f"mode: {request.mode} is neither MODE_POINTS (0) nor MODE_SEGMENTS (1)")
+        except TerrainInputError as exc:
+            response.success = False
+            response.message = str(exc)
+            return response
+        response.success = True
+        response.visible_threat_count = [len(v) for v in result["visible"]]
+        response.visible_threats = [",".join(v) for v in result["visible"]]
+        response.max_masked_agl = [float(v) for v in result["max_masked_agl"]]
+        response.hideability = [float(v) for v in result["hideability"]]
+        response.exposure_length = [float(v) for v in result["exposure_length"]]
+        return response
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = TerrainServer()
+    except (TerrainInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"terrain_server: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
