@@ -38,7 +38,7 @@ fi
 PY=python
 
 # colcon build when any source file changed (or the install tree is missing).
-src_hash=$(find src -type f -not -path '*/__pycache__/*' -not -name '*.pyc' -print0 | sort -z \
+src_hash=$(find src -type f -not -path '*/__pycache__/*' -not -path '*/.pytest_cache/*' -not -name '*.pyc' -print0 | sort -z \
   | xargs -0 sha256sum | sha256sum | cut -c1-16)
 mkdir -p "$STAMPS"
 if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_hash" ]]; then
@@ -49,7 +49,7 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   [[ $SYSTEM_ROS == 1 ]] && python3 -c "import tf2_msgs" 2>/dev/null && skip=(--packages-skip tf2_msgs)
   colcon --log-base log build "${skip[@]}" --event-handlers console_cohesion- status- \
     --cmake-args -DBUILD_TESTING=ON -DPython3_EXECUTABLE="$(command -v $PY)" \
-    2>&1 | grep -v -E "has no local_setup|doesn't exist in the current|from the environment variable"
+    2>&1 | grep -v -E "has no local_setup|doesn.t exist in the current|from the environment variable|byte-compiling is disabled|^$"
   rc=${PIPESTATUS[0]}
   set -e
   if [[ $rc -ne 0 ]]; then echo "setup: colcon build failed (exit $rc), see log/latest_build" >&2; exit 1; fi

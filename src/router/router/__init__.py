@@ -1,0 +1,1 @@
+"""Genetic vehicle router with triplet costs bought from the planner pool."""

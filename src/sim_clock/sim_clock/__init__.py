@@ -1,0 +1,1 @@
+"""Sim clock: /clock and the tick/ack synchronisation protocol."""

@@ -1,0 +1,1 @@
+"""Mission launcher, process management, bag recorder/player and report."""

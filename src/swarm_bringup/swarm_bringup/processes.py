@@ -1,0 +1,94 @@
+"""Start ROS 2 node executables as OS processes and stop them by PID.
+
+Used by the mission launcher and by the system tests: every node runs as its own process,
+exactly the file `ros2 run <pkg> <exe>` would start, with its output in a log file."""
+import os
+import random
+import shutil
+import signal
+import subprocess
+import time
+
+
+def isolated_ros_env(domain_id=None, base=None):
+    """Environment for an isolated ROS graph: its own domain, discovery on loopback."""
+    env = dict(base if base is not None else os.environ)
+    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(30, 99))
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    env["PYTHONUNBUFFERED"] = "1"
+    env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+    return env
+
+
+def executable(package, name):
+    """Path of an installed node executable: <prefix>/lib/<package>/<name>."""
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        path = os.path.join(prefix, "lib", package, name)
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+    found = shutil.which(name)
+    if found:
+        return found
+    raise FileNotFoundError(f"executable {package}/{name} not found under AMENT_PREFIX_PATH; "
+                            "run `make setup` and source install/setup.bash")
+
+
+class NodeProcess:
+    """One node executable as a child process, output to `log_path`."""
+
+    def __init__(self, package, name, args=(), env=None, log_path=None, cwd=None):
+        self.label = f"{package}/{name}"
+        self.log_path = log_path or f"/tmp/{package}_{name}_{os.getpid()}.log"
+        os.makedirs(os.path.dirname(os.path.abspath(self.log_path)), exist_ok=True)
+        self._log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen([executable(package, name), *args], env=env, cwd=cwd,
+                                     stdout=self._log, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+
+    @property
+    def pid(self):
+        return self.proc.pid
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def log_text(self):
+        if not self._log.closed:
+            self._log.flush()
+        with open(self.log_path, "rb") as handle:
+            return handle.read().decode(errors="replace")
+
+    def wait_for_log(self, text, timeout):
+        """Wait until `text` appears in the log; False on timeout or if the process died."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if text in self.log_text():
+                return True
+            if not self.alive():
+                return text in self.log_text()
+            time.sleep(0.05)
+        return False
+
+    def stop(self, timeout=5.0):
+        """SIGINT, then SIGTERM, then SIGKILL, each to the process group of this PID."""
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if not self.alive():
+                break
+            try:
+                os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                self.proc.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                continue
+        self.proc.wait()
+        self._log.close()
+        return self.proc.returncode
+
+    def kill(self):
+        """SIGKILL right away (fault injection)."""
+        if self.alive():
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        self.proc.wait()

@@ -1,0 +1,1 @@
+"""Swarm behaviour model, batch engine, metrics and the UAV agent node."""

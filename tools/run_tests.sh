@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Every test: colcon test (each package's own tests), then the system tests in test/.
+# Exits non-zero on any failure or error.
+set -o pipefail
+cd "$(dirname "$0")/.."
+source tools/env.sh
+# Isolation: the tests pick their own ROS_DOMAIN_ID per graph; discovery stays on loopback.
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+status=0
+colcon --log-base log test --executor sequential --event-handlers console_direct- console_cohesion+ \
+  --pytest-args -q -p no:cacheprovider || status=1
+colcon test-result --verbose --test-result-base build || status=1
+python -m pytest -q -p no:cacheprovider test/ || status=1
+exit $status
