@@ -9,6 +9,10 @@ Heights are taken relative to the observer's eye and lowered by the curvature/re
 drop  curvature_coeff * d^2 / EARTH_DIAMETER  (coeff 0.75 = the 4/3-earth radio horizon,
 1.0 = geometric earth, 0 = flat earth).
 
+Near the observer the convention is that of GDAL up to 3.9 (Debian 12 ships 3.6): the
+observer's own cell and its two row neighbours are always seen; the three cells of each
+adjacent row are seen over the observer's ground height.
+
 For a cell at height h whose horizon height is Z, a target t metres above the ground is
 visible when h + t >= Z, so the masked altitude (lowest visible AGL) is max(0, Z - h).
 """
@@ -35,21 +39,24 @@ class SweepTables:
         # inv[j] = 1 / (j - 1) for the extrapolation steps (inv[0], inv[1] unused)
         self.inv = np.zeros(k + 2)
         self.inv[2:] = 1.0 / np.arange(1, k + 1)
+        self.surface = self.masked = None   # scratch windows, allocated on first use
 
 
 @njit(cache=True)
-def sweep(elev, r0, c0, eye_height, drop, last_dx, inv, surface, masked, target_height):
+def sweep(elev, r0, c0, eye_height, drop, last_dx, inv, surface, masked, target_height, store_masked=True):
     """Viewshed of one observer on `elev` (rows, cols), into window buffers.
 
     The window is centred on (r0, c0) with half-size k = len(last_dx) - 1: buffer entry
     [k + dr, k + dc] is grid cell (r0 + dr, c0 + dc). `masked` receives the masked
     altitude (metres AGL; NOT_IN_RANGE outside range or off the grid); `surface` is
-    scratch for horizon heights. Returns the number of in-range cells (the observer's
-    included) on which a target `target_height` above ground is visible."""
+    scratch for horizon heights (with store_masked=False `masked` is left untouched).
+    Returns the number of in-range cells (the observer's included) on which a target
+    `target_height` above ground is visible."""
     rows, cols = elev.shape
     k = last_dx.shape[0] - 1
     eye = elev[r0, c0] + eye_height
-    masked[:, :] = NOT_IN_RANGE
+    if store_masked:
+        masked[:, :] = NOT_IN_RANGE
     seen = 0
     for vdir in (-1, 1):
         for dy in range(0, k + 1):
@@ -66,8 +73,12 @@ def sweep(elev, r0, c0, eye_height, drop, last_dx, inv, surface, masked, target_
                     c = c0 + hdir * dx
                     bc = k + hdir * dx
                     h = elev[r, c] - drop[dy, dx] - eye
-                    if dx <= 1 and dy <= 1:
-                        z = h  # the observer's own cell and its 8 neighbours are seen
+                    if dy == 0 and dx <= 1:
+                        z = h  # the observer's cell and its row neighbours are seen
+                    elif dy == 1 and dx <= 1:
+                        # the next rows' neighbours are seen over the observer's own
+                        # ground (GDAL <= 3.9 convention; GDAL 3.10 sees them always)
+                        z = surface[bprev, k]
                     elif dy == 0:
                         # along a row: extrapolate the horizon from the cell before
                         z = surface[br, bc - hdir] * dx * inv[dx]
@@ -80,37 +91,42 @@ def sweep(elev, r0, c0, eye_height, drop, last_dx, inv, surface, masked, target_
                     else:
                         z = (surface[bprev, bc - hdir] * dx + surface[bprev, bc] * (dy - dx)) * inv[dy]
                     if z > h:
-                        masked[br, bc] = z - h
+                        if store_masked:
+                            masked[br, bc] = z - h
                         surface[br, bc] = z
                         if z - h <= target_height:
                             seen += 1
                     else:
-                        masked[br, bc] = 0.0
+                        if store_masked:
+                            masked[br, bc] = 0.0
                         surface[br, bc] = h
                         seen += 1
     return seen
 
 
-def window_size(max_dist, cell_size):
-    return 2 * int(np.floor(max_dist / cell_size)) + 1
+def viewshed_window(elev, r0, c0, eye_height, tables):
+    """Masked altitude around one observer, clipped to the grid: (window, row0, col0), where
+    window[i, j] is grid cell (row0 + i, col0 + j). The window is a view of scratch memory
+    held by `tables`: copy it before the next call with the same tables."""
+    k = tables.k
+    n = 2 * k + 1
+    if tables.surface is None:
+        tables.surface = np.empty((n, n))
+        tables.masked = np.empty((n, n))
+    sweep(elev, r0, c0, eye_height, tables.drop, tables.last_dx, tables.inv,
+          tables.surface, tables.masked, 0.0)
+    rows, cols = elev.shape
+    rlo, rhi = max(r0 - k, 0), min(r0 + k + 1, rows)
+    clo, chi = max(c0 - k, 0), min(c0 + k + 1, cols)
+    return tables.masked[rlo - r0 + k:rhi - r0 + k, clo - c0 + k:chi - c0 + k], rlo, clo
 
 
 def viewshed_masked_agl(elev, r0, c0, eye_height, max_dist, cell_size, curvature_coeff, tables=None):
     """Masked altitude over the whole grid for one observer (NOT_IN_RANGE out of range)."""
-    t = tables or SweepTables(max_dist, cell_size, curvature_coeff)
-    n = 2 * t.k + 1
-    surface = np.empty((n, n))
-    masked = np.empty((n, n))
-    sweep(elev, r0, c0, eye_height, t.drop, t.last_dx, t.inv, surface, masked, 0.0)
-    return _paste(masked, r0, c0, elev.shape)
-
-
-def _paste(window, r0, c0, shape):
-    k = (window.shape[0] - 1) // 2
-    out = np.full(shape, NOT_IN_RANGE)
-    rlo, rhi = max(r0 - k, 0), min(r0 + k + 1, shape[0])
-    clo, chi = max(c0 - k, 0), min(c0 + k + 1, shape[1])
-    out[rlo:rhi, clo:chi] = window[rlo - r0 + k:rhi - r0 + k, clo - c0 + k:chi - c0 + k]
+    tables = tables or SweepTables(max_dist, cell_size, curvature_coeff)
+    window, rlo, clo = viewshed_window(elev, r0, c0, eye_height, tables)
+    out = np.full(elev.shape, NOT_IN_RANGE)
+    out[rlo:rlo + window.shape[0], clo:clo + window.shape[1]] = window
     return out
 
 
@@ -132,8 +148,8 @@ def _hideability(elev, clearance, observer_height, drop, last_dx, inv):
     out = np.zeros((rows, cols), dtype=np.float32)
     for r in prange(rows):
         surface = np.empty((n, n))
-        masked = np.empty((n, n))
+        masked = np.empty((1, 1))  # unused: only counts are needed
         for c in range(cols):
             out[r, c] = sweep(elev, r, c, clearance, drop, last_dx, inv, surface, masked,
-                              observer_height) - 1  # the cell itself
+                              observer_height, False) - 1  # the cell itself
     return out

@@ -73,3 +73,13 @@ def test_hideability_is_lower_in_a_pit():
     elev[18:23, 18:23] = -300.0               # a deep narrow pit: only cells near it see inside
     hid = viewshed.hideability(elev, 8 * CELL, CELL, observer_height=2.0, clearance=30.0, curvature_coeff=0.0)
     assert hid[20, 20] < hid[5, 5] / 2
+
+
+def test_observer_on_a_peak_does_not_see_the_foot_of_the_next_row():
+    # The convention of GDAL <= 3.9: the cells of the adjacent rows are seen over the
+    # observer's own ground, so a 100 m step down hides their ground from a 10 m mast.
+    elev = np.zeros((5, 5))
+    elev[2, 2] = 100.0
+    m = masked(elev, 2, 2, eye=10.0, max_dist=300.0)
+    assert m[2, 1] == 0.0 and m[2, 3] == 0.0          # row neighbours: seen
+    assert m[1, 2] == 100.0 and m[3, 1] == 100.0      # next rows: seen from 100 m AGL up
