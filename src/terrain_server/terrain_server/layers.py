@@ -153,8 +153,9 @@ def compute_layers(terrain: Terrain, threats, params: LayerParams, progress=None
             f"{params.clearance:g} m AGL ({time.perf_counter() - t0:.2f} s)")
     t0 = time.perf_counter()
     say(f"hideability: {grid.rows * grid.cols} cells, R = {params.hideability_radius:g} m ...")
-    terrain_layer = viewshed.hideability(elev, params.hideability_radius, grid.cell_size,
-                                         params.observer_height, params.clearance, params.curvature_coeff)
+    terrain_layer = viewshed.hideability(
+        elev, params.hideability_radius, grid.cell_size, params.observer_height, params.clearance,
+        params.curvature_coeff, progress=lambda f: say(f"hideability {100 * f:.0f} %"))
     say(f"hideability done in {time.perf_counter() - t0:.2f} s")
     masked_agl = threat_masked.min(axis=0) if n else np.full(elev.shape, np.inf, np.float32)
     return Layers(grid, list(threats), params, content_hash(terrain, threats, params),

@@ -130,26 +130,33 @@ def viewshed_masked_agl(elev, r0, c0, eye_height, max_dist, cell_size, curvature
     return out
 
 
-def hideability(elev, radius, cell_size, observer_height, clearance, curvature_coeff):
+def hideability(elev, radius, cell_size, observer_height, clearance, curvature_coeff, progress=None):
     """For every cell, how many cells within `radius` (itself excluded) have an observer,
     `observer_height` above their ground, that sees a vehicle `clearance` above this cell.
 
     Line of sight between two points is symmetric, so the count is taken from the vehicle's
-    side: one sweep per cell with the eye at the vehicle and targets at observer height."""
+    side: one sweep per cell with the eye at the vehicle and targets at observer height.
+    `progress(fraction)` is called after each block of rows."""
     t = SweepTables(radius, cell_size, curvature_coeff)
-    return _hideability(np.ascontiguousarray(elev, dtype=np.float64), clearance, observer_height,
-                        t.drop, t.last_dx, t.inv)
+    elev = np.ascontiguousarray(elev, dtype=np.float64)
+    out = np.zeros(elev.shape, dtype=np.float32)
+    rows = elev.shape[0]
+    blocks = 10 if progress else 1
+    edges = np.linspace(0, rows, blocks + 1).astype(np.int64)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        _hideability_rows(elev, lo, hi, clearance, observer_height, t.drop, t.last_dx, t.inv, out)
+        if progress:
+            progress(hi / rows)
+    return out
 
 
 @njit(cache=True, parallel=True)
-def _hideability(elev, clearance, observer_height, drop, last_dx, inv):
-    rows, cols = elev.shape
+def _hideability_rows(elev, row_lo, row_hi, clearance, observer_height, drop, last_dx, inv, out):
+    cols = elev.shape[1]
     n = 2 * (last_dx.shape[0] - 1) + 1
-    out = np.zeros((rows, cols), dtype=np.float32)
-    for r in prange(rows):
+    for r in prange(row_lo, row_hi):
         surface = np.empty((n, n))
         masked = np.empty((1, 1))  # unused: only counts are needed
         for c in range(cols):
             out[r, c] = sweep(elev, r, c, clearance, drop, last_dx, inv, surface, masked,
                               observer_height, False) - 1  # the cell itself
-    return out
