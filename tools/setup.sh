@@ -53,6 +53,9 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   rc=${PIPESTATUS[0]}
   set -e
   if [[ $rc -ne 0 ]]; then echo "setup: colcon build failed (exit $rc), see log/latest_build" >&2; exit 1; fi
+  # numba's on-disk cache is keyed by each function's own file only: a kernel that calls a
+  # changed kernel of another module would keep stale machine code. Drop it on every build.
+  find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
   echo "$src_hash" > "$STAMPS/build"
 fi
 echo "setup: ready"

@@ -17,5 +17,8 @@ setup(
     description="Triplet path planner: the multi-objective evolutionary planner, the exact lattice reference and the planner node.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": [
+        "planner = path_planner.planner_node:main",
+        "plan = path_planner.cli:main",
+    ]},
 )

@@ -192,7 +192,7 @@ def synthetic_fractal(rows=120, cols=120, cell_size=750.0, relief=1200.0, base=3
 # The plateau test of thesis 5.1.1: flat ground at 100 ft with two 1100 ft blocks lying
 # across the straight legs start -> mid and mid -> end. Block rectangles are given as
 # (row0, row1, col0, col1) fractions of the grid so that any size keeps the layout.
-PLATEAU_BLOCKS = ((0.35, 0.85, 0.22, 0.36), (0.15, 0.65, 0.64, 0.78))
+PLATEAU_BLOCKS = ((0.40, 0.60, 0.25, 0.35), (0.35, 0.55, 0.65, 0.75))
 PLATEAU_POINTS = ((0.05, 0.55), (0.50, 0.45), (0.95, 0.55))  # (x, y) fractions: start, mid, end
 
 

@@ -8,7 +8,8 @@ from numba import njit
 def traverse(x0, y0, x1, y1, origin_x, origin_y, cell_size, rows, cols, out_rows, out_cols, out_len):
     """Cells crossed by the map segment (x0, y0) -> (x1, y1), in order, with the length of
     the segment inside each. Writes into the out_* buffers; returns the number of cells.
-    Cells off the grid are skipped. The buffers need rows + cols + 2 entries."""
+    Cells off the grid are skipped, and so are cells the segment only touches at a corner
+    (zero length inside). The buffers need rows + cols + 2 entries."""
     gx0 = (x0 - origin_x) / cell_size
     gy0 = (y0 - origin_y) / cell_size
     gx1 = (x1 - origin_x) / cell_size
@@ -32,7 +33,8 @@ def traverse(x0, y0, x1, y1, origin_x, origin_y, cell_size, rows, cols, out_rows
     limit = abs(ex - cx) + abs(ey - cy) + 1
     for _ in range(limit):
         t_next = min(t_max_x, t_max_y, 1.0)
-        if 0 <= cx < cols and 0 <= cy < rows and n < out_rows.shape[0]:
+        inside = t_next - t > 1e-12 or (length == 0.0 and n == 0)
+        if inside and 0 <= cx < cols and 0 <= cy < rows and n < out_rows.shape[0]:
             out_rows[n] = rows - 1 - cy
             out_cols[n] = cx
             out_len[n] = (t_next - t) * length

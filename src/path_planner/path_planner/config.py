@@ -1,0 +1,67 @@
+"""Planner parameters: names, defaults and meaning, shared by the node and the CLI."""
+import math
+
+import yaml
+
+from .problem import PlannerSettings, PlanningError, VehicleModel, Weights
+
+PARAMETERS = {
+    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service to fetch layers from"),
+    "terrain_timeout": (120.0, "seconds to wait for the terrain server at start-up"),
+    "population": (50, "MOEA population size"),
+    "generations": (50, "MOEA generations"),
+    "p_add": (0.36, "probability of the add mutation"),
+    "p_delete": (0.30, "probability of the delete mutation"),
+    "p_alter": (0.34, "probability of the alter mutation"),
+    "init_spread": (5, "initial random points within +- this many cells of leg midpoints"),
+    "cells_per_init_point": (10.0, "one initial random point per this many cells of distance"),
+    "alter_cells": (3, "bound of the alter displacement, cells"),
+    "selection_quota": ([9, 7, 5, 2, 2], "members selected from each quintile, best first"),
+    "archive_size": (100, "capacity of the Pareto archive"),
+    "selection_rule": ("min_weighted", "path handed to the router: min_weighted, min_cost or min_risk"),
+    "explore": ("segment_replace", "exploratory operator: none, segment_replace or migrants"),
+    "explore_rate": (0.3, "share of offspring made by the exploratory operator"),
+    "vehicle_speed": (25.0, "m/s"),
+    "vehicle_max_bank_deg": (40.0, "degrees"),
+    "turn_limit_deg": (45.0, "largest heading change at a waypoint, degrees"),
+    "alpha": (1.0, "default weight of PATH (per metre)"),
+    "beta": (1.0, "default weight of CLIMB (per metre)"),
+    "delta": (1000.0, "default weight of DETECT (per seen cell)"),
+    "lambda_kill": (3000.0, "default weight of KILL (per lethality-weighted cell)"),
+    "omega": (1.0, "default weight of TERRAIN (per observer)"),
+}
+SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
+                 "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
+                 "explore_rate")
+
+
+def planner_config(params: dict):
+    """(PlannerSettings, VehicleModel, Weights) from parameter values, validated."""
+    p = {key: default for key, (default, _) in PARAMETERS.items()}
+    unknown = set(params) - set(p)
+    if unknown:
+        raise PlanningError(f"unknown planner parameter(s): {', '.join(sorted(unknown))}")
+    p.update(params)
+    settings = PlannerSettings(selection_quota=tuple(p["selection_quota"]),
+                               **{k: p[k] for k in SETTINGS_KEYS})
+    vehicle = VehicleModel(float(p["vehicle_speed"]), math.radians(p["vehicle_max_bank_deg"]),
+                           math.radians(p["turn_limit_deg"]))
+    weights = Weights(*(float(p[k]) for k in ("alpha", "beta", "delta", "lambda_kill", "omega")))
+    settings.validate()
+    vehicle.validate()
+    weights.validate()
+    return settings, vehicle, weights
+
+
+def load_planner_yaml(path):
+    """The `/**` (or first) ros__parameters section of a planner parameter file."""
+    try:
+        with open(path) as handle:
+            doc = yaml.safe_load(handle) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise PlanningError(f"planner config {path}: {exc}") from None
+    section = doc.get("/**") or next(iter(doc.values()), {})
+    params = dict(section.get("ros__parameters", {}))
+    for key in ("terrain_service", "terrain_timeout"):
+        params.pop(key, None)
+    return planner_config(params)

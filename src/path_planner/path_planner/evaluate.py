@@ -1,0 +1,110 @@
+"""The five measures of merit of a waypoint path, on rasterised segments (numba).
+
+A path is an array of cells (row, col); its legs join cell centres. Every cell a leg
+crosses counts once (a cell only touched at a corner does not), the joint cell of two
+legs once. Measures (thesis eq. 3.3-3.5):
+  path     metres of polyline
+  climb    sum of positive steps of (ground + set clearance) between consecutive crossed cells
+  detect   sum of the detect layer over crossed cells
+  kill     sum of the kill layer over crossed cells
+  terrain  sum of hideability over crossed cells
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from terrain_server.raster import traverse
+
+PATH, CLIMB, DETECT, KILL, TERRAIN = range(5)
+
+
+@njit(cache=True)
+def leg_measures(r0, c0, r1, c1, elev, detect, kill, terrain, cell_size, buf_r, buf_c, buf_l, out, skip_first):
+    """Add the measures of the leg (r0, c0) -> (r1, c1) to `out`; the climb from the
+    first cell is included. With skip_first the first cell's layer values are not added
+    (it was counted as the end of the previous leg)."""
+    rows, cols = elev.shape
+    u0 = c0 + 0.5
+    v0 = rows - r0 - 0.5
+    u1 = c1 + 0.5
+    v1 = rows - r1 - 0.5
+    n = traverse(u0, v0, u1, v1, 0.0, 0.0, 1.0, rows, cols, buf_r, buf_c, buf_l)
+    out[PATH] += math.hypot(u1 - u0, v1 - v0) * cell_size
+    prev = elev[buf_r[0], buf_c[0]]
+    start = 1 if skip_first else 0
+    for i in range(n):
+        r = buf_r[i]
+        c = buf_c[i]
+        z = elev[r, c]
+        if z > prev:
+            out[CLIMB] += z - prev
+        prev = z
+        if i >= start:
+            out[DETECT] += detect[r, c]
+            out[KILL] += kill[r, c]
+            out[TERRAIN] += terrain[r, c]
+
+
+@njit(cache=True)
+def path_measures(pts, first, last, elev, detect, kill, terrain, cell_size, buf_r, buf_c, buf_l, out):
+    """Measures of the sub-path pts[first..last] (inclusive) into `out` (5 floats)."""
+    for k in range(5):
+        out[k] = 0.0
+    if last == first:
+        r = pts[first, 0]
+        c = pts[first, 1]
+        out[DETECT] = detect[r, c]
+        out[KILL] = kill[r, c]
+        out[TERRAIN] = terrain[r, c]
+        return
+    for i in range(first, last):
+        leg_measures(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1], elev, detect, kill, terrain,
+                     cell_size, buf_r, buf_c, buf_l, out, i > first)
+
+
+@njit(cache=True, inline="always")
+def cost_risk(measures, w):
+    """(cost, risk) of eq. 3.1 and 3.2; w = (alpha, beta, delta, lambda, omega)."""
+    return (w[0] * measures[PATH] + w[1] * measures[CLIMB],
+            w[2] * measures[DETECT] + w[3] * measures[KILL] + w[4] * measures[TERRAIN])
+
+
+@njit(cache=True, inline="always")
+def heading(r0, c0, r1, c1):
+    """REP 103 heading of the leg (0 = east, counter-clockwise), radians."""
+    return math.atan2(-(r1 - r0), c1 - c0)
+
+
+@njit(cache=True, inline="always")
+def turn_angle(h0, h1):
+    d = h1 - h0
+    while d > math.pi:
+        d -= 2 * math.pi
+    while d < -math.pi:
+        d += 2 * math.pi
+    return abs(d)
+
+
+@njit(cache=True)
+def first_violation(pts, n, turn_limit, min_leg_cells, rows, cols):
+    """Index of the first waypoint that breaks a rule (off the map, a heading change above
+    the limit, a leg shorter than the minimum or of zero length), or -1 if feasible."""
+    for i in range(n):
+        if pts[i, 0] < 0 or pts[i, 0] >= rows or pts[i, 1] < 0 or pts[i, 1] >= cols:
+            return i
+    for i in range(n - 1):
+        leg = math.hypot(pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1])
+        if leg == 0.0 or leg < min_leg_cells - 1e-9:
+            return i + 1
+    for i in range(1, n - 1):
+        h0 = heading(pts[i - 1, 0], pts[i - 1, 1], pts[i, 0], pts[i, 1])
+        h1 = heading(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1])
+        if turn_angle(h0, h1) > turn_limit + 1e-9:
+            return i
+    return -1
+
+
+def new_buffers(rows, cols):
+    size = rows + cols + 4
+    return np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)

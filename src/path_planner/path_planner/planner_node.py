@@ -1,0 +1,149 @@
+"""planner node: one PlanTriplet action server of the planner pool.
+
+Runs as /planner_pool/<planner_name>, serves ~/plan_triplet, announces itself (and its
+idle/busy state) on /planner_pool/announce (transient local) so routers find the pool at
+run time on any host of the DDS domain. Start several with distinct names:
+  planner --ros-args --params-file config/planner.yaml -r __node:=planner_1"""
+import math
+import socket
+import sys
+import threading
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from swarm_msgs.action import PlanTriplet
+from swarm_msgs.msg import PlannerAnnounce
+from swarm_msgs.srv import GetTerrain
+
+from .config import PARAMETERS, planner_config
+from .planner import plan_triplet
+from .problem import PlanningError
+from .ros_convert import fill_result, goal_problem, surface_from_response
+
+ANNOUNCE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+class PlannerNode(Node):
+    def __init__(self):
+        # the pool member's name is the node name: remap it with `-r __node:=planner_3`
+        super().__init__("planner_0", namespace="/planner_pool")
+        for key, (default, text) in PARAMETERS.items():
+            self.declare_parameter(key, default, ParameterDescriptor(description=text))
+        p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        self.planner_name = self.get_name()
+        self.settings, self.vehicle, self.weights = planner_config(p)
+        self.surface = self._fetch_terrain(p["terrain_service"], p["terrain_timeout"])
+        self.busy = threading.Lock()
+        self.goals_done = 0
+        group = ReentrantCallbackGroup()
+        self.announce_pub = self.create_publisher(PlannerAnnounce, "/planner_pool/announce", ANNOUNCE_QOS)
+        self.action_name = f"{self.get_fully_qualified_name()}/plan_triplet"
+        self.server = ActionServer(self, PlanTriplet, "~/plan_triplet", execute_callback=self.execute,
+                                   goal_callback=self.on_goal, cancel_callback=self.on_cancel,
+                                   callback_group=group)
+        self.announce(PlannerAnnounce.STATE_IDLE)
+        self.get_logger().info(f"ready: {self.action_name} (vehicle turn limit "
+                               f"{math.degrees(self.vehicle.turn_limit):.0f} deg, min leg {self.vehicle.min_leg:.0f} m)")
+
+    def _fetch_terrain(self, service, timeout):
+        client = self.create_client(GetTerrain, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise PlanningError(f"terrain_service: {service} not available after {timeout:.0f} s; "
+                                "is the terrain server running on this ROS domain?")
+        future = client.call_async(GetTerrain.Request(include_layers=True))
+        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout)
+        response = future.result()
+        if response is None or not response.success:
+            raise PlanningError(f"terrain_service: {service} gave no layers "
+                                f"({getattr(response, 'message', 'no answer')})")
+        surface = surface_from_response(response)
+        self.destroy_client(client)
+        self.get_logger().info(f"layers {surface.rows} x {surface.cols} at {surface.cell_size:g} m, "
+                               f"hash {surface.content_hash[:12]}")
+        return surface
+
+    def announce(self, state):
+        msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name, state=state,
+                              terrain_hash=self.surface.content_hash, host=socket.gethostname(),
+                              goals_done=self.goals_done)
+        msg.stamp = self.get_clock().now().to_msg()
+        self.announce_pub.publish(msg)
+
+    def on_goal(self, goal_request):
+        # one goal at a time: a busy planner refuses, and the router sends it elsewhere
+        return GoalResponse.REJECT if self.busy.locked() else GoalResponse.ACCEPT
+
+    def on_cancel(self, goal_handle):
+        return CancelResponse.ACCEPT
+
+    def execute(self, goal_handle):
+        goal = goal_handle.request
+        result = PlanTriplet.Result(job_id=goal.job_id, planner_name=self.planner_name)
+        if not self.busy.acquire(blocking=False):
+            goal_handle.abort()
+            result.message = "planner busy"
+            return result
+        self.announce(PlannerAnnounce.STATE_BUSY)
+        try:
+            weights, vehicle, settings = goal_problem(goal, self.weights, self.vehicle, self.settings)
+            points = [(p.x, p.y) for p in (goal.start, goal.mid, goal.end)]
+            feedback = PlanTriplet.Feedback()
+
+            def report(generation, best_cost, best_risk, archive_size):
+                feedback.generation = generation
+                feedback.best_cost = best_cost
+                feedback.best_risk = best_risk
+                feedback.archive_size = archive_size
+                goal_handle.publish_feedback(feedback)
+
+            triplet = plan_triplet(self.surface, *points, weights, vehicle, settings, goal.seed, report,
+                                   lambda: goal_handle.is_cancel_requested)
+            fill_result(result, self.surface, triplet, self.planner_name)
+            goal_handle.succeed()
+            self.goals_done += 1
+            self.get_logger().info(f"job {goal.job_id or '-'}: {len(result.waypoints)} waypoints, cost "
+                                   f"{triplet.cost:.0f} risk {triplet.risk:.0f} in {triplet.solve_time_s * 1e3:.0f} ms")
+        except PlanningError as exc:
+            result.success = False
+            result.message = str(exc)
+            if goal_handle.is_cancel_requested:
+                goal_handle.canceled()
+            else:
+                goal_handle.abort()
+                self.get_logger().warn(f"job {goal.job_id or '-'} aborted: {exc}")
+        finally:
+            self.busy.release()
+            self.announce(PlannerAnnounce.STATE_IDLE)
+        return result
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = PlannerNode()
+    except (PlanningError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"planner: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if rclpy.ok():   # after an external shutdown the context is gone
+            node.announce(PlannerAnnounce.STATE_SHUTDOWN)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

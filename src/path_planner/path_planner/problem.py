@@ -1,0 +1,146 @@
+"""The triplet planning problem: layers, weights, vehicle model and planner settings."""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+GRAVITY = 9.80665
+
+
+class PlanningError(ValueError):
+    """Bad planner input (goal, settings or layers); the message names what is wrong."""
+
+
+@dataclass(frozen=True)
+class Weights:
+    """Weights of eq. 3.1 (cost) and 3.2 (risk)."""
+    alpha: float = 1.0          # per metre of path
+    beta: float = 1.0           # per metre climbed
+    delta: float = 1000.0       # per crossed cell seen by a threat
+    lambda_kill: float = 3000.0 # per crossed cell inside a kill ring (lethality-weighted)
+    omega: float = 1.0          # per observer that sees a crossed cell (hideability)
+
+    def as_array(self):
+        return np.array([self.alpha, self.beta, self.delta, self.lambda_kill, self.omega])
+
+    def validate(self):
+        for name, value in self.__dict__.items():
+            if not math.isfinite(value) or value < 0:
+                raise PlanningError(f"weights.{name}: must be a finite number >= 0, got {value}")
+        if not any(self.__dict__.values()):
+            raise PlanningError("weights: at least one weight must be > 0")
+
+
+@dataclass(frozen=True)
+class VehicleModel:
+    """Fixed-wing turn model (thesis 7.2): a heading change of at most `turn_limit` per
+    waypoint, flown as a coordinated turn at `max_bank`; a leg must be long enough to hold
+    the turn arcs at both of its ends."""
+    speed: float = 40.0                     # m/s
+    max_bank: float = math.radians(30.0)    # rad
+    turn_limit: float = math.radians(45.0)  # rad, largest heading change at a waypoint
+
+    @property
+    def turn_radius(self):
+        return self.speed ** 2 / (GRAVITY * math.tan(self.max_bank))
+
+    @property
+    def min_leg(self):
+        """Metres: two half-arcs of the sharpest legal turn, R tan(turn_limit / 2) each."""
+        return 2.0 * self.turn_radius * math.tan(self.turn_limit / 2.0)
+
+    def validate(self):
+        if not (0 < self.turn_limit <= math.pi):
+            raise PlanningError(f"turn_limit: must be in (0, pi] rad, got {self.turn_limit}")
+        if not (self.speed > 0 and 0 < self.max_bank < math.pi / 2):
+            raise PlanningError(f"vehicle: speed > 0 and 0 < max_bank < pi/2 needed, "
+                                f"got {self.speed} m/s, {self.max_bank} rad")
+
+
+@dataclass
+class PlannerSettings:
+    population: int = 50
+    generations: int = 50
+    p_add: float = 0.36                      # mutation operator probabilities (add > delete)
+    p_delete: float = 0.30
+    p_alter: float = 0.34
+    init_spread: int = 5                     # random points within +-5 cells of segment midpoints
+    cells_per_init_point: float = 10.0       # one initial random point per 10 cells of distance
+    alter_cells: int = 3                     # bound of the alter displacement, cells
+    selection_quota: tuple = (9, 7, 5, 2, 2) # selected of each quintile (top first); half of 50
+    archive_size: int = 100
+    selection_rule: str = "min_weighted"     # min_weighted | min_cost | min_risk
+    explore: str = "segment_replace"         # none | segment_replace (Xiao) | migrants
+    explore_rate: float = 0.3                # share of offspring made by the exploratory operator
+    max_points: int = 96                     # waypoint capacity of a chromosome
+
+    RULES = ("min_weighted", "min_cost", "min_risk")
+    EXPLORE = ("none", "segment_replace", "migrants")
+
+    def validate(self):
+        if not 4 <= self.population <= 1000:
+            raise PlanningError(f"population: must be in [4, 1000], got {self.population}")
+        if not 1 <= self.generations <= 5000:
+            raise PlanningError(f"generations: must be in [1, 5000], got {self.generations}")
+        if self.selection_rule not in self.RULES:
+            raise PlanningError(f"selection_rule: '{self.selection_rule}' is not one of {', '.join(self.RULES)}")
+        if self.explore not in self.EXPLORE:
+            raise PlanningError(f"explore: '{self.explore}' is not one of {', '.join(self.EXPLORE)}")
+        probs = (self.p_add, self.p_delete, self.p_alter)
+        if min(probs) < 0 or sum(probs) <= 0:
+            raise PlanningError(f"mutation probabilities must be >= 0 and not all 0, got {probs}")
+        if len(self.selection_quota) != 5 or min(self.selection_quota) < 0:
+            raise PlanningError(f"selection_quota: five counts >= 0 needed, got {self.selection_quota}")
+
+
+@dataclass
+class Surface:
+    """The layers a planner needs, on the planning grid (row 0 north)."""
+    elevation: np.ndarray
+    detect: np.ndarray
+    kill: np.ndarray
+    terrain: np.ndarray
+    cell_size: float
+    clearance: float = 60.0
+    content_hash: str = ""
+    origin_x: float = 0.0
+    origin_y: float = 0.0
+
+    def __post_init__(self):
+        for name in ("elevation", "detect", "kill", "terrain"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name), dtype=np.float64))
+        shapes = {getattr(self, n).shape for n in ("elevation", "detect", "kill", "terrain")}
+        if len(shapes) != 1 or len(next(iter(shapes))) != 2:
+            raise PlanningError(f"layers: all four must be 2-D of one shape, got {shapes}")
+
+    @property
+    def rows(self):
+        return self.elevation.shape[0]
+
+    @property
+    def cols(self):
+        return self.elevation.shape[1]
+
+    @classmethod
+    def from_layers(cls, layers):
+        """From terrain_server.layers.Layers."""
+        return cls(layers.elevation, layers.detect, layers.kill, layers.terrain,
+                   layers.grid.cell_size, layers.params.clearance, layers.content_hash,
+                   layers.grid.origin_x, layers.grid.origin_y)
+
+    def cell_of(self, x, y):
+        """(row, col) of map point (x, y), or a PlanningError if it is off the grid or NaN."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise PlanningError(f"point ({x}, {y}): coordinates must be finite")
+        col = math.floor((x - self.origin_x) / self.cell_size)
+        row = self.rows - 1 - math.floor((y - self.origin_y) / self.cell_size)
+        if not (0 <= row < self.rows and 0 <= col < self.cols):
+            raise PlanningError(
+                f"point ({x:.1f}, {y:.1f}) m is off the map [{self.origin_x:.0f}, "
+                f"{self.origin_x + self.cols * self.cell_size:.0f}] x [{self.origin_y:.0f}, "
+                f"{self.origin_y + self.rows * self.cell_size:.0f}] m")
+        return row, col
+
+    def centre_of(self, row, col):
+        return (self.origin_x + (col + 0.5) * self.cell_size,
+                self.origin_y + (self.rows - row - 0.5) * self.cell_size)

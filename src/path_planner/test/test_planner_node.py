@@ -1,0 +1,124 @@
+"""The planner node answers real PlanTriplet goals over rclpy, in its own process and domain."""
+import os
+import textwrap
+import time
+
+import pytest
+import rclpy
+from geometry_msgs.msg import Point
+from rclpy.action import ActionClient
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_msgs.action import PlanTriplet
+from swarm_msgs.msg import PlannerAnnounce
+
+TERRAIN = """
+terrain_server:
+  ros__parameters:
+    terrain_source: synthetic
+    cell_size: 750.0
+    synthetic_rows: 60
+    synthetic_cols: 60
+    synthetic_seed: 3
+    threats_file: ""
+    hideability_radius: 3000.0
+    cache_dir: {cache}
+"""
+
+
+@pytest.fixture(scope="module")
+def graph(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("planner_node")
+    env = isolated_ros_env()
+    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
+    os.environ.update({k: env[k] for k in saved})
+    (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
+    repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+    procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
+                         env=env, log_path=str(tmp / "terrain.log"))]
+    procs.append(NodeProcess("path_planner", "planner",
+                             ["--ros-args", "--params-file", os.path.join(repo, "config/planner.yaml"),
+                              "-r", "__node:=planner_7"], env=env, log_path=str(tmp / "planner.log")))
+    rclpy.init()
+    node = rclpy.create_node("planner_test_client")
+    try:
+        assert procs[1].wait_for_log("ready:", timeout=240), procs[1].log_text()
+        yield node, procs
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        codes = [p.stop() for p in procs]
+        for k, v in saved.items():
+            os.environ.pop(k, None) if v is None else os.environ.__setitem__(k, v)
+        assert codes == [0, 0], [p.log_text()[-2000:] for p in procs]
+
+
+def send(node, goal, timeout=120.0, cancel_after=None):
+    client = ActionClient(node, PlanTriplet, "/planner_pool/planner_7/plan_triplet")
+    assert client.wait_for_server(timeout_sec=30)
+    feedback = []
+    future = client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f.feedback))
+    rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+    handle = future.result()
+    assert handle.accepted
+    if cancel_after is not None:
+        deadline = time.monotonic() + timeout
+        while len(feedback) < cancel_after and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        rclpy.spin_until_future_complete(node, handle.cancel_goal_async(), timeout_sec=timeout)
+    result_future = handle.get_result_async()
+    rclpy.spin_until_future_complete(node, result_future, timeout_sec=timeout)
+    client.destroy()
+    return result_future.result(), feedback
+
+
+def goal(start, mid, end, **fields):
+    return PlanTriplet.Goal(start=Point(x=start[0], y=start[1]), mid=Point(x=mid[0], y=mid[1]),
+                            end=Point(x=end[0], y=end[1]), seed=3, job_id="t1", **fields)
+
+
+def test_a_goal_is_solved_with_feedback_and_the_planner_announces_itself(graph):
+    node, procs = graph
+    announced = []
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    node.create_subscription(PlannerAnnounce, "/planner_pool/announce", announced.append, latched)
+    for _ in range(100):
+        rclpy.spin_once(node, timeout_sec=0.1)
+        if announced:
+            break
+    assert announced and announced[-1].action_name == "/planner_pool/planner_7/plan_triplet"
+    assert announced[-1].state == PlannerAnnounce.STATE_IDLE
+
+    response, feedback = send(node, goal((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0)))
+    result = response.result
+    assert result.success, result.message
+    assert result.job_id == "t1" and result.planner_name == "planner_7"
+    assert len(result.waypoints) >= 3 and 0 < result.mid_index < len(result.waypoints) - 1
+    assert abs(result.waypoints[result.mid_index].x - 25000.0) < 750 and len(result.pareto) >= 1
+    assert 0 < result.half_cost < result.full_cost
+    assert [f.generation for f in feedback][-1] == 50        # feedback every generation
+
+
+@pytest.mark.parametrize("bad, message", [
+    (dict(end=(3000.0, 4000.0)), "same cell"),
+    (dict(mid=(1e9, 5.0)), "off the map"),
+    (dict(start=(float("nan"), 0.0)), "finite"),
+    (dict(population=100000), "population"),
+    (dict(selection_rule="best_guess"), "selection_rule"),
+])
+def test_malformed_goals_are_aborted_with_a_clear_message(graph, bad, message):
+    node, procs = graph
+    points = dict(start=(3000.0, 4000.0), mid=(25000.0, 40000.0), end=(42000.0, 8000.0))
+    fields = {k: v for k, v in bad.items() if k not in points}
+    points.update({k: v for k, v in bad.items() if k in points})
+    response, _ = send(node, goal(points["start"], points["mid"], points["end"], **fields))
+    assert not response.result.success and message in response.result.message
+    assert procs[1].alive()
+
+
+def test_cancel_is_honoured(graph):
+    node, _ = graph
+    response, feedback = send(node, goal((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0), generations=4000),
+                              cancel_after=2)
+    assert not response.result.success and "cancelled" in response.result.message
+    assert feedback[-1].generation < 4000
