@@ -5,13 +5,14 @@ TERRAIN ?=
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission bench-terrain clean
+.PHONY: help setup test mission bench-terrain bench-planner clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
 	@echo "make test           run every test (sets itself up first)"
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
+	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
 
 setup:
 	@bash tools/setup.sh
@@ -24,6 +25,9 @@ mission: setup
 
 bench-terrain: setup
 	@$(RUN) python benchmarks/terrain_viewshed --dem $(DEM)
+
+bench-planner: setup
+	@$(RUN) python benchmarks/planner --terrain $(if $(TERRAIN),$(TERRAIN),$(DEM))
 
 clean:
 	rm -rf build install log cache

@@ -16,7 +16,10 @@
     archive_size: 100
     selection_rule: min_weighted   # min_weighted | min_cost | min_risk
     explore: segment_replace       # none | segment_replace (Xiao) | migrants
-    explore_rate: 0.3
+    explore_rate: 0.1
+    polish_passes: 20              # local search after the MOEA (beyond the thesis); 0 = off
+    polish_paths: 1
+    polish_reach: 2
     vehicle_speed: 25.0            # m/s
     vehicle_max_bank_deg: 40.0
     turn_limit_deg: 45.0

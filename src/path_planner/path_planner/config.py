@@ -20,7 +20,10 @@ PARAMETERS = {
     "archive_size": (100, "capacity of the Pareto archive"),
     "selection_rule": ("min_weighted", "path handed to the router: min_weighted, min_cost or min_risk"),
     "explore": ("segment_replace", "exploratory operator: none, segment_replace or migrants"),
-    "explore_rate": (0.3, "share of offspring made by the exploratory operator"),
+    "explore_rate": (0.1, "share of offspring made by the exploratory operator"),
+    "polish_passes": (20, "passes of local search on the best weighted paths after the MOEA (0: none)"),
+    "polish_paths": (1, "how many of the best weighted archive paths are polished"),
+    "polish_reach": (2, "local search moves waypoints by up to this many cells"),
     "vehicle_speed": (25.0, "m/s"),
     "vehicle_max_bank_deg": (40.0, "degrees"),
     "turn_limit_deg": (45.0, "largest heading change at a waypoint, degrees"),
@@ -32,7 +35,7 @@ PARAMETERS = {
 }
 SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
                  "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
-                 "explore_rate")
+                 "explore_rate", "polish_passes", "polish_paths", "polish_reach")
 
 
 def planner_config(params: dict):

@@ -30,7 +30,11 @@ def leg_measures(r0, c0, r1, c1, elev, detect, kill, terrain, cell_size, buf_r, 
     u1 = c1 + 0.5
     v1 = rows - r1 - 0.5
     n = traverse(u0, v0, u1, v1, 0.0, 0.0, 1.0, rows, cols, buf_r, buf_c, buf_l)
-    out[PATH] += math.hypot(u1 - u0, v1 - v0) * cell_size
+    # local accumulators: the compiler keeps them in registers (`out` might alias a layer)
+    climb = 0.0
+    seen = 0.0
+    lethal = 0.0
+    exposed = 0.0
     prev = elev[buf_r[0], buf_c[0]]
     start = 1 if skip_first else 0
     for i in range(n):
@@ -38,12 +42,17 @@ def leg_measures(r0, c0, r1, c1, elev, detect, kill, terrain, cell_size, buf_r, 
         c = buf_c[i]
         z = elev[r, c]
         if z > prev:
-            out[CLIMB] += z - prev
+            climb += z - prev
         prev = z
         if i >= start:
-            out[DETECT] += detect[r, c]
-            out[KILL] += kill[r, c]
-            out[TERRAIN] += terrain[r, c]
+            seen += detect[r, c]
+            lethal += kill[r, c]
+            exposed += terrain[r, c]
+    out[PATH] += math.hypot(u1 - u0, v1 - v0) * cell_size
+    out[CLIMB] += climb
+    out[DETECT] += seen
+    out[KILL] += lethal
+    out[TERRAIN] += exposed
 
 
 @njit(cache=True)
@@ -93,15 +102,17 @@ def first_violation(pts, n, turn_limit, min_leg_cells, rows, cols):
     for i in range(n):
         if pts[i, 0] < 0 or pts[i, 0] >= rows or pts[i, 1] < 0 or pts[i, 1] >= cols:
             return i
+    prev = 0.0
     for i in range(n - 1):
-        leg = math.hypot(pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1])
+        dr = pts[i + 1, 0] - pts[i, 0]
+        dc = pts[i + 1, 1] - pts[i, 1]
+        leg = math.hypot(dr, dc)
         if leg == 0.0 or leg < min_leg_cells - 1e-9:
             return i + 1
-    for i in range(1, n - 1):
-        h0 = heading(pts[i - 1, 0], pts[i - 1, 1], pts[i, 0], pts[i, 1])
-        h1 = heading(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1])
-        if turn_angle(h0, h1) > turn_limit + 1e-9:
+        h = math.atan2(-dr, dc)          # one heading per leg, compared with the last
+        if i > 0 and turn_angle(prev, h) > turn_limit + 1e-9:
             return i
+        prev = h
     return -1
 
 

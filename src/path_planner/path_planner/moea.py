@@ -84,7 +84,7 @@ def random_path(out, start, mid, end, base, base_n, base_mid, spread, cells_per_
 
 
 @njit(cache=True)
-def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, scale, tmp, scratch):
+def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, scale, tmp, scratch, work):
     """One mutation with repair on a copy; returns the new (n, mid), or (-1, -1) when the
     mutation could not be made feasible (the member is left unchanged)."""
     tmp[:n] = pts[:n]
@@ -111,7 +111,7 @@ def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, sca
         else:
             tmp[i, 0] = _clip(tmp[i, 0] + np.random.randint(-alter_cells, alter_cells + 1), 0, rows - 1)
             tmp[i, 1] = _clip(tmp[i, 1] + np.random.randint(-alter_cells, alter_cells + 1), 0, cols - 1)
-    k, m = repair_path(tmp, k, m, limit, min_leg, rows, cols, scale, scratch)
+    k, m = repair_path(tmp, k, m, limit, min_leg, rows, cols, scale, scratch, work)
     if k < 0:
         return -1, -1
     pts[:k] = tmp[:k]
@@ -119,7 +119,7 @@ def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, sca
 
 
 @njit(cache=True)
-def crossover(a, na, ma, b, nb, mb, child, limit, min_leg, rows, cols, scale, scratch):
+def crossover(a, na, ma, b, nb, mb, child, limit, min_leg, rows, cols, scale, scratch, work):
     """Midpoint crossover: a's start..mid, then b's points after its mid. Returns (n, mid)
     of the child, or (-1, -1) if it cannot be repaired."""
     n = ma + 1 + (nb - mb - 1)
@@ -127,11 +127,11 @@ def crossover(a, na, ma, b, nb, mb, child, limit, min_leg, rows, cols, scale, sc
         return -1, -1
     child[:ma + 1] = a[:ma + 1]
     child[ma + 1:n] = b[mb + 1:nb]
-    return repair_path(child, n, ma, limit, min_leg, rows, cols, scale, scratch)
+    return repair_path(child, n, ma, limit, min_leg, rows, cols, scale, scratch, work)
 
 
 @njit(cache=True)
-def segment_replace(pts, n, mid, spread, limit, min_leg, rows, cols, scale, tmp, scratch):
+def segment_replace(pts, n, mid, spread, limit, min_leg, rows, cols, scale, tmp, scratch, work):
     """Xiao's exploratory operator: replace the waypoints strictly between two waypoints of
     the same half (the mid is kept) by 1-3 fresh random points near their chord, scattered
     by up to half the chord's length (at least `spread` cells) so that whole
@@ -161,7 +161,7 @@ def segment_replace(pts, n, mid, spread, limit, min_leg, rows, cols, scale, tmp,
     tmp[k:k + n - j] = pts[j:n]
     new_mid = mid if mid <= i else mid - (j - i - 1) + fresh
     k = k + n - j
-    k, new_mid = repair_path(tmp, k, new_mid, limit, min_leg, rows, cols, scale, scratch)
+    k, new_mid = repair_path(tmp, k, new_mid, limit, min_leg, rows, cols, scale, scratch, work)
     if k < 0:
         return -1, -1
     pts[:k] = tmp[:k]
@@ -213,7 +213,7 @@ def archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid, meas, obj):
 @njit(cache=True)
 def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, seed,
                     elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
-                    cells_per_point, buf_r, buf_c, buf_l, scratch):
+                    cells_per_point, buf_r, buf_c, buf_l, scratch, work):
     """Seed the generator, build and evaluate the initial population. Returns False when
     the triplet itself cannot be made feasible."""
     np.random.seed(seed)
@@ -222,7 +222,7 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
     base[0] = start
     base[1] = mid
     base[2] = end
-    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch)
+    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work)
     if bn < 0:
         return False
     acount[0] = 0
@@ -238,7 +238,7 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
 def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end,
                elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
                cells_per_point, alter_cells, p_ops, quota, explore, explore_rate,
-               buf_r, buf_c, buf_l, tmp, scratch):
+               buf_r, buf_c, buf_l, tmp, scratch, work):
     """One generation: rank, elitist quintile selection, midpoint crossover (with the
     exploratory operator for a share of the offspring), mutation of all but the best,
     evaluation, archive update. Q/QN/QM are the next population's buffers."""
@@ -265,11 +265,13 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             ns += 1
     selected = selected[:ns]
     selected = selected[np.argsort(position[selected])]   # best first: slot 0 is not mutated
+    source = np.full(pop, -1, np.int64)  # member of P a slot is an unchanged copy of (-1: new)
     for k in range(ns):
         s = selected[k]
         Q[k, :N[s]] = P[s, :N[s]]
         QN[k] = N[s]
         QM[k] = M[s]
+        source[k] = s
     # offspring
     k = ns
     while k < pop:
@@ -279,7 +281,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             base[0] = start
             base[1] = mid
             base[2] = end
-            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch)
+            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work)
             QN[k], QM[k] = random_path(Q[k], start, mid, end, base, bn, bm, spread, cells_per_point,
                                        limit, min_leg, rows, cols)
             k += 1
@@ -288,7 +290,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
         QN[k] = N[a]
         QM[k] = M[a]
         if explore == 1 and np.random.random() < explore_rate:   # segment replacement
-            n2, m2 = segment_replace(Q[k], QN[k], QM[k], spread, limit, min_leg, rows, cols, scale, tmp, scratch)
+            n2, m2 = segment_replace(Q[k], QN[k], QM[k], spread, limit, min_leg, rows, cols, scale, tmp, scratch, work)
             if n2 > 0:
                 QN[k] = n2
                 QM[k] = m2
@@ -299,7 +301,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             if k >= pop:
                 break
             x, y = (a, b) if child == 0 else (b, a)
-            n2, m2 = crossover(P[x], N[x], M[x], P[y], N[y], M[y], Q[k], limit, min_leg, rows, cols, scale, scratch)
+            n2, m2 = crossover(P[x], N[x], M[x], P[y], N[y], M[y], Q[k], limit, min_leg, rows, cols, scale, scratch, work)
             if n2 < 0:
                 Q[k, :N[x]] = P[x, :N[x]]
                 n2, m2 = N[x], M[x]
@@ -311,13 +313,109 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
     for i in range(1, pop):
         u = np.random.random() * total
         op = OP_ADD if u < p_ops[0] else (OP_DELETE if u < p_ops[0] + p_ops[1] else OP_ALTER)
-        n2, m2 = mutate(Q[i], QN[i], QM[i], op, spread, alter_cells, limit, min_leg, rows, cols, scale, tmp, scratch)
+        n2, m2 = mutate(Q[i], QN[i], QM[i], op, spread, alter_cells, limit, min_leg, rows, cols, scale, tmp, scratch, work)
         if n2 > 0:
             QN[i] = n2
             QM[i] = m2
+            source[i] = -1
+    # unchanged copies keep their evaluation (already in the archive); new paths are scored
+    QMEAS = MEAS.copy()
+    QOBJ = OBJ.copy()
+    for i in range(pop):
+        if source[i] >= 0:
+            QMEAS[i] = MEAS[source[i]]
+            QOBJ[i] = OBJ[source[i]]
     for i in range(pop):
         P[i, :QN[i]] = Q[i, :QN[i]]
         N[i] = QN[i]
         M[i] = QM[i]
-        _evaluate(P, N, MEAS, OBJ, i, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l)
-        archive_add(AP, AN, AM, AMEAS, AOBJ, acount, P[i], N[i], M[i], MEAS[i], OBJ[i])
+        MEAS[i] = QMEAS[i]
+        OBJ[i] = QOBJ[i]
+        if source[i] < 0:
+            _evaluate(P, N, MEAS, OBJ, i, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l)
+            archive_add(AP, AN, AM, AMEAS, AOBJ, acount, P[i], N[i], M[i], MEAS[i], OBJ[i])
+
+
+@njit(cache=True)
+def _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas):
+    path_measures(pts, 0, n - 1, elev, detect, kill, terrain, cell_size, buf_r, buf_c, buf_l, meas)
+    c, r = cost_risk(meas, w)
+    return c + r
+
+
+@njit(cache=True)
+def polish(pts, n, mid, elev, detect, kill, terrain, cell_size, w, limit, min_leg, max_passes, reach,
+           buf_r, buf_c, buf_l, tmp):
+    """Local search on the weighted sum cost + risk (beyond the thesis): move each free
+    waypoint to a cell within `reach`, delete it, or bend a leg through a new point within
+    `reach` of its midpoint, keeping a
+    change only if the path stays feasible and gets cheaper. Start, mid and end stay.
+    Returns the new (n, mid)."""
+    rows, cols = elev.shape
+    meas = np.zeros(5)
+    best = _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+    for _ in range(max_passes):
+        improved = False
+        # move
+        for i in range(1, n - 1):
+            if i == mid:
+                continue
+            r0 = pts[i, 0]
+            c0 = pts[i, 1]
+            for dr in range(-reach, reach + 1):
+                for dc in range(-reach, reach + 1):
+                    if dr == 0 and dc == 0:
+                        continue
+                    pts[i, 0] = r0 + dr
+                    pts[i, 1] = c0 + dc
+                    if first_violation(pts, n, limit, min_leg, rows, cols) < 0:
+                        v = _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                        if v < best - 1e-9:
+                            best = v
+                            r0 = pts[i, 0]
+                            c0 = pts[i, 1]
+                            improved = True
+                    pts[i, 0] = r0
+                    pts[i, 1] = c0
+        # delete
+        i = 1
+        while i < n - 1:
+            if i != mid:
+                tmp[:n] = pts[:n]
+                k = _remove(tmp, n, i)
+                if first_violation(tmp, k, limit, min_leg, rows, cols) < 0:
+                    v = _weighted(tmp, k, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                    if v < best - 1e-9:
+                        best = v
+                        pts[:k] = tmp[:k]
+                        n = k
+                        if i < mid:
+                            mid -= 1
+                        improved = True
+                        continue
+            i += 1
+        # bend: split a leg at a point within `reach` of its midpoint
+        s = 0
+        while s < n - 1 and n + 1 < pts.shape[0]:
+            mr = (pts[s, 0] + pts[s + 1, 0]) // 2
+            mc = (pts[s, 1] + pts[s + 1, 1]) // 2
+            best_dr = best_dc = -99
+            for dr in range(-reach, reach + 1):
+                for dc in range(-reach, reach + 1):
+                    tmp[:n] = pts[:n]
+                    k = _insert(tmp, n, s + 1, mr + dr, mc + dc)
+                    if first_violation(tmp, k, limit, min_leg, rows, cols) < 0:
+                        v = _weighted(tmp, k, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                        if v < best - 1e-9:
+                            best = v
+                            best_dr = dr
+                            best_dc = dc
+            if best_dr != -99:
+                n = _insert(pts, n, s + 1, mr + best_dr, mc + best_dc)
+                if s < mid:
+                    mid += 1
+                improved = True
+            s += 1
+        if not improved:
+            break
+    return n, mid

@@ -8,6 +8,7 @@ import numpy as np
 from . import moea
 from .evaluate import cost_risk, first_violation, new_buffers, path_measures
 from .problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
+from .repair import new_work
 
 
 @dataclass
@@ -60,7 +61,19 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     vehicle.validate()
     s, m, e = _cells(surface, (start, mid, end))
     t0 = time.perf_counter()
-    rows, cols = surface.rows, surface.cols
+    # Search window: the triplet's bounding box grown by half its size (at least
+    # settings.window_margin cells). Small layer windows stay in cache, which makes the
+    # evaluation several times faster than on a whole 1000 x 1000 DEM.
+    pts = np.array([s, m, e])
+    span = int(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])))
+    grow = max(settings.window_margin, span // 2)
+    r0 = max(0, int(pts[:, 0].min()) - grow)
+    c0 = max(0, int(pts[:, 1].min()) - grow)
+    r1 = min(surface.rows, int(pts[:, 0].max()) + grow + 1)
+    c1 = min(surface.cols, int(pts[:, 1].max()) + grow + 1)
+    offset = np.array([r0, c0], np.int64)
+    s, m, e = s - offset, m - offset, e - offset
+    rows, cols = r1 - r0, c1 - c0
     w = weights.as_array()
     limit = float(vehicle.turn_limit)
     min_leg = vehicle.min_leg / surface.cell_size
@@ -83,11 +96,13 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     buf_r, buf_c, buf_l = new_buffers(rows, cols)
     tmp = np.zeros((cap, 2), np.int64)
     scratch = np.zeros((cap, 2), np.int64)
-    layers = (surface.elevation, surface.detect, surface.kill, surface.terrain, surface.cell_size)
+    work = new_work()
+    layers = tuple(np.ascontiguousarray(a[r0:r1, c0:c1]) for a in
+                   (surface.elevation, surface.detect, surface.kill, surface.terrain)) + (surface.cell_size,)
     ok = moea.init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e,
                               int(seed) % (2 ** 32), *layers, w, limit, min_leg, scale,
                               settings.init_spread, settings.cells_per_init_point,
-                              buf_r, buf_c, buf_l, scratch)
+                              buf_r, buf_c, buf_l, scratch, work)
     if not ok:
         raise PlanningError("the turn at mid cannot be repaired within the map "
                             "(mid too close to start/end or to the map edge)")
@@ -101,18 +116,29 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
         moea.generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e,
                         *layers, w, limit, min_leg, scale, settings.init_spread,
                         settings.cells_per_init_point, settings.alter_cells, p_ops, quota,
-                        explore, settings.explore_rate, buf_r, buf_c, buf_l, tmp, scratch)
+                        explore, settings.explore_rate, buf_r, buf_c, buf_l, tmp, scratch, work)
         count = int(acount[0])
         best = (float(AOBJ[:count, 0].min()), float(AOBJ[:count, 1].min()), count)
         history.append((g,) + best)
         if feedback is not None:
             feedback(g, *best)
 
+    if settings.polish_passes > 0:
+        # polish the archive's best weighted paths and offer the results to the archive
+        count = int(acount[0])
+        ranked = np.argsort(AOBJ[:count, 0] + AOBJ[:count, 1])[:settings.polish_paths]
+        candidates = [(AP[a].copy(), AN[a], AM[a]) for a in ranked]
+        for pts, n, mid_at in candidates:
+            n, mid_at = moea.polish(pts, n, mid_at, *layers, w, limit, min_leg, settings.polish_passes,
+                                    settings.polish_reach, buf_r, buf_c, buf_l, tmp)
+            meas = np.zeros(5)
+            path_measures(pts, 0, n - 1, *layers, buf_r, buf_c, buf_l, meas)
+            moea.archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid_at, meas, np.array(cost_risk(meas, w)))
     count = int(acount[0])
     pareto = []
     for a in range(count):
-        cells = AP[a, :AN[a]].copy()
-        bad = first_violation(cells, len(cells), limit, min_leg, rows, cols)
+        bad = first_violation(AP[a], AN[a], limit, min_leg, rows, cols)
+        cells = AP[a, :AN[a]] + offset
         if bad >= 0:   # never returned: a rule-breaking path is a planner bug
             raise PlanningError(f"internal error: archived path {a} breaks the rules at waypoint {bad}")
         xy = np.array([surface.centre_of(r, c) for r, c in cells])
@@ -120,7 +146,7 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     pareto.sort(key=lambda p: p.cost)
     chosen = choose(pareto, settings.selection_rule)
     half = np.zeros(5)
-    path_measures(chosen.cells, chosen.mid_index, len(chosen.cells) - 1, *layers[:4], surface.cell_size,
+    path_measures(chosen.cells - offset, chosen.mid_index, len(chosen.cells) - 1, *layers,
                   buf_r, buf_c, buf_l, half)
     hc, hr = cost_risk(half, w)
     return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, pareto,

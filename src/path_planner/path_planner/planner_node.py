@@ -8,6 +8,7 @@ import math
 import socket
 import sys
 import threading
+import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -23,7 +24,7 @@ from swarm_msgs.srv import GetTerrain
 
 from .config import PARAMETERS, planner_config
 from .planner import plan_triplet
-from .problem import PlanningError
+from .problem import PlannerSettings, PlanningError
 from .ros_convert import fill_result, goal_problem, surface_from_response
 
 ANNOUNCE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -39,6 +40,7 @@ class PlannerNode(Node):
         self.planner_name = self.get_name()
         self.settings, self.vehicle, self.weights = planner_config(p)
         self.surface = self._fetch_terrain(p["terrain_service"], p["terrain_timeout"])
+        self._warm_up()
         self.busy = threading.Lock()
         self.goals_done = 0
         group = ReentrantCallbackGroup()
@@ -68,6 +70,20 @@ class PlannerNode(Node):
                                f"hash {surface.content_hash[:12]}")
         return surface
 
+    def _warm_up(self):
+        """Load (or compile) every numba kernel now, so the first goal is not slow."""
+        t0 = time.perf_counter()
+        surf = self.surface
+        points = [surf.centre_of(int(surf.rows * fr), int(surf.cols * fc))
+                  for fr, fc in ((0.25, 0.25), (0.5, 0.5), (0.75, 0.25))]
+        tiny = PlannerSettings(**{k: getattr(self.settings, k) for k in self.settings.__dataclass_fields__})
+        tiny.population, tiny.generations = 10, 2
+        try:
+            plan_triplet(surf, *points, self.weights, self.vehicle, tiny, seed=1)
+        except PlanningError as exc:   # a degenerate map: the first goal compiles instead
+            self.get_logger().warn(f"warm-up skipped: {exc}")
+        self.get_logger().info(f"kernels ready in {time.perf_counter() - t0:.1f} s")
+
     def announce(self, state):
         msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name, state=state,
                               terrain_hash=self.surface.content_hash, host=socket.gethostname(),
@@ -95,7 +111,11 @@ class PlannerNode(Node):
             points = [(p.x, p.y) for p in (goal.start, goal.mid, goal.end)]
             feedback = PlanTriplet.Feedback()
 
+            period = max(1, goal.feedback_period)
+
             def report(generation, best_cost, best_risk, archive_size):
+                if generation % period and generation != settings.generations:
+                    return
                 feedback.generation = generation
                 feedback.best_cost = best_cost
                 feedback.best_risk = best_risk
@@ -104,7 +124,7 @@ class PlannerNode(Node):
 
             triplet = plan_triplet(self.surface, *points, weights, vehicle, settings, goal.seed, report,
                                    lambda: goal_handle.is_cancel_requested)
-            fill_result(result, self.surface, triplet, self.planner_name)
+            fill_result(result, self.surface, triplet, self.planner_name, with_pareto=not goal.omit_pareto)
             goal_handle.succeed()
             self.goals_done += 1
             self.get_logger().info(f"job {goal.job_id or '-'}: {len(result.waypoints)} waypoints, cost "

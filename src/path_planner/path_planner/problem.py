@@ -71,8 +71,12 @@ class PlannerSettings:
     archive_size: int = 100
     selection_rule: str = "min_weighted"     # min_weighted | min_cost | min_risk
     explore: str = "segment_replace"         # none | segment_replace (Xiao) | migrants
-    explore_rate: float = 0.3                # share of offspring made by the exploratory operator
+    explore_rate: float = 0.1                # share of offspring made by the exploratory operator
     max_points: int = 96                     # waypoint capacity of a chromosome
+    window_margin: int = 20                  # search window: triplet box + max(this, half its size) cells
+    polish_passes: int = 20                  # local search after the MOEA (0 = thesis MOEA only)
+    polish_paths: int = 1                    # how many of the best weighted archive paths to polish
+    polish_reach: int = 2                    # waypoint moves of up to this many cells
 
     RULES = ("min_weighted", "min_cost", "min_risk")
     EXPLORE = ("none", "segment_replace", "migrants")

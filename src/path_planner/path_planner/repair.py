@@ -15,6 +15,7 @@ from .evaluate import first_violation, heading, turn_angle
 # Appendix A octagon, (x east, y north) offsets from vertex 0, in cells
 OCT_X = np.array([0, -1, -2, -3, -3, -2, -1, 0], dtype=np.int64)
 OCT_Y = np.array([0, 1, 1, 0, -1, -2, -2, -1], dtype=np.int64)
+REPAIR_ROUNDS = 3   # sharp turns repaired per call; a path needing more is given up
 
 
 @njit(cache=True)
@@ -23,13 +24,20 @@ def _cross(ox, oy, ax, ay, bx, by):
 
 
 @njit(cache=True)
-def _hull(xs, ys):
-    """Indices of the convex hull of the points, counter-clockwise, collinear points dropped."""
+def _hull(xs, ys, order, hull):
+    """Convex hull of the points, counter-clockwise, collinear points dropped: writes
+    point indices into `hull` and returns their count. No allocation (hot path)."""
     n = xs.shape[0]
-    order = np.argsort(xs * 100003 + ys)  # lexicographic: x, then y (|coords| << 100003 / 2)
-    hull = np.empty(2 * n + 1, np.int64)
+    for i in range(n):                     # insertion sort by (x, y)
+        order[i] = i
+        j = i
+        while j > 0 and (xs[order[j - 1]] > xs[order[j]] or
+                         (xs[order[j - 1]] == xs[order[j]] and ys[order[j - 1]] > ys[order[j]])):
+            order[j - 1], order[j] = order[j], order[j - 1]
+            j -= 1
     k = 0
-    for idx in order:
+    for t in range(n):
+        idx = order[t]
         while k >= 2 and _cross(xs[hull[k - 2]], ys[hull[k - 2]], xs[hull[k - 1]], ys[hull[k - 1]], xs[idx], ys[idx]) <= 0:
             k -= 1
         hull[k] = idx
@@ -41,11 +49,18 @@ def _hull(xs, ys):
             k -= 1
         hull[k] = idx
         k += 1
-    return hull[:k - 1]
+    return k - 1
+
+
+WORK_SIZE = 80   # int64 workspace of one repair: points, sort order, hull, route
+
+
+def new_work():
+    return np.empty(WORK_SIZE, np.int64)
 
 
 @njit(cache=True)
-def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c):
+def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
     """Waypoints from P (previous) through M to N (next) around the octagon, P and N
     included, into out_*; returns (count, index of M in it), or (-1, -1) if P or N lie
     inside the hull (too close to M for the octagon)."""
@@ -72,14 +87,14 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c):
         score = (cx * ix + cy * iy) / max(math.hypot(cx, cy), 1e-12)
         if score > best_score:
             best, best_score = v, score
-    xs = np.empty(10, np.int64)
-    ys = np.empty(10, np.int64)
+    xs = work[0:10]
+    ys = work[10:20]
     xs[0], ys[0], xs[1], ys[1] = px, py, nx, ny
     for j in range(8):
         xs[2 + j] = mx + (OCT_X[j] - OCT_X[best]) * scale
         ys[2 + j] = my + (OCT_Y[j] - OCT_Y[best]) * scale
-    hull = _hull(xs, ys)
-    h = hull.shape[0]
+    hull = work[30:51]
+    h = _hull(xs, ys, work[20:30], hull)
     ip = ipn = im = -1
     for k in range(h):
         if hull[k] == 0:
@@ -117,13 +132,13 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c):
 
 
 @njit(cache=True)
-def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch):
+def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch, work):
     """Repair every sharp turn of pts[:n] in place. Returns (n, mid) after repair, or
     (-1, -1) if the path cannot be made feasible (the caller then undoes its change)."""
     cap = pts.shape[0]
-    out_r = np.empty(10, np.int64)
-    out_c = np.empty(10, np.int64)
-    for _ in range(8):
+    out_r = work[51:61]
+    out_c = work[61:71]
+    for _ in range(REPAIR_ROUNDS):
         v = first_violation(pts, n, turn_limit, min_leg_cells, rows, cols)
         if v < 0:
             return n, mid
@@ -134,7 +149,7 @@ def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scrat
         if turn_angle(h0, h1) <= turn_limit + 1e-9:
             return -1, -1                 # not a turn problem (a short leg or off the map)
         count, m_at = corner_route(pts[v - 1, 0], pts[v - 1, 1], pts[v, 0], pts[v, 1],
-                                   pts[v + 1, 0], pts[v + 1, 1], scale, out_r, out_c)
+                                   pts[v + 1, 0], pts[v + 1, 1], scale, out_r, out_c, work)
         if count < 0 or n - 3 + count > cap:
             return -1, -1
         # pts[v-1 .. v+1] becomes out[0 .. count-1]

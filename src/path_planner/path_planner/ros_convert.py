@@ -54,7 +54,7 @@ def goal_problem(goal, defaults_weights: Weights, vehicle: VehicleModel, setting
     return weights, vehicle, s
 
 
-def fill_result(result, surface, triplet, name):
+def fill_result(result, surface, triplet, name, with_pareto=True):
     chosen = triplet.chosen
     result.success = True
     result.waypoints = points_msg(surface, chosen.cells, chosen.waypoints)
@@ -65,8 +65,9 @@ def fill_result(result, surface, triplet, name):
     result.risk = chosen.risk
     result.measures = measures_msg(chosen.measures)
     result.half_measures = measures_msg(triplet.half_measures)
-    result.pareto = [ParetoPoint(cost=p.cost, risk=p.risk, measures=measures_msg(p.measures),
-                                 waypoints=points_msg(surface, p.cells, p.waypoints)) for p in triplet.pareto]
+    if with_pareto:
+        result.pareto = [ParetoPoint(cost=p.cost, risk=p.risk, measures=measures_msg(p.measures),
+                                     waypoints=points_msg(surface, p.cells, p.waypoints)) for p in triplet.pareto]
     result.solve_time_s = triplet.solve_time_s
     result.planner_name = name
     return result

@@ -8,7 +8,7 @@ from path_planner import lattice
 from path_planner.evaluate import cost_risk, first_violation, heading, new_buffers, path_measures, turn_angle
 from path_planner.planner import plan_triplet
 from path_planner.problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
-from path_planner.repair import repair_path
+from path_planner.repair import new_work, repair_path
 from terrain_server.dem import FEET, plateau_test_points, synthetic_fractal, synthetic_plateaus
 from terrain_server.layers import LayerParams, compute_layers
 from terrain_server.threats import parse_threats
@@ -42,7 +42,7 @@ def test_sharp_turn_at_the_mid_is_repaired_into_legal_steps():
     pts[:3] = [(30, 5), (30, 25), (30 + 10, 25 - round(20 * math.cos(math.radians(30))))]
     assert turns(pts[:3])[0] > 140
     start, end = tuple(pts[0]), tuple(pts[2])
-    n, mid = repair_path(pts, 3, 1, LIMIT, 1.0, 60, 60, 1, np.zeros_like(pts))
+    n, mid = repair_path(pts, 3, 1, LIMIT, 1.0, 60, 60, 1, np.zeros_like(pts), new_work())
     assert n > 3
     assert tuple(pts[mid]) == (30, 25)                       # the mid is still visited
     assert max(turns(pts[:n])) <= 45 + 1e-9
@@ -51,10 +51,14 @@ def test_sharp_turn_at_the_mid_is_repaired_into_legal_steps():
 
 def test_plateau_test_avoids_both_blocks_without_climbing(plateaus):
     # thesis 5.1.1: climb weight high, distance weight low -> no climb, both blocks avoided
+    # Crossing a block costs its full height wherever it is crossed: the climb landscape
+    # has no gradient, and only a whole detour pays. Exploration finds it; the rate used
+    # here (0.3) succeeds on 30 of 30 seeds, the default 0.1 on 27 (benchmarks/RESULTS.md).
     surface, points = plateaus
     weights = Weights(alpha=0.001, beta=100.0, delta=0.0, lambda_kill=0.0, omega=0.0)
+    explore = PlannerSettings(explore="segment_replace", explore_rate=0.3)
     for seed in range(1, 6):
-        result = plan_triplet(surface, *points, weights, seed=seed)
+        result = plan_triplet(surface, *points, weights, settings=explore, seed=seed)
         assert result.chosen.measures[1] == 0.0, f"seed {seed} climbs"
         high = [surface.elevation[r, c] for r, c in result.chosen.cells]
         assert max(high) == pytest.approx(100 * FEET)
