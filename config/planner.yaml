@@ -20,6 +20,7 @@
     polish_passes: 20              # local search after the MOEA (beyond the thesis); 0 = off
     polish_paths: 1
     polish_reach: 2
+    guide_factor: 0                # >1: seed the population with a coarse-grid exact path (off: +5 ms)
     vehicle_speed: 25.0            # m/s
     vehicle_max_bank_deg: 40.0
     turn_limit_deg: 45.0

@@ -24,6 +24,7 @@ PARAMETERS = {
     "polish_passes": (20, "passes of local search on the best weighted paths after the MOEA (0: none)"),
     "polish_paths": (1, "how many of the best weighted archive paths are polished"),
     "polish_reach": (2, "local search moves waypoints by up to this many cells"),
+    "guide_factor": (0, "seed the first population with the exact path on a grid this many times coarser (0: off)"),
     "vehicle_speed": (25.0, "m/s"),
     "vehicle_max_bank_deg": (40.0, "degrees"),
     "turn_limit_deg": (45.0, "largest heading change at a waypoint, degrees"),
@@ -35,7 +36,7 @@ PARAMETERS = {
 }
 SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
                  "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
-                 "explore_rate", "polish_passes", "polish_paths", "polish_reach")
+                 "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor")
 
 
 def planner_config(params: dict):

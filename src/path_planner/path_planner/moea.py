@@ -213,9 +213,10 @@ def archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid, meas, obj):
 @njit(cache=True)
 def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, seed,
                     elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
-                    cells_per_point, buf_r, buf_c, buf_l, scratch, work):
-    """Seed the generator, build and evaluate the initial population. Returns False when
-    the triplet itself cannot be made feasible."""
+                    cells_per_point, buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid):
+    """Seed the generator, build and evaluate the initial population: the first members
+    are the feasible guide paths given (may be none), the rest thesis random paths.
+    Returns False when the triplet itself cannot be made feasible."""
     np.random.seed(seed)
     rows, cols = elev.shape
     base = np.empty_like(P[0])
@@ -226,9 +227,21 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
     if bn < 0:
         return False
     acount[0] = 0
+    g = 0
     for i in range(P.shape[0]):
-        N[i], M[i] = random_path(P[i], start, mid, end, base, bn, bm, spread, cells_per_point,
-                                 limit, min_leg, rows, cols)
+        placed = False
+        while g < guide_n.shape[0] and not placed:
+            n = guide_n[g]
+            P[i, :n] = guides[g, :n]
+            n, gm = repair_path(P[i], n, guide_mid[g], limit, min_leg, rows, cols, scale, scratch, work)
+            g += 1
+            if n > 0:
+                N[i] = n
+                M[i] = gm
+                placed = True
+        if not placed:
+            N[i], M[i] = random_path(P[i], start, mid, end, base, bn, bm, spread, cells_per_point,
+                                     limit, min_leg, rows, cols)
         _evaluate(P, N, MEAS, OBJ, i, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l)
         archive_add(AP, AN, AM, AMEAS, AOBJ, acount, P[i], N[i], M[i], MEAS[i], OBJ[i])
     return True

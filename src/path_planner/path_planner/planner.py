@@ -8,6 +8,7 @@ import numpy as np
 from . import moea
 from .evaluate import cost_risk, first_violation, new_buffers, path_measures
 from .problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
+from .guide import coarse_guide
 from .repair import new_work
 
 
@@ -99,10 +100,20 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     work = new_work()
     layers = tuple(np.ascontiguousarray(a[r0:r1, c0:c1]) for a in
                    (surface.elevation, surface.detect, surface.kill, surface.terrain)) + (surface.cell_size,)
+    guides = np.zeros((1, cap, 2), np.int64)
+    guide_n = np.zeros(0, np.int64)
+    guide_mid = np.zeros(0, np.int64)
+    if settings.guide_factor > 1:
+        found = coarse_guide(Surface(*layers[:4], surface.cell_size, surface.clearance), s, m, e, weights,
+                             limit, settings.guide_factor)
+        if found is not None and len(found[0]) <= cap:
+            guides[0, :len(found[0])] = found[0]
+            guide_n = np.array([len(found[0])], np.int64)
+            guide_mid = np.array([found[1]], np.int64)
     ok = moea.init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e,
                               int(seed) % (2 ** 32), *layers, w, limit, min_leg, scale,
                               settings.init_spread, settings.cells_per_init_point,
-                              buf_r, buf_c, buf_l, scratch, work)
+                              buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid)
     if not ok:
         raise PlanningError("the turn at mid cannot be repaired within the map "
                             "(mid too close to start/end or to the map edge)")

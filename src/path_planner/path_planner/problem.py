@@ -73,6 +73,7 @@ class PlannerSettings:
     explore: str = "segment_replace"         # none | segment_replace (Xiao) | migrants
     explore_rate: float = 0.1                # share of offspring made by the exploratory operator
     max_points: int = 96                     # waypoint capacity of a chromosome
+    guide_factor: int = 0                    # coarse-lattice guide path in the first population (0/1: off)
     window_margin: int = 20                  # search window: triplet box + max(this, half its size) cells
     polish_passes: int = 20                  # local search after the MOEA (0 = thesis MOEA only)
     polish_paths: int = 1                    # how many of the best weighted archive paths to polish

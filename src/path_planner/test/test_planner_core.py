@@ -143,3 +143,14 @@ def test_cancellation_stops_the_run(rough):
     seen = []
     with pytest.raises(PlanningError, match="cancelled after 3 generations"):
         plan_triplet(rough, *points, feedback=lambda g, *rest: seen.append(g), cancelled=lambda: len(seen) >= 3)
+
+
+def test_a_coarse_guide_path_visits_the_three_points(rough):
+    from path_planner.guide import coarse_guide
+    cells = [np.array(rough.cell_of(*p)) for p in ((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0))]
+    path, mid_at = coarse_guide(rough, *cells, Weights(), LIMIT, factor=3)
+    assert tuple(path[0]) == tuple(cells[0]) and tuple(path[-1]) == tuple(cells[2])
+    assert tuple(path[mid_at]) == tuple(cells[1])
+    guided = plan_triplet(rough, (3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0),
+                          settings=PlannerSettings(guide_factor=3), seed=2)
+    assert all(first_violation(p.cells, len(p.cells), LIMIT, 0.0, rough.rows, rough.cols) == -1 for p in guided.pareto)
