@@ -5,7 +5,7 @@ TERRAIN ?=
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission bench-terrain bench-planner clean
+.PHONY: help setup test mission bench-terrain bench-planner bench-router clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -13,6 +13,7 @@ help:
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
 	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
+	@echo "make bench-router   GVR on CVRPLIB against best-known costs and PyVRP, 10 s each (JSON last line)"
 
 setup:
 	@bash tools/setup.sh
@@ -28,6 +29,10 @@ bench-terrain: setup
 
 bench-planner: setup
 	@$(RUN) python benchmarks/planner --terrain $(if $(TERRAIN),$(TERRAIN),$(DEM))
+
+INSTANCES ?= ../shared/benchmarks/cvrp
+bench-router: setup
+	@$(RUN) python benchmarks/router --instances $(INSTANCES) --time-limit 10
 
 clean:
 	rm -rf build install log cache

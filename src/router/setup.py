@@ -17,5 +17,7 @@ setup(
     description="Genetic vehicle router with triplet costs bought from the planner pool.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": [
+        "solve = router.solve:main",
+    ]},
 )

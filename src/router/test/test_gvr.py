@@ -1,0 +1,69 @@
+"""The GVR router core: parsing, costs, operators keep every target once, capacity."""
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+from router.cvrplib import InstanceError, read_sol, read_vrp, rounded_distances
+from router.gvr import Gvr, GvrSettings, feasible
+
+SHARED = pathlib.Path(os.environ.get("SWARM_SHARED", pathlib.Path(__file__).resolve().parents[3].parent / "shared"))
+CVRP = SHARED / "benchmarks" / "cvrp"
+
+
+@pytest.fixture(scope="module")
+def a32():
+    inst = read_vrp(CVRP / "A-n32-k5.vrp")
+    return inst, rounded_distances(inst.coords)
+
+
+def test_the_best_known_solution_costs_what_cvrplib_says(a32):
+    inst, D = a32
+    routes, cost = read_sol(CVRP / "A-n32-k5.sol")
+    router = Gvr(D, inst.demand, inst.capacity)
+    assert router.cost(routes) == cost == 784
+    assert feasible(routes, inst.demand, inst.capacity, inst.customers)
+
+
+def test_operators_keep_every_target_exactly_once_and_repair_restores_capacity(a32):
+    inst, D = a32
+    router = Gvr(D, inst.demand, inst.capacity, seed=3)
+    a = router.make(router.random_solution())
+    b = router.make(router.random_solution())
+    for _ in range(300):
+        child = router.mutate(router.crossover(a, b))
+        assert sorted(c for r in child for c in r) == list(range(1, inst.customers + 1))
+        repaired = router.repair(child)
+        assert feasible(repaired, inst.demand, inst.capacity, inst.customers)
+
+
+def test_local_search_never_worsens_and_stays_feasible(a32):
+    inst, D = a32
+    router = Gvr(D, inst.demand, inst.capacity, seed=4)
+    for _ in range(20):
+        routes = router.repair(router.random_solution())
+        improved = router.local_search(routes)
+        assert router.cost(improved) <= router.cost(routes)
+        assert feasible(improved, inst.demand, inst.capacity, inst.customers)
+
+
+def test_same_seed_same_result(a32):
+    inst, D = a32
+    runs = [Gvr(D, inst.demand, inst.capacity, GvrSettings(population=10), seed=5).run(generations=300) for _ in range(2)]
+    assert runs[0].best.routes == runs[1].best.routes and runs[0].best.cost == runs[1].best.cost
+    assert runs[0].best.cost <= 784 * 1.05
+
+
+def test_rounding_is_per_edge():
+    D = rounded_distances(np.array([[0.0, 0.0], [0.0, 1.5], [3.0, 4.0]]))
+    assert D[0, 1] == 2.0 and D[0, 2] == 5.0
+
+
+def test_bad_instance_files_are_named(tmp_path):
+    bad = tmp_path / "bad.vrp"
+    bad.write_text("NAME : bad\nDIMENSION : 3\nCAPACITY : 10\nNODE_COORD_SECTION\n1 0 0\n2 1 1\nDEMAND_SECTION\n1 0\n2 3\n3 4\n")
+    with pytest.raises(InstanceError, match="NODE_COORD_SECTION has 2 rows, DIMENSION says 3"):
+        read_vrp(bad)
+    with pytest.raises(InstanceError, match="No such file"):
+        read_vrp(tmp_path / "missing.vrp")
