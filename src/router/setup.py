@@ -19,5 +19,6 @@ setup(
     tests_require=["pytest"],
     entry_points={"console_scripts": [
         "solve = router.solve:main",
+        "router = router.router_node:main",
     ]},
 )

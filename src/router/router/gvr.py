@@ -145,7 +145,7 @@ class Gvr:
             lens[a] = len(r)
             load[a] = self.load(r)
         improve(R, lens, load, self.D, self.demand, self.capacity, self.nb, self.s.ls_rounds)
-        return [list(R[a, :lens[a]]) for a in range(len(lens)) if lens[a] > 0]
+        return [[int(c) for c in R[a, :lens[a]]] for a in range(len(lens)) if lens[a] > 0]
 
     def make(self, routes):
         routes = self.local_search(self.repair(routes))

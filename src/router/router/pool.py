@@ -25,6 +25,7 @@ class Planner:
     client: ActionClient
     job: object = None              # key of the job in flight
     sent_at: float = 0.0
+    terrain_hash: str = ""
     handle: object = None           # future of the goal handle
     result: object = None           # future of the result
     alive: bool = True
@@ -60,7 +61,7 @@ class PlannerPool:
             return
         if planner is None or not planner.alive:
             client = ActionClient(self.node, PlanTriplet, msg.action_name)
-            self.planners[msg.name] = Planner(msg.name, msg.action_name, client)
+            self.planners[msg.name] = Planner(msg.name, msg.action_name, client, terrain_hash=msg.terrain_hash)
             self.node.get_logger().info(f"pool: found {msg.name} ({msg.action_name}) on {msg.host}")
 
     def wait_for_planners(self, count, timeout):

@@ -67,3 +67,14 @@ def test_bad_instance_files_are_named(tmp_path):
         read_vrp(bad)
     with pytest.raises(InstanceError, match="No such file"):
         read_vrp(tmp_path / "missing.vrp")
+
+
+def test_routes_decode_into_overlapping_triplets_charged_full_then_half():
+    from router.triplets import TripletCache, route_triplets, routes_cost
+    assert route_triplets([5]) == [(0, 5, 0)]
+    assert route_triplets([1, 2, 3]) == [(0, 1, 2), (1, 2, 3), (2, 3, 0)]
+    cache = TripletCache("", {})
+    for key, full, half in (((0, 1, 2), 10.0, 4.0), ((1, 2, 3), 12.0, 5.0), ((2, 3, 0), 9.0, 3.0), ((0, 5, 0), 7.0, 3.5)):
+        cache.put(key, full, half, [], 1, full, 0.0)
+    assert routes_cost([[1, 2, 3]], cache) == 10.0 + 5.0 + 3.0
+    assert routes_cost([[1, 2, 3], [5]], cache) == 18.0 + 7.0

@@ -1,0 +1,85 @@
+"""Mission files (config/missions/*.yaml): depot, targets and demands, capacity,
+sub-swarm sizes, planner weights, router settings. Errors name the file and the field."""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+import yaml
+
+
+class MissionError(ValueError):
+    pass
+
+
+@dataclass
+class Mission:
+    name: str
+    depot: tuple
+    targets: np.ndarray          # (n, 2) map metres
+    demand: np.ndarray           # (n + 1,), demand[0] = 0 (the depot)
+    capacity: int
+    subswarm_uavs: list
+    weights: dict
+    router: dict = field(default_factory=dict)
+
+    @property
+    def points(self):
+        """(n + 1, 2): the depot, then the targets; index = node id."""
+        return np.vstack([np.asarray(self.depot, float)[None, :], self.targets])
+
+
+def _num(value, where):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
+        raise MissionError(f"{where}: expected a finite number, got {value!r}")
+    return float(value)
+
+
+def load_mission(path) -> Mission:
+    try:
+        with open(path) as handle:
+            doc = yaml.safe_load(handle)
+    except OSError as exc:
+        raise MissionError(f"mission {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise MissionError(f"mission {path}: not valid YAML ({exc})") from None
+    if not isinstance(doc, dict):
+        raise MissionError(f"mission {path}: expected a mapping at the top level")
+    where = f"mission {path}"
+    for key in ("name", "depot", "targets", "vehicles", "subswarm_uavs"):
+        if key not in doc:
+            raise MissionError(f"{where}: missing '{key}'")
+    depot = doc["depot"]
+    if not isinstance(depot, dict):
+        raise MissionError(f"{where}: depot: expected {{x: .., y: ..}}")
+    depot_xy = (_num(depot.get("x"), f"{where}: depot.x"), _num(depot.get("y"), f"{where}: depot.y"))
+    targets = doc["targets"]
+    if not isinstance(targets, list) or not targets:
+        raise MissionError(f"{where}: targets: expected a non-empty list")
+    xy, demand = [], [0]
+    for i, t in enumerate(targets):
+        if not isinstance(t, dict):
+            raise MissionError(f"{where}: targets[{i}]: expected a mapping")
+        xy.append((_num(t.get("x"), f"{where}: targets[{i}].x"), _num(t.get("y"), f"{where}: targets[{i}].y")))
+        d = t.get("demand", 1)
+        if isinstance(d, bool) or not isinstance(d, int) or d < 1:
+            raise MissionError(f"{where}: targets[{i}].demand: expected an integer >= 1, got {d!r}")
+        demand.append(d)
+    vehicles = doc["vehicles"]
+    capacity = vehicles.get("capacity") if isinstance(vehicles, dict) else None
+    if isinstance(capacity, bool) or not isinstance(capacity, int) or capacity < 1:
+        raise MissionError(f"{where}: vehicles.capacity: expected an integer >= 1, got {capacity!r}")
+    if max(demand) > capacity:
+        raise MissionError(f"{where}: a target's demand {max(demand)} exceeds vehicles.capacity {capacity}")
+    uavs = doc["subswarm_uavs"]
+    if not isinstance(uavs, list) or not uavs or any(isinstance(u, bool) or not isinstance(u, int) or u < 1 for u in uavs):
+        raise MissionError(f"{where}: subswarm_uavs: expected a list of integers >= 1, got {uavs!r}")
+    weights = doc.get("weights", {})
+    if not isinstance(weights, dict):
+        raise MissionError(f"{where}: weights: expected a mapping")
+    for k, v in weights.items():
+        if k not in ("alpha", "beta", "delta", "lambda_kill", "omega"):
+            raise MissionError(f"{where}: weights.{k}: unknown weight")
+        if _num(v, f"{where}: weights.{k}") < 0:
+            raise MissionError(f"{where}: weights.{k}: must be >= 0")
+    return Mission(str(doc["name"]), depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
+                   {k: float(v) for k, v in weights.items()}, dict(doc.get("router") or {}))

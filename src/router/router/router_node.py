@@ -1,0 +1,175 @@
+"""router node: the GVR with triplet costs bought from the planner pool; publishes the
+latched MissionPlan on /mission/plan.
+
+It reads a mission (config/missions/*.yaml), finds the planners on /planner_pool/announce,
+runs the GA, buying every generation's missing triplets at once (figure 3.18: one goal per
+planner, the next to whichever finishes first; goals of a planner that dies or times out
+go to another), persists the triplet cache, and latches the plan."""
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from swarm_msgs.action import PlanTriplet
+from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, Waypoint
+
+from .cvrplib import rounded_distances
+from .gvr import Gvr, GvrSettings
+from .mission import MissionError, load_mission
+from .oracle_ga import evolve_with_triplets
+from .pool import PlannerPool
+from .triplets import TripletCache, route_triplets, route_waypoints
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+UNPLANNABLE = 1e12   # cost of a triplet every planner refused (it is never chosen)
+
+PARAMETERS = {
+    "mission_file": ("config/missions/default.yaml", "mission YAML"),
+    "cache_dir": ("cache/triplets", "triplet cache directory; empty disables persistence"),
+    "min_planners": (1, "planners to wait for before starting"),
+    "planner_wait": (300.0, "seconds to wait for them"),
+    "goal_timeout": (120.0, "seconds before a goal is re-dispatched to another planner"),
+    "generations": (-1, "GA generations (-1: the mission's router.generations)"),
+    "population": (-1, "GA population (-1: the mission's router.population)"),
+    "seed": (-1, "seed (-1: the mission's router.seed)"),
+    "frame_id": ("map", "frame of the plan"),
+}
+
+
+class RouterNode(Node):
+    def __init__(self):
+        super().__init__("router")
+        for key, (default, text) in PARAMETERS.items():
+            self.declare_parameter(key, default, ParameterDescriptor(description=text))
+        self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        self.mission = load_mission(self.p["mission_file"])
+        cfg = self.mission.router
+        self.generations = self.p["generations"] if self.p["generations"] >= 0 else int(cfg.get("generations", 15))
+        self.population = self.p["population"] if self.p["population"] > 0 else int(cfg.get("population", 12))
+        self.seed = self.p["seed"] if self.p["seed"] >= 0 else int(cfg.get("seed", 1))
+        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED)
+        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"])
+
+    def run(self):
+        log = self.get_logger()
+        m = self.mission
+        found = self.pool.wait_for_planners(self.p["min_planners"], self.p["planner_wait"])
+        if found < self.p["min_planners"]:
+            raise MissionError(f"min_planners: only {found} planner(s) on /planner_pool/announce after "
+                               f"{self.p['planner_wait']:.0f} s")
+        terrain_hash = next(iter(self.pool.planners.values())).terrain_hash if self.pool.planners else ""
+        self.cache = TripletCache(self.p["cache_dir"], dict(terrain=terrain_hash, weights=m.weights,
+                                                              points=m.points.tolist()))
+        log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
+                 f"{len(self.cache.entries)} triplets cached")
+        points = m.points
+        gvr = Gvr(rounded_distances(points), m.demand, m.capacity, GvrSettings(population=self.population),
+                  seed=self.seed)
+        t0 = time.monotonic()
+
+        def report(g, best, bought, hit_rate, elapsed):
+            log.info(f"generation {g}/{self.generations}: best cost {best:.0f}, bought {bought} triplets, "
+                     f"cache {len(self.cache.entries)} (hit rate {100 * hit_rate:.1f} %), {elapsed:.1f} s")
+        best, _ = evolve_with_triplets(gvr, self.cache, self.buy, self.generations, report)
+        self.cache.save()
+        plan = self.plan_message(best, terrain_hash)
+        self.plan_pub.publish(plan)
+        log.info(f"plan published: {len(plan.routes)} routes, cost {plan.total_cost:.0f}, "
+                 f"{time.monotonic() - t0:.1f} s, pool {self.pool.stats}")
+        return plan
+
+    def buy(self, keys):
+        if not keys:
+            return
+        m = self.mission
+        pts = m.points
+        w = m.weights
+        jobs = {}
+        for key in keys:
+            a, b, c = (pts[i] for i in key)
+            jobs[key] = PlanTriplet.Goal(
+                start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
+                alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
+                lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0),
+                seed=int(self.seed * 1000003 + key[0] * 10007 + key[1] * 101 + key[2]),
+                job_id=str(key), feedback_period=10, omit_pareto=True)
+        progress = lambda done, queued, flying: self.get_logger().info(  # noqa: E731
+            f"triplets: {done} solved, {queued} pending, {flying} in flight")
+        results, errors = self.pool.solve(jobs, progress=progress)
+        for key, r in results.items():
+            self.cache.put(key, r.full_cost, r.half_cost, [(p.x, p.y, p.z) for p in r.waypoints],
+                           r.mid_index, r.cost, r.risk)
+        for key, message in errors.items():
+            self.get_logger().warn(f"triplet {key} cannot be planned ({message}); it is never chosen")
+            straight = [tuple(pts[i]) + (0.0,) for i in key]
+            self.cache.put(key, UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0)
+        self.cache.save()
+
+    def plan_message(self, best, terrain_hash):
+        m = self.mission
+        plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash,
+                           depot=Point(x=m.depot[0], y=m.depot[1]),
+                           targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],
+                           generations=self.generations, cache_hit_rate=self.cache.hit_rate)
+        plan.header.frame_id = self.p["frame_id"]
+        plan.header.stamp = self.get_clock().now().to_msg()
+        target_at = {(round(float(x), 3), round(float(y), 3)): i for i, (x, y) in enumerate(m.targets)}
+        routes = sorted(best.routes, key=len, reverse=True)
+        if len(routes) > len(m.subswarm_uavs):
+            self.get_logger().warn(f"{len(routes)} routes but {len(m.subswarm_uavs)} sub-swarms in subswarm_uavs; "
+                                   "the extra routes get no UAVs")
+        index = {}
+        for i, r in enumerate(routes):
+            keys = route_triplets(r)
+            for key in keys:
+                if key not in index:
+                    entry = self.cache.entries[key]
+                    index[key] = len(plan.triplets)
+                    plan.triplets.append(ParetoPoint(cost=entry["cost"], risk=entry["risk"],
+                                                     waypoints=[Point(x=p[0], y=p[1], z=p[2]) for p in entry["waypoints"]]))
+            cost = self.cache.entries[keys[0]]["full"] + sum(self.cache.entries[k]["half"] for k in keys[1:])
+            wps = []
+            for p in route_waypoints(r, self.cache):
+                tid = target_at.get((round(p[0], 3), round(p[1], 3)), Waypoint.TARGET_NONE)
+                wps.append(Waypoint(position=Point(x=p[0], y=p[1], z=p[2]), target_id=tid))
+            xy = np.array([[w.position.x, w.position.y] for w in wps])
+            route = Route(subswarm_id=i, num_uavs=m.subswarm_uavs[i] if i < len(m.subswarm_uavs) else 0,
+                          target_ids=[int(t - 1) for t in r], waypoints=wps, cost=cost,
+                          risk=sum(self.cache.entries[k]["risk"] for k in keys),
+                          length_m=float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0,
+                          triplet_index=[index[k] for k in keys])
+            plan.routes.append(route)
+        plan.total_cost = sum(r.cost for r in plan.routes)
+        plan.total_risk = sum(r.risk for r in plan.routes)
+        return plan
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = RouterNode()
+        node.run()
+    except (MissionError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"router: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        rclpy.try_shutdown()
+        return
+    try:
+        rclpy.spin(node)   # keep the latched plan available
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
