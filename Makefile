@@ -5,7 +5,7 @@ TERRAIN ?=
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission bench-terrain bench-planner bench-router clean
+.PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -14,6 +14,7 @@ help:
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
 	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
 	@echo "make bench-router   GVR on CVRPLIB against best-known costs and PyVRP, 10 s each (JSON last line)"
+	@echo "make bench-router-turns  flown cost of Euclidean vs turn-aware routing on clustered missions"
 
 setup:
 	@bash tools/setup.sh
@@ -33,6 +34,9 @@ bench-planner: setup
 INSTANCES ?= ../shared/benchmarks/cvrp
 bench-router: setup
 	@$(RUN) python benchmarks/router --instances $(INSTANCES) --time-limit 10
+
+bench-router-turns: setup
+	@$(RUN) python benchmarks/router_turns
 
 clean:
 	rm -rf build install log cache

@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from .evaluate import cost_risk, first_violation, path_measures
-from .repair import repair_path
+from .repair import BASE_REPAIR_ROUNDS, repair_path
 
 OP_ADD, OP_DELETE, OP_ALTER = 0, 1, 2
 
@@ -223,7 +223,7 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
     base[0] = start
     base[1] = mid
     base[2] = end
-    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work)
+    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS)
     if bn < 0:
         return False
     acount[0] = 0
@@ -294,7 +294,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             base[0] = start
             base[1] = mid
             base[2] = end
-            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work)
+            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS)
             QN[k], QM[k] = random_path(Q[k], start, mid, end, base, bn, bm, spread, cells_per_point,
                                        limit, min_leg, rows, cols)
             k += 1

@@ -15,7 +15,8 @@ from .evaluate import first_violation, heading, turn_angle
 # Appendix A octagon, (x east, y north) offsets from vertex 0, in cells
 OCT_X = np.array([0, -1, -2, -3, -3, -2, -1, 0], dtype=np.int64)
 OCT_Y = np.array([0, 1, 1, 0, -1, -2, -2, -1], dtype=np.int64)
-REPAIR_ROUNDS = 3   # sharp turns repaired per call; a path needing more is given up
+REPAIR_ROUNDS = 3   # sharp turns repaired per operator call; a path needing more is given up
+BASE_REPAIR_ROUNDS = 16   # the triplet itself gets more: it must be made flyable if at all possible
 
 
 @njit(cache=True)
@@ -77,32 +78,35 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
     iy = ay / la + by / lb
     if math.hypot(ix, iy) < 1e-9:       # no turn at all
         ix, iy = -ay / la, ax / la
-    best, best_score = 0, -1e18
+    # score the 8 placements (M on vertex v) by how well the octagon sits inside the turn;
+    # try them best first: the best one fails when P or N lies within the octagon
+    scores = np.empty(8)
     for v in range(8):
         cx = 0.0
         cy = 0.0
         for j in range(8):
             cx += (OCT_X[j] - OCT_X[v]) * scale
             cy += (OCT_Y[j] - OCT_Y[v]) * scale
-        score = (cx * ix + cy * iy) / max(math.hypot(cx, cy), 1e-12)
-        if score > best_score:
-            best, best_score = v, score
+        scores[v] = -(cx * ix + cy * iy) / max(math.hypot(cx, cy), 1e-12)
     xs = work[0:10]
     ys = work[10:20]
-    xs[0], ys[0], xs[1], ys[1] = px, py, nx, ny
-    for j in range(8):
-        xs[2 + j] = mx + (OCT_X[j] - OCT_X[best]) * scale
-        ys[2 + j] = my + (OCT_Y[j] - OCT_Y[best]) * scale
     hull = work[30:51]
-    h = _hull(xs, ys, work[20:30], hull)
-    ip = ipn = im = -1
-    for k in range(h):
-        if hull[k] == 0:
-            ip = k
-        elif hull[k] == 1:
-            ipn = k
-        elif hull[k] == 2 + best:
-            im = k
+    for best in np.argsort(scores):
+        xs[0], ys[0], xs[1], ys[1] = px, py, nx, ny
+        for j in range(8):
+            xs[2 + j] = mx + (OCT_X[j] - OCT_X[best]) * scale
+            ys[2 + j] = my + (OCT_Y[j] - OCT_Y[best]) * scale
+        h = _hull(xs, ys, work[20:30], hull)
+        ip = ipn = im = -1
+        for k in range(h):
+            if hull[k] == 0:
+                ip = k
+            elif hull[k] == 1:
+                ipn = k
+            elif hull[k] == 2 + best:
+                im = k
+        if ip >= 0 and ipn >= 0 and im >= 0:
+            break
     if ip < 0 or ipn < 0 or im < 0:
         return -1, -1
     # walk from P towards N in the direction that meets M first
@@ -132,13 +136,13 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
 
 
 @njit(cache=True)
-def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch, work):
+def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch, work, rounds=REPAIR_ROUNDS):
     """Repair every sharp turn of pts[:n] in place. Returns (n, mid) after repair, or
     (-1, -1) if the path cannot be made feasible (the caller then undoes its change)."""
     cap = pts.shape[0]
     out_r = work[51:61]
     out_c = work[61:71]
-    for _ in range(REPAIR_ROUNDS):
+    for _ in range(rounds):
         v = first_violation(pts, n, turn_limit, min_leg_cells, rows, cols)
         if v < 0:
             return n, mid
@@ -150,7 +154,26 @@ def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scrat
             return -1, -1                 # not a turn problem (a short leg or off the map)
         count, m_at = corner_route(pts[v - 1, 0], pts[v - 1, 1], pts[v, 0], pts[v, 1],
                                    pts[v + 1, 0], pts[v + 1, 1], scale, out_r, out_c, work)
-        if count < 0 or n - 3 + count > cap:
+        if count < 0:
+            # P or N lies in line with the turn (a full reversal): no octagon places all three
+            # on its hull. Step aside first: a point 2 octagons to the left of the inbound leg,
+            # whose own turn the next round repairs.
+            dr = pts[v, 0] - pts[v - 1, 0]
+            dc = pts[v, 1] - pts[v - 1, 1]
+            norm = math.hypot(dr, dc)
+            if n + 1 > cap or norm == 0.0:
+                return -1, -1
+            side_r = pts[v, 0] - int(round(2 * 3 * scale * dc / norm))
+            side_c = pts[v, 1] + int(round(2 * 3 * scale * dr / norm))
+            for k in range(n, v + 1, -1):
+                pts[k] = pts[k - 1]
+            pts[v + 1, 0] = side_r
+            pts[v + 1, 1] = side_c
+            n += 1
+            if v < mid:
+                mid += 1
+            continue
+        if n - 3 + count > cap:
             return -1, -1
         # pts[v-1 .. v+1] becomes out[0 .. count-1]
         tail = n - (v + 2)

@@ -154,3 +154,14 @@ def test_a_coarse_guide_path_visits_the_three_points(rough):
     guided = plan_triplet(rough, (3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0),
                           settings=PlannerSettings(guide_factor=3), seed=2)
     assert all(first_violation(p.cells, len(p.cells), LIMIT, 0.0, rough.rows, rough.cols) == -1 for p in guided.pareto)
+
+
+def test_a_full_reversal_and_a_hairpin_next_to_the_mid_are_repaired():
+    # end straight back past the start (P on the segment M..N), and an end 3 cells from the mid
+    for triplet in ([(65, 54), (74, 54), (50, 54)], [(107, 12), (62, 48), (65, 45)]):
+        pts = np.zeros((40, 2), np.int64)
+        pts[:3] = triplet
+        n, mid = repair_path(pts, 3, 1, LIMIT, 0.1, 120, 120, 1, np.zeros_like(pts), new_work(), 16)
+        assert n > 3, triplet
+        assert tuple(pts[mid]) == triplet[1] and tuple(pts[0]) == triplet[0] and tuple(pts[n - 1]) == triplet[2]
+        assert max(turns(pts[:n])) <= 45 + 1e-9

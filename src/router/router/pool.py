@@ -38,6 +38,7 @@ class PoolStats:
     solved: int = 0
     redispatched: int = 0
     failed: int = 0
+    prefetched: int = 0
     per_planner: dict = field(default_factory=dict)
 
 
@@ -73,12 +74,16 @@ class PlannerPool:
             self.spin_once(timeout_sec=0.1)
         return len([p for p in self.planners.values() if p.alive and p.client.server_is_ready()])
 
-    def solve(self, jobs, progress=None, deadline_s=None):
+    def solve(self, jobs, progress=None, deadline_s=None, prefetch=None):
         """Solve every job: a dict key -> PlanTriplet.Goal. Returns key -> Result for the
         jobs that succeeded, and key -> message for those the planners refused as bad.
         Dispatch happens in the future callbacks, so a planner that finishes gets its next
-        job at once, without waiting for a polling round."""
-        self._jobs = jobs
+        job at once, without waiting for a polling round. `prefetch()` may return a
+        speculative (key, goal) for a planner that would otherwise idle while the last
+        jobs finish (thesis figure 3.17); its result is returned too."""
+        self._jobs = dict(jobs)
+        self._requested = set(jobs)
+        self._prefetch = prefetch
         self._queue = list(jobs)
         self._results, self._errors = {}, {}
         start = time.monotonic()
@@ -98,8 +103,18 @@ class PlannerPool:
 
     def _dispatch(self):
         for planner in self.planners.values():
-            if self._queue and planner.alive and planner.job is None and planner.client.server_is_ready():
+            if not (planner.alive and planner.job is None and planner.client.server_is_ready()):
+                continue
+            if self._queue:
                 self._send(planner, self._queue.pop(0))
+            elif self._prefetch is not None and any(p.job in self._requested for p in self.planners.values()):
+                # only while requested jobs are still being solved: prefetch never delays the result
+                extra = self._prefetch()
+                if extra is not None:
+                    key, goal = extra
+                    self._jobs[key] = goal
+                    self.stats.prefetched += 1
+                    self._send(planner, key)
 
     def _send(self, planner, key):
         planner.job = key

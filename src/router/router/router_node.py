@@ -69,7 +69,11 @@ class RouterNode(Node):
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
                  f"{len(self.cache.entries)} triplets cached")
         points = m.points
-        gvr = Gvr(rounded_distances(points), m.demand, m.capacity, GvrSettings(population=self.population),
+        D = rounded_distances(points)
+        self.nearest = np.argsort(D, axis=1)[:, 1:min(5, len(points))]   # for prefetch jobs
+        self.prefetch_rng = np.random.default_rng(self.seed)
+        self.asked = set()
+        gvr = Gvr(D, m.demand, m.capacity, GvrSettings(population=self.population),
                   seed=self.seed)
         t0 = time.monotonic()
 
@@ -84,30 +88,45 @@ class RouterNode(Node):
                  f"{time.monotonic() - t0:.1f} s, pool {self.pool.stats}")
         return plan
 
+    def _goal(self, key):
+        pts = self.mission.points
+        w = self.mission.weights
+        a, b, c = (pts[i] for i in key)
+        return PlanTriplet.Goal(
+            start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
+            alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
+            lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0),
+            seed=int(self.seed * 1000003 + key[0] * 10007 + key[1] * 101 + key[2]),
+            job_id=str(key), feedback_period=10, omit_pareto=True)
+
+    def _next_prefetch(self):
+        """A triplet likely needed soon: a target, one of its nearest targets, and one of
+        that one's nearest (or the depot), not yet cached or asked for."""
+        nearest = self.nearest
+        for _ in range(50):
+            a = int(self.prefetch_rng.integers(0, len(nearest)))
+            b = int(nearest[a][self.prefetch_rng.integers(0, nearest.shape[1])])
+            c = int(nearest[b][self.prefetch_rng.integers(0, nearest.shape[1])])
+            key = (a, b, c)
+            if len({a, b, c}) == 3 and b != 0 and key not in self.cache and key not in self.asked:
+                self.asked.add(key)
+                return key, self._goal(key)
+        return None
+
     def buy(self, keys):
         if not keys:
             return
-        m = self.mission
-        pts = m.points
-        w = m.weights
-        jobs = {}
-        for key in keys:
-            a, b, c = (pts[i] for i in key)
-            jobs[key] = PlanTriplet.Goal(
-                start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
-                alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
-                lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0),
-                seed=int(self.seed * 1000003 + key[0] * 10007 + key[1] * 101 + key[2]),
-                job_id=str(key), feedback_period=10, omit_pareto=True)
-        progress = lambda done, queued, flying: self.get_logger().info(  # noqa: E731
-            f"triplets: {done} solved, {queued} pending, {flying} in flight")
-        results, errors = self.pool.solve(jobs, progress=progress)
+        jobs = {key: self._goal(key) for key in keys}
+        self.asked.update(keys)
+        def progress(done, queued, flying):
+            self.get_logger().info(f"triplets: {done} solved, {queued} pending, {flying} in flight")
+        results, errors = self.pool.solve(jobs, progress=progress, prefetch=self._next_prefetch)
         for key, r in results.items():
             self.cache.put(key, r.full_cost, r.half_cost, [(p.x, p.y, p.z) for p in r.waypoints],
                            r.mid_index, r.cost, r.risk)
         for key, message in errors.items():
             self.get_logger().warn(f"triplet {key} cannot be planned ({message}); it is never chosen")
-            straight = [tuple(pts[i]) + (0.0,) for i in key]
+            straight = [tuple(self.mission.points[i]) + (0.0,) for i in key]
             self.cache.put(key, UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0)
         self.cache.save()
 

@@ -34,9 +34,6 @@ class TripletCache:
         return key in self.entries
 
     def get(self, key):
-        self.lookups += 1
-        if key in self.entries:
-            self.hits += 1
         return self.entries.get(key)
 
     def put(self, key, full_cost, half_cost, waypoints, mid_index, cost, risk):
@@ -58,13 +55,17 @@ class TripletCache:
 
 
 def missing(routes_list, cache):
-    """Every triplet of every route of every solution not yet in the cache."""
+    """Every triplet of every route of every solution not yet in the cache. Each triplet
+    a solution needs counts as one cache lookup, a hit if it was already there."""
     out = []
     seen = set()
     for routes in routes_list:
         for r in routes:
             for key in route_triplets(r):
-                if key not in cache and key not in seen:
+                cache.lookups += 1
+                if key in cache or key in seen:
+                    cache.hits += 1
+                else:
                     seen.add(key)
                     out.append(key)
     return out

@@ -78,3 +78,6 @@ def test_routes_decode_into_overlapping_triplets_charged_full_then_half():
         cache.put(key, full, half, [], 1, full, 0.0)
     assert routes_cost([[1, 2, 3]], cache) == 10.0 + 5.0 + 3.0
     assert routes_cost([[1, 2, 3], [5]], cache) == 18.0 + 7.0
+    from router.triplets import missing
+    assert missing([[[1, 2, 3]], [[3, 2, 1]]], cache) == [(0, 3, 2), (3, 2, 1), (2, 1, 0)]
+    assert (cache.hits, cache.lookups) == (3, 6)

@@ -80,6 +80,7 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
         assert plan.routes[0].waypoints[0].position.x == 4000.0 or abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750
         log = router.log_text()
         assert "generation 3/3" in log and "plan published" in log
+        assert "prefetched=" in log
         assert os.listdir(tmp_path / "triplets")                       # cache persisted
     finally:
         node.destroy_node()
