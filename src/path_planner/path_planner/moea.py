@@ -223,7 +223,7 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
     base[0] = start
     base[1] = mid
     base[2] = end
-    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS)
+    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS, True)
     if bn < 0:
         return False
     acount[0] = 0
@@ -233,7 +233,8 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
         while g < guide_n.shape[0] and not placed:
             n = guide_n[g]
             P[i, :n] = guides[g, :n]
-            n, gm = repair_path(P[i], n, guide_mid[g], limit, min_leg, rows, cols, scale, scratch, work)
+            n, gm = repair_path(P[i], n, guide_mid[g], limit, min_leg, rows, cols, scale, scratch, work,
+                                BASE_REPAIR_ROUNDS, True)
             g += 1
             if n > 0:
                 N[i] = n
@@ -294,7 +295,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             base[0] = start
             base[1] = mid
             base[2] = end
-            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS)
+            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS, True)
             QN[k], QM[k] = random_path(Q[k], start, mid, end, base, bn, bm, spread, cells_per_point,
                                        limit, min_leg, rows, cols)
             k += 1

@@ -61,7 +61,7 @@ def new_work():
 
 
 @njit(cache=True)
-def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
+def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work, thorough=False):
     """Waypoints from P (previous) through M to N (next) around the octagon, P and N
     included, into out_*; returns (count, index of M in it), or (-1, -1) if P or N lie
     inside the hull (too close to M for the octagon)."""
@@ -79,19 +79,26 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
     if math.hypot(ix, iy) < 1e-9:       # no turn at all
         ix, iy = -ay / la, ax / la
     # score the 8 placements (M on vertex v) by how well the octagon sits inside the turn;
-    # try them best first: the best one fails when P or N lies within the octagon
-    scores = np.empty(8)
+    # the best one fails when P or N lies within the octagon: `thorough` then tries the
+    # others, best first (for the triplet itself; the operators just give up, it is cheaper)
+    scores = np.empty(8) if thorough else np.empty(0)
+    best, best_score = 0, -1e18
     for v in range(8):
         cx = 0.0
         cy = 0.0
         for j in range(8):
             cx += (OCT_X[j] - OCT_X[v]) * scale
             cy += (OCT_Y[j] - OCT_Y[v]) * scale
-        scores[v] = -(cx * ix + cy * iy) / max(math.hypot(cx, cy), 1e-12)
+        score = (cx * ix + cy * iy) / max(math.hypot(cx, cy), 1e-12)
+        if thorough:
+            scores[v] = -score
+        if score > best_score:
+            best, best_score = v, score
+    order = np.argsort(scores) if thorough else np.array([best])
     xs = work[0:10]
     ys = work[10:20]
     hull = work[30:51]
-    for best in np.argsort(scores):
+    for best in order:
         xs[0], ys[0], xs[1], ys[1] = px, py, nx, ny
         for j in range(8):
             xs[2 + j] = mx + (OCT_X[j] - OCT_X[best]) * scale
@@ -136,9 +143,12 @@ def corner_route(pr, pc, mr, mc, nr, nc, scale, out_r, out_c, work):
 
 
 @njit(cache=True)
-def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch, work, rounds=REPAIR_ROUNDS):
+def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scratch, work, rounds=REPAIR_ROUNDS,
+                thorough=False):
     """Repair every sharp turn of pts[:n] in place. Returns (n, mid) after repair, or
-    (-1, -1) if the path cannot be made feasible (the caller then undoes its change)."""
+    (-1, -1) if the path cannot be made feasible (the caller then undoes its change).
+    `thorough` (for the triplet itself) tries every octagon placement and steps aside
+    before a full reversal; the operators run without it, since they can simply fail."""
     cap = pts.shape[0]
     out_r = work[51:61]
     out_c = work[61:71]
@@ -153,7 +163,9 @@ def repair_path(pts, n, mid, turn_limit, min_leg_cells, rows, cols, scale, scrat
         if turn_angle(h0, h1) <= turn_limit + 1e-9:
             return -1, -1                 # not a turn problem (a short leg or off the map)
         count, m_at = corner_route(pts[v - 1, 0], pts[v - 1, 1], pts[v, 0], pts[v, 1],
-                                   pts[v + 1, 0], pts[v + 1, 1], scale, out_r, out_c, work)
+                                   pts[v + 1, 0], pts[v + 1, 1], scale, out_r, out_c, work, thorough)
+        if count < 0 and not thorough:
+            return -1, -1
         if count < 0:
             # P or N lies in line with the turn (a full reversal): no octagon places all three
             # on its hull. Step aside first: a point 2 octagons to the left of the inbound leg,

@@ -161,7 +161,7 @@ def test_a_full_reversal_and_a_hairpin_next_to_the_mid_are_repaired():
     for triplet in ([(65, 54), (74, 54), (50, 54)], [(107, 12), (62, 48), (65, 45)]):
         pts = np.zeros((40, 2), np.int64)
         pts[:3] = triplet
-        n, mid = repair_path(pts, 3, 1, LIMIT, 0.1, 120, 120, 1, np.zeros_like(pts), new_work(), 16)
+        n, mid = repair_path(pts, 3, 1, LIMIT, 0.1, 120, 120, 1, np.zeros_like(pts), new_work(), 16, True)
         assert n > 3, triplet
         assert tuple(pts[mid]) == triplet[1] and tuple(pts[0]) == triplet[0] and tuple(pts[n - 1]) == triplet[2]
         assert max(turns(pts[:n])) <= 45 + 1e-9

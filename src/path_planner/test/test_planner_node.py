@@ -8,7 +8,7 @@ import rclpy
 from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import PlannerAnnounce
 
@@ -30,8 +30,6 @@ terrain_server:
 def graph(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("planner_node")
     env = isolated_ros_env()
-    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
-    os.environ.update({k: env[k] for k in saved})
     (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
     repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
@@ -39,18 +37,17 @@ def graph(tmp_path_factory):
     procs.append(NodeProcess("path_planner", "planner",
                              ["--ros-args", "--params-file", os.path.join(repo, "config/planner.yaml"),
                               "-r", "__node:=planner_7"], env=env, log_path=str(tmp / "planner.log")))
-    rclpy.init()
-    node = rclpy.create_node("planner_test_client")
-    try:
-        assert procs[1].wait_for_log("ready:", timeout=240), procs[1].log_text()
-        yield node, procs
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-        codes = [p.stop() for p in procs]
-        for k, v in saved.items():
-            os.environ.pop(k, None) if v is None else os.environ.__setitem__(k, v)
-        assert codes == [0, 0], [p.log_text()[-2000:] for p in procs]
+    with in_ros_env(env):
+        rclpy.init()
+        node = rclpy.create_node("planner_test_client")
+        try:
+            assert procs[1].wait_for_log("ready:", timeout=240), procs[1].log_text()
+            yield node, procs
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+            codes = [p.stop() for p in procs]
+    assert codes == [0, 0], [p.log_text()[-2000:] for p in procs]
 
 
 def send(node, goal, timeout=120.0, cancel_after=None):

@@ -5,7 +5,7 @@ import textwrap
 
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
 from swarm_msgs.msg import MissionPlan
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -47,47 +47,44 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
         procs.append(NodeProcess("path_planner", "planner", ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
                                                              "-r", f"__node:=planner_{k}"],
                                  env=env, log_path=str(tmp_path / f"planner_{k}.log")))
-    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
-    os.environ.update({k: env[k] for k in saved})
-    rclpy.init()
-    node = rclpy.create_node("router_test")
-    router = None
-    try:
-        for p in procs[1:]:
-            assert p.wait_for_log("ready:", timeout=300), p.log_text()
-        router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
-                                                  "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
-                             env=env, log_path=str(tmp_path / "router.log"))
-        for _ in range(3000):                           # until planner_1 has solved a goal
-            if "job " in procs[2].log_text() or not router.alive():
-                break
-            rclpy.spin_once(node, timeout_sec=0.1)
-        assert router.alive() and "job " in procs[2].log_text(), router.log_text()[-3000:]
-        procs[2].kill()                                  # SIGKILL while the pool keeps it busy
-        plans = []
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
-        for _ in range(3000):
-            rclpy.spin_once(node, timeout_sec=0.1)
-            if plans or not router.alive():
-                break
-        assert plans, router.log_text()[-3000:]
-        plan = plans[0]
-        served = sorted(t for r in plan.routes for t in r.target_ids)
-        assert served == list(range(6))
-        assert all(len(r.target_ids) <= 3 for r in plan.routes)
-        assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in plan.routes)
-        assert plan.routes[0].waypoints[0].position.x == 4000.0 or abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750
-        log = router.log_text()
-        assert "generation 3/3" in log and "plan published" in log
-        assert "prefetched=" in log
-        assert os.listdir(tmp_path / "triplets")                       # cache persisted
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-        for k, v in saved.items():
-            os.environ.pop(k, None) if v is None else os.environ.__setitem__(k, v)
-        if router:
-            router.stop()
-        for p in procs:
-            p.stop()
+    with in_ros_env(env):
+        rclpy.init()
+        node = rclpy.create_node("router_test")
+        router = None
+        try:
+            for p in procs[1:]:
+                assert p.wait_for_log("ready:", timeout=300), p.log_text()
+            router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
+                                                      "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
+                                 env=env, log_path=str(tmp_path / "router.log"))
+            for _ in range(3000):                           # until planner_1 has solved a goal
+                if "job " in procs[2].log_text() or not router.alive():
+                    break
+                rclpy.spin_once(node, timeout_sec=0.1)
+            assert router.alive() and "job " in procs[2].log_text(), router.log_text()[-3000:]
+            procs[2].kill()                                  # SIGKILL while the pool keeps it busy
+            plans = []
+            latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
+            for _ in range(3000):
+                rclpy.spin_once(node, timeout_sec=0.1)
+                if plans or not router.alive():
+                    break
+            assert plans, router.log_text()[-3000:]
+            plan = plans[0]
+            served = sorted(t for r in plan.routes for t in r.target_ids)
+            assert served == list(range(6))
+            assert all(len(r.target_ids) <= 3 for r in plan.routes)
+            assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in plan.routes)
+            assert abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
+            log = router.log_text()
+            assert "generation 3/3" in log and "plan published" in log
+            assert "prefetched=" in log
+            assert os.listdir(tmp_path / "triplets")                       # cache persisted
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+            if router:
+                router.stop()
+            for p in procs:
+                p.stop()

@@ -2,6 +2,7 @@
 
 Used by the mission launcher and by the system tests: every node runs as its own process,
 exactly the file `ros2 run <pkg> <exe>` would start, with its output in a log file."""
+import contextlib
 import os
 import random
 import shutil
@@ -19,6 +20,22 @@ def isolated_ros_env(domain_id=None, base=None):
     env["PYTHONUNBUFFERED"] = "1"
     env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
     return env
+
+
+@contextlib.contextmanager
+def in_ros_env(env):
+    """Run this process's own rclpy in `env`'s ROS domain (and restore the environment)."""
+    keys = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
+    saved = {k: os.environ.get(k) for k in keys}
+    os.environ.update({k: env[k] for k in keys})
+    try:
+        yield env
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def executable(package, name):

@@ -1,12 +1,11 @@
 """The terrain_server node over real rclpy/Fast DDS, in its own process and ROS domain."""
-import os
 import textwrap
 
 import pytest
 import rclpy
 from geometry_msgs.msg import Point
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
 from swarm_msgs.srv import GetTerrain, QueryVisibility
 from visualization_msgs.msg import MarkerArray
 
@@ -41,17 +40,10 @@ def write_config(tmp_path, threats=THREATS, **overrides):
 
 @pytest.fixture
 def ros_env():
-    env = isolated_ros_env()
-    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
-    os.environ.update({k: env[k] for k in saved})
-    rclpy.init()
-    yield env
-    rclpy.try_shutdown()
-    for k, v in saved.items():
-        if v is None:
-            os.environ.pop(k, None)
-        else:
-            os.environ[k] = v
+    with in_ros_env(isolated_ros_env()) as env:
+        rclpy.init()
+        yield env
+        rclpy.try_shutdown()
 
 
 def call(node, client, request, timeout=20.0):
