@@ -1,5 +1,5 @@
 """The triplet planning problem: layers, weights, vehicle model and planner settings."""
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 
 import numpy as np

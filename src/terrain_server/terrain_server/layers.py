@@ -13,7 +13,6 @@ visibility queries can be answered for any clearance.
 from dataclasses import dataclass
 import hashlib
 import json
-import logging
 import os
 import time
 
@@ -23,11 +22,9 @@ from .dem import Terrain
 from .errors import TerrainInputError
 from .grid import Grid
 from .raster import segment_cells
-from .threats import Threat
 from . import viewshed
 
 LAYER_VERSION = "layers-v1"   # bump when a kernel changes what it computes
-LOG = logging.getLogger("terrain_server.layers")
 
 
 @dataclass(frozen=True)
