@@ -84,6 +84,16 @@ def random_path(out, start, mid, end, base, base_n, base_mid, spread, cells_per_
 
 
 @njit(cache=True)
+def _repair_into(pts, tmp, k, m, limit, min_leg, rows, cols, scale, scratch, work):
+    """Repair the candidate tmp[:k]; if it can be made feasible, it replaces pts."""
+    k, m = repair_path(tmp, k, m, limit, min_leg, rows, cols, scale, scratch, work)
+    if k < 0:
+        return -1, -1
+    pts[:k] = tmp[:k]
+    return k, m
+
+
+@njit(cache=True)
 def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, scale, tmp, scratch, work):
     """One mutation with repair on a copy; returns the new (n, mid), or (-1, -1) when the
     mutation could not be made feasible (the member is left unchanged)."""
@@ -111,11 +121,7 @@ def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, sca
         else:
             tmp[i, 0] = _clip(tmp[i, 0] + np.random.randint(-alter_cells, alter_cells + 1), 0, rows - 1)
             tmp[i, 1] = _clip(tmp[i, 1] + np.random.randint(-alter_cells, alter_cells + 1), 0, cols - 1)
-    k, m = repair_path(tmp, k, m, limit, min_leg, rows, cols, scale, scratch, work)
-    if k < 0:
-        return -1, -1
-    pts[:k] = tmp[:k]
-    return k, m
+    return _repair_into(pts, tmp, k, m, limit, min_leg, rows, cols, scale, scratch, work)
 
 
 @njit(cache=True)
@@ -144,7 +150,6 @@ def segment_replace(pts, n, mid, spread, limit, min_leg, rows, cols, scale, tmp,
         return -1, -1
     i = np.random.randint(lo, hi)
     j = np.random.randint(i + 1, hi + 1)
-    k = 0
     tmp[:i + 1] = pts[:i + 1]
     k = i + 1
     fresh = np.random.randint(1, 4)
@@ -160,12 +165,7 @@ def segment_replace(pts, n, mid, spread, limit, min_leg, rows, cols, scale, tmp,
         return -1, -1
     tmp[k:k + n - j] = pts[j:n]
     new_mid = mid if mid <= i else mid - (j - i - 1) + fresh
-    k = k + n - j
-    k, new_mid = repair_path(tmp, k, new_mid, limit, min_leg, rows, cols, scale, scratch, work)
-    if k < 0:
-        return -1, -1
-    pts[:k] = tmp[:k]
-    return k, new_mid
+    return _repair_into(pts, tmp, k + n - j, new_mid, limit, min_leg, rows, cols, scale, scratch, work)
 
 
 @njit(cache=True)
@@ -211,21 +211,25 @@ def archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid, meas, obj):
 
 
 @njit(cache=True)
-def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, seed,
-                    elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
-                    cells_per_point, buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid):
-    """Seed the generator, build and evaluate the initial population: the first members
-    are the feasible guide paths given (may be none), the rest thesis random paths.
-    Returns False when the triplet itself cannot be made feasible."""
-    np.random.seed(seed)
-    rows, cols = elev.shape
-    base = np.empty_like(P[0])
+def triplet_base(base, start, mid, end, limit, min_leg, rows, cols, scale, scratch, work):
+    """The triplet start, mid, end itself, made flyable by the thorough repair, into
+    `base`: every initial path and migrant grows from it. Returns (n, mid), (-1, -1) if
+    it cannot be repaired."""
     base[0] = start
     base[1] = mid
     base[2] = end
-    bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS, True)
-    if bn < 0:
-        return False
+    return repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS, True)
+
+
+@njit(cache=True)
+def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, base, bn, bm,
+                    seed, elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
+                    cells_per_point, buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid):
+    """Seed the generator, build and evaluate the initial population: the first members
+    are the feasible guide paths given (may be none), the rest thesis random paths grown
+    from the repaired triplet base[:bn]."""
+    np.random.seed(seed)
+    rows, cols = elev.shape
     acount[0] = 0
     g = 0
     for i in range(P.shape[0]):
@@ -249,7 +253,7 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
 
 
 @njit(cache=True)
-def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end,
+def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, base, bn, bm,
                elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
                cells_per_point, alter_cells, p_ops, quota, explore, explore_rate,
                buf_r, buf_c, buf_l, tmp, scratch, work):
@@ -291,11 +295,6 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
     while k < pop:
         a = selected[np.random.randint(0, ns)]
         if explore == 2 and np.random.random() < explore_rate:   # migrants
-            base = np.empty_like(P[0])
-            base[0] = start
-            base[1] = mid
-            base[2] = end
-            bn, bm = repair_path(base, 3, 1, limit, min_leg, rows, cols, scale, scratch, work, BASE_REPAIR_ROUNDS, True)
             QN[k], QM[k] = random_path(Q[k], start, mid, end, base, bn, bm, spread, cells_per_point,
                                        limit, min_leg, rows, cols)
             k += 1

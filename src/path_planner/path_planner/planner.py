@@ -110,13 +110,15 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
             guides[0, :len(found[0])] = found[0]
             guide_n = np.array([len(found[0])], np.int64)
             guide_mid = np.array([found[1]], np.int64)
-    ok = moea.init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e,
-                              int(seed) % (2 ** 32), *layers, w, limit, min_leg, scale,
-                              settings.init_spread, settings.cells_per_init_point,
-                              buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid)
-    if not ok:
+    base = np.zeros((cap, 2), np.int64)
+    bn, bm = moea.triplet_base(base, s, m, e, limit, min_leg, rows, cols, scale, scratch, work)
+    if bn < 0:
         raise PlanningError("the turn at mid cannot be repaired within the map "
                             "(mid too close to start/end or to the map edge)")
+    moea.init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e, base, bn, bm,
+                         int(seed) % (2 ** 32), *layers, w, limit, min_leg, scale,
+                         settings.init_spread, settings.cells_per_init_point,
+                         buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid)
     p_ops = np.array([settings.p_add, settings.p_delete, settings.p_alter])
     quota = np.array(settings.selection_quota, np.int64)
     explore = PlannerSettings.EXPLORE.index(settings.explore)
@@ -124,7 +126,7 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     for g in range(1, settings.generations + 1):
         if cancelled is not None and cancelled():
             raise PlanningError(f"cancelled after {g - 1} generations")
-        moea.generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e,
+        moea.generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e, base, bn, bm,
                         *layers, w, limit, min_leg, scale, settings.init_spread,
                         settings.cells_per_init_point, settings.alter_cells, p_ops, quota,
                         explore, settings.explore_rate, buf_r, buf_c, buf_l, tmp, scratch, work)
