@@ -4,6 +4,7 @@ Runs as /planner_pool/<planner_name>, serves ~/plan_triplet, announces itself (a
 idle/busy state) on /planner_pool/announce (transient local) so routers find the pool at
 run time on any host of the DDS domain. Start several with distinct names:
   planner --ros-args --params-file config/planner.yaml -r __node:=planner_1"""
+import dataclasses
 import math
 import socket
 import sys
@@ -24,7 +25,7 @@ from swarm_msgs.srv import GetTerrain
 
 from .config import PARAMETERS, planner_config
 from .planner import plan_triplet
-from .problem import PlannerSettings, PlanningError
+from .problem import PlanningError
 from .ros_convert import fill_result, goal_problem, surface_from_response
 
 ANNOUNCE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -76,8 +77,7 @@ class PlannerNode(Node):
         surf = self.surface
         points = [surf.centre_of(int(surf.rows * fr), int(surf.cols * fc))
                   for fr, fc in ((0.25, 0.25), (0.5, 0.5), (0.75, 0.25))]
-        tiny = PlannerSettings(**{k: getattr(self.settings, k) for k in self.settings.__dataclass_fields__})
-        tiny.population, tiny.generations = 10, 2
+        tiny = dataclasses.replace(self.settings, population=10, generations=2)
         try:
             plan_triplet(surf, *points, self.weights, self.vehicle, tiny, seed=1)
         except PlanningError as exc:   # a degenerate map: the first goal compiles instead

@@ -1,4 +1,5 @@
 """Conversions between the planner core and swarm_msgs (no rclpy)."""
+import dataclasses
 import math
 
 import numpy as np
@@ -41,7 +42,7 @@ def goal_problem(goal, defaults_weights: Weights, vehicle: VehicleModel, setting
         raise PlanningError(f"turn_limit: must be >= 0 rad (0 = default), got {goal.turn_limit}")
     if goal.turn_limit > 0:
         vehicle = VehicleModel(vehicle.speed, vehicle.max_bank, goal.turn_limit)
-    s = PlannerSettings(**{k: getattr(settings, k) for k in settings.__dataclass_fields__})
+    s = dataclasses.replace(settings)
     if goal.population:
         s.population = int(goal.population)
     if goal.generations:

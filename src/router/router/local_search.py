@@ -20,16 +20,6 @@ def _index(R, lens, route_of, pos_of, a):
 
 
 @njit(cache=True)
-def route_cost(R, lens, a, D):
-    if lens[a] == 0:
-        return 0.0
-    c = D[0, R[a, 0]] + D[R[a, lens[a] - 1], 0]
-    for i in range(lens[a] - 1):
-        c += D[R[a, i], R[a, i + 1]]
-    return c
-
-
-@njit(cache=True)
 def improve(R, lens, load, D, demand, capacity, neighbours, max_rounds):
     """Apply improving moves until none is left (or max_rounds sweeps). In place."""
     n = D.shape[0] - 1

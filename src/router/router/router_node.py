@@ -24,7 +24,7 @@ from .gvr import Gvr, GvrSettings
 from .mission import MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
-from .triplets import TripletCache, route_triplets, route_waypoints
+from .triplets import TripletCache, route_triplets, route_waypoints, routes_cost
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 UNPLANNABLE = 1e12   # cost of a triplet every planner refused (it is never chosen)
@@ -152,7 +152,7 @@ class RouterNode(Node):
                     index[key] = len(plan.triplets)
                     plan.triplets.append(ParetoPoint(cost=entry["cost"], risk=entry["risk"],
                                                      waypoints=[Point(x=p[0], y=p[1], z=p[2]) for p in entry["waypoints"]]))
-            cost = self.cache.entries[keys[0]]["full"] + sum(self.cache.entries[k]["half"] for k in keys[1:])
+            cost = routes_cost([r], self.cache)
             wps = []
             for p in route_waypoints(r, self.cache):
                 tid = target_at.get((round(p[0], 3), round(p[1], 3)), Waypoint.TARGET_NONE)
