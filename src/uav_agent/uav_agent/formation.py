@@ -1,0 +1,192 @@
+"""Formation parameters (Formation.par of 4.3.2, here config/formation.yaml) and the initial
+sausage-link layout: a stack of diamond tessellations, levels offset half a step, the
+leading rows forming the first sub-swarm (percentPath allocation)."""
+from dataclasses import dataclass, fields
+import math
+
+import numpy as np
+import yaml
+
+from . import model as m
+
+
+class SwarmInputError(ValueError):
+    """Bad formation parameters, routes or mission input, with the place named."""
+
+
+@dataclass
+class Formation:
+    # The thesis' names (4.3.2).
+    NumInitUavs: int = 100
+    swarmHeight: int = 1            # vertical layers
+    swarmWidth: int = 5             # UAVs across the centre layer
+    swarmAltitude: float = 150.0    # m AGL of the centre layer
+    swarmSeparation: float = 35.36  # m between members at 45 degrees (b / sqrt 2)
+    simTimeInterval: float = 0.5    # s per step
+    uavSpeed: float = 30.0          # m/s cruise
+    percentPath: tuple = (60, 10, 10, 10, 10)   # % of the swarm in each sub-swarm
+    # Behaviour settings the thesis names in its text (3.5.2, 7.3).
+    syncPeriod: float = 30.0        # s between scheduled synchronisations
+    syncDuration: float = 5.0       # s a synchronisation lasts (swarmUnSync after it)
+    syncAngle: float = 22.5         # deg of heading change that triggers a sync (pi/8)
+    turnAngle: float = 22.5         # deg: a waypoint turning more than this is a turn point
+    maxSpeedChange: float = 0.1     # fraction of the speed per step
+    minSpeed: float = 20.0          # m/s
+    maxSpeed: float = 40.0          # m/s
+    maxBank: float = 40.0           # deg; turn-rate limit g tan(bank) / cruise speed
+    maxClimbRate: float = 10.0      # m/s
+    cohesionWeight: float = 0.2     # r1
+    separationWeight: float = 0.2   # r2
+    targetWeight: float = 0.8       # r3 while synchronised (1.0 in warp)
+    speedGain: float = 0.5
+    laneLookahead: float = 150.0    # m, pursuit look-ahead along the lane
+    neighbourRange: float = 3.0     # in b: farther UAVs are not detected
+    shadowAngle: float = 30.0       # deg
+    levelTolerance: float = 0.25    # in b: a UAV this far behind still counts as level
+    climbTau: float = 3.0           # s
+    terrainLookahead: float = 4.0   # s
+    terrainFollowing: bool = True
+    sameSubswarmNeighbours: bool = True  # neighbours only within one's own sub-swarm
+
+    @property
+    def b(self) -> float:
+        """The separation b of 3.5.2: lateral and fore-aft distance of co-planar members."""
+        return self.swarmSeparation * math.sqrt(2.0)
+
+    def validate(self):
+        def need(ok, name, what):
+            if not ok:
+                raise SwarmInputError(f"formation parameter {name}={getattr(self, name)!r}: {what}")
+        need(self.NumInitUavs >= 1, "NumInitUavs", "must be at least 1")
+        need(self.swarmHeight >= 1, "swarmHeight", "must be at least 1 layer")
+        need(self.swarmWidth >= 1, "swarmWidth", "must be at least 1 UAV")
+        need(self.swarmSeparation > 0, "swarmSeparation", "must be positive (metres)")
+        need(self.simTimeInterval > 0, "simTimeInterval", "must be positive (seconds)")
+        need(0 < self.minSpeed <= self.uavSpeed <= self.maxSpeed, "uavSpeed",
+             f"must lie within minSpeed {self.minSpeed} and maxSpeed {self.maxSpeed}")
+        need(len(self.percentPath) >= 1 and all(p >= 0 for p in self.percentPath)
+             and sum(self.percentPath) > 0, "percentPath", "needs non-negative shares, sum > 0")
+        need(self.syncPeriod >= self.simTimeInterval, "syncPeriod", "must be at least one step")
+        need(self.syncDuration >= self.simTimeInterval, "syncDuration", "must be at least one step")
+        need(0 < self.maxSpeedChange <= 1, "maxSpeedChange", "must lie in (0, 1]")
+        need(0 < self.maxBank < 89, "maxBank", "must lie in (0, 89) degrees")
+        need(self.maxClimbRate > 0, "maxClimbRate", "must be positive")
+        need(self.neighbourRange > 0, "neighbourRange", "must be positive (in b)")
+        need(self.swarmAltitude - (self.swarmHeight - 1) * self.b / 4 > 0, "swarmAltitude",
+             "puts the lowest layer at or below the ground")
+        need(self.climbTau > 0, "climbTau", "must be positive")
+        return self
+
+    def steps(self, seconds: float) -> int:
+        return int(round(seconds / self.simTimeInterval))
+
+    def subswarm_sizes(self, num_uavs=None):
+        """UAVs per sub-swarm from percentPath (largest remainders), summing to the swarm."""
+        n = self.NumInitUavs if num_uavs is None else num_uavs
+        shares = np.asarray(self.percentPath, dtype=float)
+        exact = shares / shares.sum() * n
+        sizes = np.floor(exact).astype(int)
+        for i in np.argsort(-(exact - sizes), kind="stable")[: n - sizes.sum()]:
+            sizes[i] += 1
+        return [int(s) for s in sizes]
+
+    def params(self, terrain=None) -> np.ndarray:
+        """The parameter vector of model.step; terrain = (elevation, grid) or None."""
+        p = np.zeros(m.PARAM_SIZE)
+        p[m.P_DT] = self.simTimeInterval
+        p[m.P_SPEED] = self.uavSpeed
+        p[m.P_MIN_SPEED] = self.minSpeed
+        p[m.P_MAX_SPEED] = self.maxSpeed
+        p[m.P_MAX_SPEED_CHANGE] = self.maxSpeedChange
+        p[m.P_MAX_TURN_RATE] = 9.80665 * math.tan(math.radians(self.maxBank)) / self.uavSpeed
+        p[m.P_MAX_CLIMB_RATE] = self.maxClimbRate
+        p[m.P_ALTITUDE] = self.swarmAltitude
+        p[m.P_B] = self.b
+        p[m.P_W_COHESION] = self.cohesionWeight
+        p[m.P_W_SEPARATION] = self.separationWeight
+        p[m.P_W_TARGET] = self.targetWeight
+        p[m.P_SYNC_ANGLE] = math.radians(self.syncAngle)
+        p[m.P_LOOKAHEAD] = self.laneLookahead
+        p[m.P_RANGE] = self.neighbourRange * self.b
+        p[m.P_SHADOW] = math.radians(self.shadowAngle)
+        p[m.P_TERRAIN] = 1.0 if (self.terrainFollowing and terrain is not None) else 0.0
+        p[m.P_SPEED_GAIN] = self.speedGain
+        p[m.P_CLIMB_TAU] = self.climbTau
+        p[m.P_TERRAIN_AHEAD] = self.terrainLookahead
+        p[m.P_LEVEL_TOL] = self.levelTolerance
+        if terrain is not None:
+            grid = terrain[1]
+            p[m.P_X0], p[m.P_Y0], p[m.P_CELL] = grid.origin_x, grid.origin_y, grid.cell_size
+        else:
+            p[m.P_CELL] = 1.0
+        return p
+
+
+FORMATION_FIELDS = {f.name: f for f in fields(Formation)}
+
+
+def formation_from_dict(values: dict, where: str = "formation") -> Formation:
+    unknown = sorted(set(values) - set(FORMATION_FIELDS))
+    if unknown:
+        raise SwarmInputError(f"{where}: unknown formation parameter(s) {', '.join(unknown)}; "
+                              f"known: {', '.join(FORMATION_FIELDS)}")
+    kwargs = {}
+    for name, value in values.items():
+        default = FORMATION_FIELDS[name].default
+        try:
+            if isinstance(default, bool):
+                if not isinstance(value, bool):
+                    raise TypeError("expected true or false")
+                kwargs[name] = value
+            elif isinstance(default, tuple):
+                kwargs[name] = tuple(float(v) for v in value)
+            else:
+                kwargs[name] = type(default)(value)
+        except (TypeError, ValueError) as exc:
+            raise SwarmInputError(f"{where}: parameter {name}={value!r}: {exc}") from None
+    return Formation(**kwargs).validate()
+
+
+def load_formation(path: str, overrides: dict = None) -> Formation:
+    """The `/**` ros__parameters section of config/formation.yaml (a ROS parameter file, so
+    the agent and clock nodes take it with --params-file), with optional overrides."""
+    try:
+        with open(path) as handle:
+            doc = yaml.safe_load(handle) or {}
+        section = doc.get("/**") or next(iter(doc.values()))
+        values = dict(section["ros__parameters"])
+    except (OSError, yaml.YAMLError, KeyError, StopIteration, AttributeError, TypeError) as exc:
+        raise SwarmInputError(f"formation file {path}: cannot read a ros__parameters section "
+                              f"({exc})") from None
+    values.update(overrides or {})
+    return formation_from_dict(values, where=f"formation file {path}")
+
+
+@dataclass
+class Layout:
+    """Initial slots of the swarm, UAV id order = front to back."""
+    body: np.ndarray        # (n, 3) forward, left, up offsets from the lead slot, metres
+    subswarm: np.ndarray    # (n,) sub-swarm index of each UAV
+    lane: np.ndarray        # (n,) lateral lane offset, metres (left +)
+    layer_z: np.ndarray     # (n,) vertical offset of the layer, metres
+
+
+def layout(formation: Formation, sizes) -> Layout:
+    """Sausage-link layout: rows of the diamond lattice (half-b steps fore-aft, alternating
+    column parity), each row filled across all layers, front row first; the first sizes[0]
+    UAVs form sub-swarm 0 (the leading section), and so on."""
+    n = int(sum(sizes))
+    b = formation.b
+    half_w = formation.swarmWidth - 1           # column index m spans -half_w..half_w
+    layers = [h - (formation.swarmHeight - 1) / 2.0 for h in range(formation.swarmHeight)]
+    slots = []
+    row = 0
+    while len(slots) < n:
+        for level_index, level in enumerate(layers):
+            for col in range(-half_w, half_w + 1):
+                if (col + row + level_index) % 2 == 0:
+                    slots.append((-row * b / 2.0, col * b / 2.0, level * b / 2.0))
+        row += 1
+    body = np.array(slots[:n], dtype=float).reshape(n, 3)
+    subswarm = np.repeat(np.arange(len(sizes)), sizes)
+    return Layout(body, subswarm, body[:, 1].copy(), body[:, 2].copy())
