@@ -17,5 +17,5 @@ setup(
     description="Sim clock: /clock and the tick/ack synchronisation protocol.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["sim_clock = sim_clock.clock_node:main"]},
 )

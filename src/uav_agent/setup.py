@@ -17,5 +17,8 @@ setup(
     description="Swarm behaviour model, batch engine, metrics and the UAV agent node.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": [
+        "agent_host = uav_agent.agent_node:host_main",
+        "uav_agent = uav_agent.agent_node:agent_main",
+    ]},
 )

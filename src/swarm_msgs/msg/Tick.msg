@@ -9,3 +9,4 @@ float64 step_s                      # length of one step, seconds of sim time
 uint8 mode                          # one of MODE_*
 uint32 window                       # number of steps granted (1 in SYNC/TURN_SYNC)
 uint64 epoch                        # incremented at each rollback; acks of older epochs are stale
+uint32[] removed                    # UAVs removed (finished or lost) since the previous tick

@@ -8,3 +8,5 @@ uint64 tick                         # last step index this agent has completed
 uint64 epoch                        # epoch of the tick being acknowledged
 uint8 flags                         # bit set of FLAG_*
 uint64 sync_tick                    # with FLAG_SYNC_REQUESTED: first step at which the agent had to sync
+uint32 subswarm_id                  # the agent's sub-swarm (turn-sync is per sub-swarm)
+uint32 turns_passed                 # turn waypoints of its route passed at `tick`

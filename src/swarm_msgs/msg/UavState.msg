@@ -9,6 +9,7 @@ uint8 MODE_LOST = 5                 # declared lost by the sim clock
 std_msgs/Header header              # stamp = sim time of this state; frame_id = "map"
 uint32 uav_id                       # this UAV's id (0-based)
 uint64 tick                         # simulation step index this state belongs to
+uint64 epoch                        # clock epoch it was computed in (a rollback starts a new one)
 geometry_msgs/Point position        # ENU metres, frame "map"
 geometry_msgs/Vector3 velocity      # ENU m/s
 float64 heading                     # rad, REP 103 yaw: 0 = east (+x), counter-clockwise positive

@@ -24,7 +24,7 @@ class Formation:
     swarmSeparation: float = 35.36  # m between members at 45 degrees (b / sqrt 2)
     simTimeInterval: float = 0.5    # s per step
     uavSpeed: float = 30.0          # m/s cruise
-    percentPath: tuple = (60, 10, 10, 10, 10)   # % of the swarm in each sub-swarm
+    percentPath: tuple = (60.0, 10.0, 10.0, 10.0, 10.0)   # % of the swarm in each sub-swarm
     # Behaviour settings the thesis names in its text (3.5.2, 7.3).
     syncPeriod: float = 30.0        # s between scheduled synchronisations
     syncDuration: float = 5.0       # s a synchronisation lasts (swarmUnSync after it)

@@ -1,0 +1,222 @@
+"""sim_clock node: drives the swarm's simulated time.
+
+Publishes /clock (rosgraph_msgs/Clock, for use_sim_time) and /swarm/tick (latched); takes
+every live agent's /swarm/ack before it advances; declares an agent lost when its ack does not
+come within ack_timeout_s (publishes /swarm/lost; the swarm goes on without it). Schedules:
+`lockstep` (conservative, one step per tick) or `warp` (optimistic windows, rollback on
+/swarm/rollback to the step where an agent had to sync). The last tick has window 0: the
+simulation is over. The formation parameters simTimeInterval, syncPeriod, syncDuration and
+NumInitUavs come from config/formation.yaml:
+  sim_clock --ros-args --params-file config/formation.yaml -p schedule:=warp -p duration_s:=300
+"""
+import json
+import sys
+import time
+
+import rclpy
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from swarm_msgs.msg import Rollback, Tick, TickAck, UavLost
+
+from .schedule import MODE_NAMES, STOP_FLAGS, Ack, Schedule
+
+PARAMETERS = {
+    "NumInitUavs": (100, "formation: UAVs in the swarm (used when num_uavs is 0)"),
+    "simTimeInterval": (0.5, "formation: seconds of sim time per step"),
+    "syncPeriod": (30.0, "formation: seconds between scheduled synchronisations"),
+    "syncDuration": (5.0, "formation: seconds a synchronisation lasts"),
+    "num_uavs": (0, "agents to wait for (0: NumInitUavs)"),
+    "schedule": ("lockstep", "lockstep (conservative) or warp (optimistic windows with rollback)"),
+    "max_window": (60, "longest optimistic window, steps"),
+    "duration_s": (300.0, "simulated seconds to run (the run also ends when every UAV is done)"),
+    "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
+    "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
+}
+
+TICK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+EVENT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+CLOCK_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class ClockError(ValueError):
+    pass
+
+
+class SimClock(Node):
+    def __init__(self):
+        super().__init__("sim_clock")
+        for key, (default, text) in PARAMETERS.items():
+            self.declare_parameter(key, default, ParameterDescriptor(description=text))
+        p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        if p["schedule"] not in ("lockstep", "warp"):
+            raise ClockError(f"schedule={p['schedule']!r}: must be 'lockstep' or 'warp'")
+        for key in ("simTimeInterval", "syncPeriod", "syncDuration", "duration_s",
+                    "ack_timeout_s", "start_timeout_s"):
+            if p[key] <= 0:
+                raise ClockError(f"{key}={p[key]}: must be positive")
+        if p["max_window"] < 1:
+            raise ClockError(f"max_window={p['max_window']}: must be at least 1 step")
+        self.step_s = p["simTimeInterval"]
+        self.num_uavs = p["num_uavs"] or p["NumInitUavs"]
+        steps = lambda seconds: max(1, int(round(seconds / self.step_s)))   # noqa: E731
+        self.schedule = Schedule(steps(p["syncPeriod"]), steps(p["syncDuration"]),
+                                 steps(p["duration_s"]), p["schedule"] == "warp", p["max_window"])
+        self.ack_timeout = p["ack_timeout_s"]
+        self.start_timeout = p["start_timeout_s"]
+        depth = max(64, 2 * self.num_uavs)
+        ack_qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
+        self.tick_pub = self.create_publisher(Tick, "/swarm/tick", TICK_QOS)
+        self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
+        self.lost_pub = self.create_publisher(UavLost, "/swarm/lost", EVENT_QOS)
+        self.create_subscription(TickAck, "/swarm/ack", self.on_ack, ack_qos)
+        self.ready = {}
+        self.acks = {}
+        self.grant = None
+        self.lost = []
+        self.started = time.monotonic()
+        self.run_started = None
+        self.grant_started = None
+        self.wall_per_mode = {name: 0.0 for name in MODE_NAMES.values()}
+        self.finished = False
+        self.last_report = time.monotonic()
+        self.create_timer(0.25, self.on_timer)
+        self.get_logger().info(f"waiting for {self.num_uavs} agents ({p['schedule']}, "
+                               f"{p['duration_s']:.0f} s of sim time at {self.step_s} s/step)")
+
+    # --- acks -------------------------------------------------------------------------------
+    def on_ack(self, msg: TickAck):
+        if self.grant is None:
+            if msg.tick == 0 and msg.epoch == 0 and msg.uav_id < self.num_uavs:
+                self.ready[msg.uav_id] = msg
+                if len(self.ready) == self.num_uavs and not self.finished:
+                    self._start()
+            return
+        g = self.grant
+        if (msg.epoch != g.epoch or msg.tick <= g.tick or msg.uav_id not in self.schedule.live):
+            return                                  # stale: an older grant or epoch
+        self.acks[msg.uav_id] = Ack(int(msg.tick), int(msg.flags), int(msg.turns_passed))
+        if len(self.acks) == len(self.schedule.live):
+            self._complete()
+
+    def on_timer(self):
+        now = time.monotonic()
+        if self.finished:
+            return
+        if self.grant is None:
+            if self.ready and now - self.started > self.start_timeout:
+                for uav in sorted(set(range(self.num_uavs)) - set(self.ready)):
+                    self._declare_lost(uav, 0, f"not ready within {self.start_timeout:.0f} s")
+                self._start()
+            elif not self.ready and now - self.started > self.start_timeout:
+                self.get_logger().error(f"no agent became ready within {self.start_timeout:.0f} s")
+                self.finished = True
+            return
+        if now - self.grant_started > self.ack_timeout:
+            missing = sorted(self.schedule.live - set(self.acks))
+            for uav in missing:
+                self._declare_lost(uav, self.grant.tick, f"no ack within {self.ack_timeout:.1f} s")
+                self.schedule.remove(uav)
+            if missing:
+                self._complete()
+        if now - self.last_report > 5.0:
+            self.last_report = now
+            self._progress()
+
+    def _declare_lost(self, uav, tick, reason):
+        self.lost.append(uav)
+        self.lost_pub.publish(UavLost(uav_id=uav, tick=tick, sim_time=self._time(tick), reason=reason))
+        self.get_logger().warning(f"UAV {uav} lost at tick {tick}: {reason}")
+
+    # --- the schedule -----------------------------------------------------------------------
+    def _start(self):
+        for uav, msg in sorted(self.ready.items()):
+            self.schedule.add_agent(uav, msg.subswarm_id, msg.turns_passed)
+        self.get_logger().info(f"{len(self.ready)} agents ready after "
+                               f"{time.monotonic() - self.started:.1f} s; simulation starts")
+        self.run_started = time.monotonic()
+        self._next()
+
+    def _complete(self):
+        g = self.grant
+        self.wall_per_mode[MODE_NAMES[g.mode]] += time.monotonic() - self.grant_started
+        acks, self.acks = self.acks, {}
+        stops = {u: a.reached for u, a in acks.items() if a.flags & STOP_FLAGS}
+        outcome = self.schedule.complete(acks)
+        if outcome.rollback:
+            cause = min(stops, key=lambda u: (stops[u], u)) if stops else 0
+            self.rollback_pub.publish(Rollback(to_tick=outcome.next_tick, epoch=self.schedule.epoch,
+                                               cause_uav_id=cause))
+        self._next()
+
+    def _next(self):
+        if self.schedule.done:
+            self._end()
+            return
+        self.grant = self.schedule.grant()
+        self.grant_started = time.monotonic()
+        g = self.grant
+        stamp = self._time(g.tick)
+        self.clock_pub.publish(Clock(clock=stamp))
+        self.tick_pub.publish(Tick(tick=g.tick, sim_time=stamp, step_s=self.step_s, mode=g.mode,
+                                   window=g.window, epoch=g.epoch, removed=g.removed))
+
+    def _end(self):
+        s = self.schedule
+        self.finished = True
+        self.tick_pub.publish(Tick(tick=s.tick, sim_time=self._time(s.tick), step_s=self.step_s,
+                                   mode=Tick.MODE_SYNC, window=0, epoch=s.epoch))
+        self.clock_pub.publish(Clock(clock=self._time(s.tick)))
+        wall = time.monotonic() - self.run_started
+        summary = dict(sim_time_s=s.tick * self.step_s, wall_s=round(wall, 3),
+                       steps_per_mode={MODE_NAMES[k]: v for k, v in s.steps_per_mode.items()},
+                       wall_per_mode_s={k: round(v, 3) for k, v in self.wall_per_mode.items()},
+                       rollbacks=s.rollbacks, lost=self.lost, live_at_end=len(s.live))
+        self.get_logger().info("simulation ended: " + json.dumps(summary))
+
+    def _progress(self):
+        s = self.schedule
+        self.get_logger().info(f"sim time {s.tick * self.step_s:.1f} s, {len(s.live)} UAVs live, "
+                               f"rollbacks {s.rollbacks}, wall {time.monotonic() - self.run_started:.1f} s")
+
+    def _time(self, tick) -> Time:
+        sec, ns = divmod(int(round(tick * self.step_s * 1e9)), 1_000_000_000)
+        return Time(sec=sec, nanosec=ns)
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = SimClock()
+    except (ClockError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"sim_clock: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    executor = EventsExecutor()
+    executor.add_node(node)
+    try:
+        while rclpy.ok() and not node.finished:
+            executor.spin_once(timeout_sec=0.5)
+        end = time.monotonic() + 1.0                # let the last tick reach the agents
+        while rclpy.ok() and time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    sys.exit(0 if node.schedule.tick > 0 else 1)
+
+
+if __name__ == "__main__":
+    main()

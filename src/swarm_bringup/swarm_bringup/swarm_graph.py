@@ -1,0 +1,145 @@
+"""Run the swarm through the ROS graph: the sim clock and agent hosts as separate processes,
+plus an observer in this process that records every UAV state (raw CDR, decoded after the
+run so that it does not compete with the agents) and watches the live graph for the number
+of state subscriptions each agent holds. Used by the equivalence test and the scalability
+benchmark."""
+from dataclasses import dataclass, field
+import json
+import os
+import re
+import time
+
+import numpy as np
+
+from .processes import NodeProcess, in_ros_env, isolated_ros_env
+
+ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
+STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
+
+
+@dataclass
+class GraphRun:
+    wall_s: float                       # clock start to clock end (the clock's own figure)
+    clock_summary: dict
+    max_state_subscriptions: int        # most state subscriptions any agent held (graph API)
+    positions: dict = field(default_factory=dict)   # (uav, tick) -> (x, y, z), latest epoch
+    logs: dict = field(default_factory=dict)
+
+
+def _hosts_args(num_uavs, hosts):
+    per = -(-num_uavs // hosts)
+    return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
+
+
+def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockstep", hosts=2,
+                    formation_file=None, overrides=(), terrain_params_file=None, record=True,
+                    monitor=True, timeout_s=900.0, domain_id=None):
+    """Run one simulation; raise RuntimeError with the failing process's log on failure."""
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    formation_file = formation_file or os.path.join(ROOT, "config", "formation.yaml")
+    env = isolated_ros_env(domain_id)
+    os.makedirs(log_dir, exist_ok=True)
+    common = ["--ros-args", "--params-file", formation_file]
+    for key, value in overrides:
+        common += ["-p", f"{key}:={value}"]
+    procs = []
+    if terrain_params_file:
+        procs.append(NodeProcess("terrain_server", "terrain_server",
+                                 ["--ros-args", "--params-file", terrain_params_file], env=env,
+                                 log_path=os.path.join(log_dir, "terrain_server.log"), cwd=ROOT))
+    terrain_arg = "terrain_service:=/terrain_server/get_terrain" if terrain_params_file else "terrain_service:=''"
+    clock = NodeProcess("sim_clock", "sim_clock", common + [
+        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
+        "-p", f"schedule:={schedule}"], env=env, log_path=os.path.join(log_dir, "sim_clock.log"))
+    procs.append(clock)
+    agent_hosts = []
+    for k, (first, count) in enumerate(_hosts_args(num_uavs, hosts)):
+        agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + [
+            "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={routes_file}", "-p", terrain_arg,
+            "-p", f"first_uav:={first}", "-p", f"num_agents:={count}"], env=env,
+            log_path=os.path.join(log_dir, f"agent_host_{k}.log")))
+    procs += agent_hosts
+    raw = {}
+    max_subs = 0
+    try:
+        with in_ros_env(env):
+            rclpy.init()
+            try:
+                node = Node("swarm_observer")
+                qos = QoSProfile(depth=4096, reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+                from swarm_msgs.msg import UavState
+                if record:
+                    for uav in range(num_uavs):
+                        node.create_subscription(UavState, f"/swarm/uav_{uav}/state",
+                                                 lambda data, u=uav: raw.setdefault(u, []).append(data),
+                                                 qos, raw=True)
+                deadline = time.monotonic() + timeout_s
+                last_poll = 0.0
+                while clock.alive():
+                    rclpy.spin_once(node, timeout_sec=0.05)
+                    now = time.monotonic()
+                    if monitor and now - last_poll > 0.5:
+                        last_poll = now
+                        max_subs = max(max_subs, _most_state_subscriptions(node))
+                    if now > deadline:
+                        raise RuntimeError(f"swarm run exceeded {timeout_s:.0f} s")
+                    dead = [p for p in procs if p is not clock and not p.alive() and p.proc.returncode]
+                    if dead:
+                        raise RuntimeError(f"{dead[0].label} exited with {dead[0].proc.returncode}:\n"
+                                           + dead[0].log_text()[-3000:])
+                end = time.monotonic() + 2.0
+                while time.monotonic() < end:
+                    rclpy.spin_once(node, timeout_sec=0.05)
+                node.destroy_node()
+            finally:
+                rclpy.try_shutdown()
+        for p in agent_hosts:
+            p.proc.wait(timeout=30)
+    finally:
+        for p in procs:
+            p.stop()
+    logs = {p.label + str(i): p.log_text() for i, p in enumerate(procs)}
+    if clock.proc.returncode != 0:
+        raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
+    match = re.search(r"simulation ended: (\{.*\})", clock.log_text())
+    if not match:
+        raise RuntimeError("sim_clock did not report the end of the simulation:\n" + clock.log_text()[-3000:])
+    summary = json.loads(match.group(1))
+    for text in logs.values():
+        found = re.search(r"most state subscriptions of one agent: (\d+)", text)
+        if found:
+            max_subs = max(max_subs, int(found.group(1)))
+    run = GraphRun(summary["wall_s"], summary, max_subs, logs=logs)
+    if record:
+        run.positions = _decode(raw)
+    return run
+
+
+def _most_state_subscriptions(node) -> int:
+    most = 0
+    for name, namespace in node.get_node_names_and_namespaces():
+        if namespace != "/swarm" or not name.startswith("uav_"):
+            continue
+        try:
+            topics = node.get_subscriber_names_and_types_by_node(name, namespace)
+        except Exception:          # the node left the graph between the two calls
+            continue
+        most = max(most, sum(1 for topic, _ in topics if STATE_TOPIC.match(topic)))
+    return most
+
+
+def _decode(raw):
+    from rclpy.serialization import deserialize_message
+    from swarm_msgs.msg import UavState
+    best = {}
+    for uav, items in raw.items():
+        for data in items:
+            msg = deserialize_message(data, UavState)
+            key = (uav, msg.tick)
+            if key not in best or msg.epoch >= best[key][0]:
+                best[key] = (msg.epoch, (msg.position.x, msg.position.y, msg.position.z))
+    return {key: np.array(value[1]) for key, value in best.items()}

@@ -1,0 +1,217 @@
+"""One UAV agent's protocol logic, without ROS: grants from the clock, the neighbours' states
+it has received, rollback, and the step. The node (agent_node.py) only moves messages.
+
+The agent knows only what its neighbours' state messages tell it: their positions and the
+ids and positions of their own neighbours (2-hop discovery). It steps with model.neighbourhood
+and model.step, exactly as the batch engine does for every UAV."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim_clock.schedule import Ack, Grant
+
+from . import model as m
+from .batch import event_flags
+from .swarm import SwarmSetup
+
+EMPTY_POS = np.zeros((m.MAX_NEIGHBOURS, 3))
+EMPTY_IDS = np.zeros((m.MAX_NEIGHBOURS, m.MAX_NEIGHBOURS), dtype=np.int64)
+EMPTY_COUNT = np.zeros(m.MAX_NEIGHBOURS, dtype=np.int64)
+EMPTY_CARRIED = np.zeros((m.MAX_NEIGHBOURS, m.MAX_NEIGHBOURS, 3))
+
+
+@dataclass
+class NeighbourState:
+    """What one neighbour's UavState says (only the fields the model reads)."""
+    epoch: int
+    position: tuple                 # (x, y, z)
+    carried_ids: np.ndarray         # (k,) int64: that neighbour's own neighbours
+    carried_pos: np.ndarray         # (k, 3)
+
+
+@dataclass
+class Published:
+    """A state to publish: this agent at `tick`, carrying its neighbourhood."""
+    tick: int
+    state: np.ndarray
+    nb_ids: np.ndarray
+    carried_pos: np.ndarray
+
+
+class AgentCore:
+    def __init__(self, uav: int, setup: SwarmSetup):
+        self.uav = uav
+        self.setup = setup
+        self.route, self.n_route = setup.route_of(uav)
+        self.state = setup.states[uav].copy()
+        self.nb_ids = setup.nb_ids[uav].copy()
+        self.nb_req = setup.nb_req[uav].copy()
+        self.nb_count = int(setup.nb_count[uav])
+        self.carried_pos = setup.carried_pos[uav].copy()
+        self.tick = 0
+        self.epoch = 0
+        self.history = {0: self._snapshot()}
+        self.removed = np.zeros(setup.num_uavs, dtype=np.bool_)
+        self.rollback_at = {}           # epoch -> tick it rolled back to
+        self.inbox = {}                 # (uav, tick) -> NeighbourState
+        self.grant = None               # the grant being served
+        self._new = None                # (ids, req, count) chosen for the pending sync step
+        self.done = False
+        self.subswarm = int(setup.subswarm[uav])
+        self._same = setup.formation.sameSubswarmNeighbours
+        self._subswarm_all = setup.subswarm.astype(np.int64)
+
+    # --- state of this agent -------------------------------------------------------------
+    def _snapshot(self):
+        return (self.state.copy(), self.nb_ids.copy(), self.nb_req.copy(), self.nb_count,
+                self.carried_pos.copy())
+
+    def _restore(self, tick):
+        state, ids, req, count, carried = self.history[tick]
+        self.state, self.nb_ids, self.nb_req = state.copy(), ids.copy(), req.copy()
+        self.nb_count, self.carried_pos = count, carried.copy()
+        self.tick = tick
+
+    def current(self) -> Published:
+        return Published(self.tick, self.state.copy(), self.nb_ids[: self.nb_count].copy(),
+                         self.carried_pos[: self.nb_count].copy())
+
+    @property
+    def finished(self) -> bool:
+        return self.state[m.STATUS] == m.STATUS_FINISHED
+
+    def wanted(self) -> list:
+        """UAVs whose state topics this agent must be subscribed to now (at most 13)."""
+        if self._new is not None:
+            ids, _, count = self._new
+        else:
+            ids, count = self.nb_ids, self.nb_count
+        return [int(u) for u in ids[:count] if not self.removed[u]]
+
+    # --- input ------------------------------------------------------------------------------
+    def receive(self, uav: int, tick: int, state: NeighbourState):
+        key = (uav, tick)
+        old = self.inbox.get(key)
+        if old is None or state.epoch >= old.epoch:
+            self.inbox[key] = state
+
+    def _valid(self, entry: NeighbourState, tick: int) -> bool:
+        if entry.epoch == self.epoch:
+            return True
+        if entry.epoch > self.epoch:
+            return False
+        return all(tick <= self.rollback_at[e] for e in range(entry.epoch + 1, self.epoch + 1))
+
+    def _states_at(self, ids, tick):
+        """Neighbour states at `tick` for ids, or None while one is missing."""
+        out = []
+        for u in ids:
+            entry = self.inbox.get((int(u), tick))
+            if entry is None or not self._valid(entry, tick):
+                return None
+            out.append(entry)
+        return out
+
+    def start(self, grant: Grant):
+        """Take a grant from the clock; the caller then calls advance()."""
+        if grant.epoch > self.epoch:
+            for e in range(self.epoch + 1, grant.epoch + 1):
+                self.rollback_at[e] = grant.tick
+            self.epoch = grant.epoch
+            if grant.tick in self.history and grant.tick <= self.tick:
+                self._restore(grant.tick)
+        for u in grant.removed:
+            self.removed[u] = True
+        if self.removed[self.uav]:
+            self.done = True
+            self.grant = None
+            return
+        if grant.tick != self.tick:
+            self.grant = None            # stale or duplicate grant
+            return
+        self.grant = grant
+        self._new = None
+        for t in [t for t in self.history if t < grant.tick]:
+            del self.history[t]
+        for key in [k for k in self.inbox if k[1] < grant.tick]:
+            del self.inbox[key]
+
+    # --- stepping ---------------------------------------------------------------------------
+    def advance(self):
+        """Serve the current grant as far as the received states allow. Returns
+        (states to publish, Ack) when the grant is served, None while waiting."""
+        g = self.grant
+        if g is None:
+            return None
+        if g.mode == m.MODE_WARP:
+            return self._warp(g)
+        return self._sync_step(g)
+
+    def _warp(self, g):
+        published = []
+        out = np.empty(m.STATE_SIZE)
+        flags = 0
+        for _ in range(g.window):
+            m.step(self.state, EMPTY_POS, self.nb_req, 0, m.MODE_WARP, self.route, self.n_route,
+                   self.setup.params, self.setup.terrain, out)
+            self.state, out = out, self.state
+            self.tick += 1
+            self.history[self.tick] = self._snapshot()
+            published.append(self.current())
+            flags = event_flags(self.state[m.EVENTS])
+            if flags:
+                break
+        return self._served(published, flags)
+
+    def _sync_step(self, g):
+        tick = g.tick
+        if self._new is None:
+            if g.mode == m.MODE_SYNC:
+                live = [u for u in self.nb_ids[: self.nb_count] if not self.removed[u]]
+                got = self._states_at(live, tick)
+                if got is None:
+                    return None
+                by_id = dict(zip(live, got))
+                k = self.nb_count
+                nb_pos = np.zeros((m.MAX_NEIGHBOURS, 3))
+                c_ids = np.zeros((m.MAX_NEIGHBOURS, m.MAX_NEIGHBOURS), dtype=np.int64)
+                c_count = np.zeros(m.MAX_NEIGHBOURS, dtype=np.int64)
+                c_pos = np.zeros((m.MAX_NEIGHBOURS, m.MAX_NEIGHBOURS, 3))
+                for j in range(k):
+                    entry = by_id.get(self.nb_ids[j])
+                    if entry is None:
+                        continue                 # removed: collect_candidates skips it
+                    nb_pos[j] = entry.position
+                    n_c = len(entry.carried_ids)
+                    c_count[j] = n_c
+                    c_ids[j, :n_c] = entry.carried_ids
+                    c_pos[j, :n_c] = entry.carried_pos
+            else:                                # TURN_SYNC: the neighbourhood stays fixed
+                nb_pos, c_ids, c_count, c_pos = EMPTY_POS, EMPTY_IDS, EMPTY_COUNT, EMPTY_CARRIED
+            ids = np.full(m.MAX_NEIGHBOURS, -1, dtype=np.int64)
+            req = np.zeros(m.MAX_NEIGHBOURS)
+            count = m.neighbourhood(self.uav, self.state, g.mode, self.nb_ids, self.nb_req,
+                                    self.nb_count, nb_pos, c_ids, c_count, c_pos, self.removed,
+                                    self._subswarm_all, self._same, self.setup.params, ids, req)
+            self._new = (ids, req, count)
+        ids, req, count = self._new
+        got = self._states_at(ids[:count], tick)
+        if got is None:
+            return None
+        positions = np.zeros((m.MAX_NEIGHBOURS, 3))
+        for j, entry in enumerate(got):
+            positions[j] = entry.position
+        out = np.empty(m.STATE_SIZE)
+        m.step(self.state, positions, req, count, g.mode, self.route, self.n_route,
+               self.setup.params, self.setup.terrain, out)
+        self.state = out
+        self.nb_ids, self.nb_req, self.nb_count = ids, req, count
+        self.carried_pos = positions
+        self._new = None
+        self.tick += 1
+        self.history[self.tick] = self._snapshot()
+        return self._served([self.current()], event_flags(self.state[m.EVENTS]))
+
+    def _served(self, published, flags):
+        self.grant = None
+        return published, Ack(self.tick, flags, int(self.state[m.TURNS]))

@@ -1,0 +1,228 @@
+"""UAV agent nodes and the agent host.
+
+Each agent is one node, /swarm/uav_<id>, holding one UAV: it subscribes to /swarm/tick,
+publishes /swarm/uav_<id>/state and /swarm/ack, and subscribes ONLY to the state topics of
+its current neighbours (at most 13), re-subscribing when its neighbourhood changes.
+
+`agent_host` runs K agent nodes in one process (like a component container): the host node
+(`agent_host`, parameters from config/formation.yaml) loads the routes (a file, or the
+router's latched MissionPlan), fetches the terrain from the terrain server, and creates lean
+agent nodes (no parameter services, no rosout) on rclpy's EventsExecutor. `uav_agent` is
+the same with one agent, chosen by the `uav_id` parameter:
+  agent_host --ros-args --params-file config/formation.yaml -p first_uav:=0 -p num_agents:=50
+  uav_agent --ros-args --params-file config/formation.yaml -p uav_id:=7
+"""
+import sys
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from sim_clock.schedule import Grant
+from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
+from swarm_msgs.srv import GetTerrain
+
+from . import model as m
+from .agent import AgentCore
+from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
+from .ros_io import (PLAN_QOS, TICK_QOS, StateWriter, ack_qos, elevation_from_response,
+                     neighbour_state, routes_from_plan, state_qos, state_topic)
+from .scenarios import load_routes
+from .swarm import build_swarm
+
+HOST_PARAMETERS = {
+    "routes_file": ("", "YAML file with the sub-swarm routes; empty: take the MissionPlan"),
+    "plan_topic": ("/mission/plan", "latched MissionPlan to take the routes from"),
+    "plan_timeout": (600.0, "seconds to wait for the MissionPlan"),
+    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service for terrain following; empty: flat ground"),
+    "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
+    "first_uav": (0, "id of the first UAV this host flies"),
+    "num_agents": (0, "UAVs this host flies (0: all from first_uav on)"),
+    "uav_id": (-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)"),
+    "history_depth": (128, "state topic history: at least the longest optimistic window"),
+    "exit_at_end": (True, "exit when the clock ends the simulation"),
+}
+
+
+class AgentNode(Node):
+    """One UAV: moves messages between the ROS graph and its AgentCore."""
+
+    def __init__(self, core: AgentCore, depth: int, num_uavs: int, context=None):
+        super().__init__(f"uav_{core.uav}", namespace="/swarm", start_parameter_services=False,
+                         enable_rosout=False, context=context)
+        self.core = core
+        self.depth = depth
+        self.writer = StateWriter(core.uav, core.subswarm, core.setup.formation.simTimeInterval)
+        self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
+        self.ack_pub = self.create_publisher(TickAck, "/swarm/ack", ack_qos(num_uavs))
+        self.neighbour_subs = {}
+        self.max_subscriptions = 0
+        self.ended = False
+        self.mode = Tick.MODE_SYNC
+        self.create_subscription(Tick, "/swarm/tick", self.on_tick, TICK_QOS)
+        self._reconcile()
+        self._publish(core.current())
+        self._ack(0, 0)                             # ready
+
+    def _publish(self, published):
+        c = self.core
+        self.state_pub.publish(self.writer.fill(published.tick, c.epoch, published.state,
+                                                published.nb_ids, published.carried_pos, self.mode))
+
+    def _ack(self, tick, flags):
+        self.ack_pub.publish(TickAck(uav_id=self.core.uav, tick=tick, epoch=self.core.epoch,
+                                     flags=flags, sync_tick=tick, subswarm_id=self.core.subswarm,
+                                     turns_passed=int(self.core.state[m.TURNS])))
+
+    def on_tick(self, msg: Tick):
+        if msg.window == 0:
+            self.ended = True
+            return
+        if self.core.done:
+            return
+        self.mode = msg.mode
+        self.core.start(Grant(msg.tick, msg.mode, msg.window, msg.epoch, list(msg.removed)))
+        if self.core.done:
+            self.ended = True
+            self._reconcile()
+            return
+        self._serve()
+
+    def on_state(self, msg: UavState):
+        self.core.receive(msg.uav_id, msg.tick, neighbour_state(msg))
+        if self.core.grant is not None:
+            self._serve()
+
+    def _serve(self):
+        result = self.core.advance()
+        self._reconcile()
+        if result is None:
+            return
+        published, ack = result
+        for p in published:
+            self._publish(p)
+        self._ack(ack.reached, ack.flags)
+
+    def _reconcile(self):
+        """Subscribe to exactly the neighbours the core wants: drop first, then add, so the
+        node never holds more than 13 state subscriptions."""
+        wanted = set() if self.core.done else set(self.core.wanted())
+        for uav in [u for u in self.neighbour_subs if u not in wanted]:
+            self.destroy_subscription(self.neighbour_subs.pop(uav))
+        for uav in sorted(wanted - set(self.neighbour_subs)):
+            self.neighbour_subs[uav] = self.create_subscription(
+                UavState, state_topic(uav), self.on_state, state_qos(self.depth))
+        self.max_subscriptions = max(self.max_subscriptions, len(self.neighbour_subs))
+
+
+class AgentHost(Node):
+    """Loads the swarm set-up once and creates the agent nodes of this process."""
+
+    def __init__(self, single=False):
+        super().__init__("uav_agent" if single else "agent_host")
+        for name, f in FORMATION_FIELDS.items():
+            default = list(f.default) if isinstance(f.default, tuple) else f.default
+            self.declare_parameter(name, default, ParameterDescriptor(
+                description=f"formation parameter {name} (config/formation.yaml)"))
+        for key, (default, text) in HOST_PARAMETERS.items():
+            self.declare_parameter(key, default, ParameterDescriptor(description=text))
+        p = {key: self.get_parameter(key).value for key in HOST_PARAMETERS}
+        formation = formation_from_dict(
+            {name: self.get_parameter(name).value for name in FORMATION_FIELDS},
+            where=f"{self.get_name()} parameters")
+        routes, sizes = self._routes(p)
+        terrain = self._terrain(p["terrain_service"], p["terrain_timeout"])
+        t0 = time.perf_counter()
+        self.setup = build_swarm(formation, routes, terrain, sizes)
+        n = self.setup.num_uavs
+        if single:
+            if not 0 <= p["uav_id"] < n:
+                raise SwarmInputError(f"uav_id={p['uav_id']}: the swarm has UAVs 0..{n - 1}")
+            self.uavs = [p["uav_id"]]
+        else:
+            first = p["first_uav"]
+            count = p["num_agents"] or n - first
+            if not (0 <= first < n and 1 <= count and first + count <= n):
+                raise SwarmInputError(f"first_uav={first}, num_agents={p['num_agents']}: the swarm "
+                                      f"has UAVs 0..{n - 1}")
+            self.uavs = list(range(first, first + count))
+        self.agents = [AgentNode(AgentCore(u, self.setup), p["history_depth"], n,
+                                 context=self.context) for u in self.uavs]
+        self.exit_at_end = p["exit_at_end"]
+        self.get_logger().info(
+            f"flying UAVs {self.uavs[0]}..{self.uavs[-1]} of {n} in {len(self.setup.route_len)} "
+            f"sub-swarms ({'terrain following' if terrain is not None else 'flat ground'}); "
+            f"set-up {time.perf_counter() - t0:.1f} s; ready")
+
+    def _routes(self, p):
+        if p["routes_file"]:
+            return load_routes(p["routes_file"])
+        plans = []
+        sub = self.create_subscription(MissionPlan, p["plan_topic"], plans.append, PLAN_QOS)
+        self.get_logger().info(f"waiting for the mission plan on {p['plan_topic']}")
+        deadline = time.monotonic() + p["plan_timeout"]
+        while not plans and time.monotonic() < deadline:
+            rclpy.spin_once(self, timeout_sec=0.5)
+        self.destroy_subscription(sub)
+        if not plans:
+            raise SwarmInputError(f"plan_topic: no MissionPlan on {p['plan_topic']} within "
+                                  f"{p['plan_timeout']:.0f} s")
+        return routes_from_plan(plans[-1])
+
+    def _terrain(self, service, timeout):
+        if not service:
+            return None
+        client = self.create_client(GetTerrain, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise SwarmInputError(f"terrain_service: {service} not available after {timeout:.0f} s")
+        future = client.call_async(GetTerrain.Request(include_layers=True))
+        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout)
+        response = future.result()
+        if response is None or not response.success:
+            raise SwarmInputError(f"terrain_service {service}: "
+                                  f"{'no answer' if response is None else response.message}")
+        self.destroy_client(client)
+        return elevation_from_response(response)
+
+    @property
+    def finished(self) -> bool:
+        return self.exit_at_end and all(a.ended for a in self.agents)
+
+
+def run(single: bool, args=None):
+    rclpy.init(args=args)
+    name = "uav_agent" if single else "agent_host"
+    try:
+        host = AgentHost(single)
+    except (SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"{name}: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    executor = EventsExecutor()
+    executor.add_node(host)
+    for agent in host.agents:
+        executor.add_node(agent)
+    try:
+        while rclpy.ok() and not host.finished:
+            executor.spin_once(timeout_sec=0.5)
+        most = max(a.max_subscriptions for a in host.agents)
+        host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}")
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        for agent in host.agents:
+            agent.destroy_node()
+        host.destroy_node()
+        rclpy.try_shutdown()
+
+
+def host_main(args=None):
+    run(single=False, args=args)
+
+
+def agent_main(args=None):
+    run(single=True, args=args)
