@@ -5,7 +5,8 @@ TERRAIN ?=
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns clean
+.PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
+	bench-swarm-experiments bench-swarm-scale clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -15,6 +16,8 @@ help:
 	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
 	@echo "make bench-router   GVR on CVRPLIB against best-known costs and PyVRP, 10 s each (JSON last line)"
 	@echo "make bench-router-turns  flown cost of Euclidean vs turn-aware routing on clustered missions"
+	@echo "make bench-swarm-experiments  the thesis' swarm rules experiments 1-5: PNG plots and JSON"
+	@echo "make bench-swarm-scale  swarm scalability through the ROS graph and the batch engine (JSON last line)"
 
 setup:
 	@bash tools/setup.sh
@@ -37,6 +40,12 @@ bench-router: setup
 
 bench-router-turns: setup
 	@$(RUN) python benchmarks/router_turns
+
+bench-swarm-experiments: setup
+	@$(RUN) python benchmarks/swarm_experiments --dem $(DEM)
+
+bench-swarm-scale: setup
+	@$(RUN) python benchmarks/swarm_scale
 
 clean:
 	rm -rf build install log cache

@@ -23,7 +23,6 @@ EMPTY_CARRIED = np.zeros((m.MAX_NEIGHBOURS, m.MAX_NEIGHBOURS, 3))
 @dataclass
 class NeighbourState:
     """What one neighbour's UavState says (only the fields the model reads)."""
-    epoch: int
     position: tuple                 # (x, y, z)
     carried_ids: np.ndarray         # (k,) int64: that neighbour's own neighbours
     carried_pos: np.ndarray         # (k, 3)
@@ -39,7 +38,10 @@ class Published:
 
 
 class AgentCore:
-    def __init__(self, uav: int, setup: SwarmSetup):
+    """decode(payload) -> NeighbourState turns a received payload into what the model reads;
+    it runs only for the states a step actually uses (most warp states never are)."""
+
+    def __init__(self, uav: int, setup: SwarmSetup, decode=lambda payload: payload):
         self.uav = uav
         self.setup = setup
         self.route, self.n_route = setup.route_of(uav)
@@ -53,7 +55,9 @@ class AgentCore:
         self.history = {0: self._snapshot()}
         self.removed = np.zeros(setup.num_uavs, dtype=np.bool_)
         self.rollback_at = {}           # epoch -> tick it rolled back to
-        self.inbox = {}                 # (uav, tick) -> NeighbourState
+        self.inbox = {}                 # (uav, tick) -> (epoch, payload)
+        self.decode = decode
+        self.floor = 0                  # no rollback can go before this tick
         self.grant = None               # the grant being served
         self._new = None                # (ids, req, count) chosen for the pending sync step
         self.done = False
@@ -89,28 +93,30 @@ class AgentCore:
         return [int(u) for u in ids[:count] if not self.removed[u]]
 
     # --- input ------------------------------------------------------------------------------
-    def receive(self, uav: int, tick: int, state: NeighbourState):
+    def receive(self, uav: int, tick: int, epoch: int, payload):
+        if tick < self.floor:
+            return                      # older than anything a step or rollback can need
         key = (uav, tick)
         old = self.inbox.get(key)
-        if old is None or state.epoch >= old.epoch:
-            self.inbox[key] = state
+        if old is None or epoch >= old[0]:
+            self.inbox[key] = (epoch, payload)
 
-    def _valid(self, entry: NeighbourState, tick: int) -> bool:
-        if entry.epoch == self.epoch:
+    def _valid(self, epoch: int, tick: int) -> bool:
+        if epoch == self.epoch:
             return True
-        if entry.epoch > self.epoch:
+        if epoch > self.epoch:
             return False
-        return all(tick <= self.rollback_at[e] for e in range(entry.epoch + 1, self.epoch + 1))
+        return all(tick <= self.rollback_at[e] for e in range(epoch + 1, self.epoch + 1))
 
     def _states_at(self, ids, tick):
         """Neighbour states at `tick` for ids, or None while one is missing."""
         out = []
         for u in ids:
             entry = self.inbox.get((int(u), tick))
-            if entry is None or not self._valid(entry, tick):
+            if entry is None or not self._valid(entry[0], tick):
                 return None
-            out.append(entry)
-        return out
+            out.append(entry[1])
+        return [self.decode(payload) for payload in out]
 
     def start(self, grant: Grant):
         """Take a grant from the clock; the caller then calls advance()."""
@@ -130,6 +136,7 @@ class AgentCore:
             self.grant = None            # stale or duplicate grant
             return
         self.grant = grant
+        self.floor = grant.tick
         self._new = None
         for t in [t for t in self.history if t < grant.tick]:
             del self.history[t]

@@ -21,6 +21,7 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from swarm_msgs.srv import GetTerrain
@@ -28,8 +29,9 @@ from swarm_msgs.srv import GetTerrain
 from . import model as m
 from .agent import AgentCore
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
-from .ros_io import (PLAN_QOS, TICK_QOS, StateWriter, ack_qos, elevation_from_response,
-                     neighbour_state, routes_from_plan, state_qos, state_topic)
+from . import state_codec
+from .ros_io import (PLAN_QOS, TICK_QOS, ack_qos, elevation_from_response, message_view,
+                     neighbour_state, routes_from_plan, state_bytes, state_qos, state_topic)
 from .scenarios import load_routes
 from .swarm import build_swarm
 
@@ -55,11 +57,12 @@ class AgentNode(Node):
                          enable_rosout=False, context=context)
         self.core = core
         self.depth = depth
-        self.writer = StateWriter(core.uav, core.subswarm, core.setup.formation.simTimeInterval)
+        self.step_s = core.setup.formation.simTimeInterval
         self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
         self.ack_pub = self.create_publisher(TickAck, "/swarm/ack", ack_qos(num_uavs))
         self.neighbour_subs = {}
         self.max_subscriptions = 0
+        self.subscriptions_made = 0
         self.ended = False
         self.mode = Tick.MODE_SYNC
         self.create_subscription(Tick, "/swarm/tick", self.on_tick, TICK_QOS)
@@ -69,8 +72,9 @@ class AgentNode(Node):
 
     def _publish(self, published):
         c = self.core
-        self.state_pub.publish(self.writer.fill(published.tick, c.epoch, published.state,
-                                                published.nb_ids, published.carried_pos, self.mode))
+        self.state_pub.publish(state_bytes(c.uav, c.subswarm, self.step_s, published.tick, c.epoch,
+                                           published.state, published.nb_ids,
+                                           published.carried_pos, self.mode))
 
     def _ack(self, tick, flags):
         self.ack_pub.publish(TickAck(uav_id=self.core.uav, tick=tick, epoch=self.core.epoch,
@@ -91,8 +95,13 @@ class AgentNode(Node):
             return
         self._serve()
 
-    def on_state(self, msg: UavState):
-        self.core.receive(msg.uav_id, msg.tick, neighbour_state(msg))
+    def on_state(self, uav: int, data: bytes):
+        """A neighbour's state, taken raw: only its tick and epoch are read on arrival."""
+        head = state_codec.read_tick(data)
+        if head is None:                      # not our wire layout: let rclpy decode it
+            msg = deserialize_message(data, UavState)
+            head, data = (msg.tick, msg.epoch), message_view(msg)
+        self.core.receive(uav, head[0], head[1], data)
         if self.core.grant is not None:
             self._serve()
 
@@ -114,7 +123,9 @@ class AgentNode(Node):
             self.destroy_subscription(self.neighbour_subs.pop(uav))
         for uav in sorted(wanted - set(self.neighbour_subs)):
             self.neighbour_subs[uav] = self.create_subscription(
-                UavState, state_topic(uav), self.on_state, state_qos(self.depth))
+                UavState, state_topic(uav), lambda data, u=uav: self.on_state(u, data),
+                state_qos(self.depth), raw=True)
+            self.subscriptions_made += 1
         self.max_subscriptions = max(self.max_subscriptions, len(self.neighbour_subs))
 
 
@@ -149,7 +160,7 @@ class AgentHost(Node):
                 raise SwarmInputError(f"first_uav={first}, num_agents={p['num_agents']}: the swarm "
                                       f"has UAVs 0..{n - 1}")
             self.uavs = list(range(first, first + count))
-        self.agents = [AgentNode(AgentCore(u, self.setup), p["history_depth"], n,
+        self.agents = [AgentNode(AgentCore(u, self.setup, neighbour_state), p["history_depth"], n,
                                  context=self.context) for u in self.uavs]
         self.exit_at_end = p["exit_at_end"]
         self.get_logger().info(
@@ -209,7 +220,9 @@ def run(single: bool, args=None):
         while rclpy.ok() and not host.finished:
             executor.spin_once(timeout_sec=0.5)
         most = max(a.max_subscriptions for a in host.agents)
-        host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}")
+        made = sum(a.subscriptions_made for a in host.agents)
+        host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "
+                               f"{made} neighbour subscriptions made")
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

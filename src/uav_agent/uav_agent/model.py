@@ -60,7 +60,8 @@ P_LEVEL_TOL = 20      # a neighbour counts as "level" down to this many b behind
 P_X0 = 21             # terrain grid: map x of the south-west corner
 P_Y0 = 22
 P_CELL = 23           # terrain cell size, m
-PARAM_SIZE = 24
+P_DEADBAND = 24       # relative separation error the rules tolerate
+PARAM_SIZE = 25
 
 MAX_NEIGHBOURS = 13
 
@@ -228,20 +229,29 @@ def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
             if d < 1e-9:
                 continue
             err = (d - nb_req[j]) / nb_req[j]
-            if err > 1.0:
-                err = 1.0
-            elif err < -1.0:
-                err = -1.0
+            # r1 acts beyond the threshold distance, r2 inside it (3.5.2): no pull within
+            # the deadband, then growing with the violation, clipped at one.
+            band = params[P_DEADBAND]
+            if err > band:
+                err = min(err - band, 1.0)
+            elif err < -band:
+                err = max(err + band, -1.0)
+            else:
+                continue
             w = params[P_W_COHESION] if err > 0.0 else params[P_W_SEPARATION]
             cx += w * err * dx / d
             cy += w * err * dy / d
             cz += w * err * dz / d
-        cx /= n_nb
-        cy /= n_nb
-        cz /= n_nb
         wt = params[P_W_TARGET]
     else:
         wt = 1.0
+    # Steering takes the mean pull of the neighbours; speed (below) takes their summed pull
+    # along the heading, so a UAV that fell behind its forward neighbours catches up.
+    sx, sy = cx, cy
+    if n_nb > 0:
+        cx /= n_nb
+        cy /= n_nb
+        cz /= n_nb
     hx = wt * gx + cx
     hy = wt * gy + cy
 
@@ -255,7 +265,7 @@ def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
 
     # Speed: cruise, faster when the formation pulls ahead, slower when it pulls back.
     ch, sh = math.cos(heading), math.sin(heading)
-    along_pull = cx * ch + cy * sh
+    along_pull = sx * ch + sy * sh
     speed_cmd = params[P_SPEED] * (1.0 + params[P_SPEED_GAIN] * along_pull)
     speed_cmd = min(max(speed_cmd, params[P_MIN_SPEED]), params[P_MAX_SPEED])
     speed = own[SPEED]

@@ -3,9 +3,10 @@ recorder so that they always match)."""
 import numpy as np
 from geometry_msgs.msg import Point
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from swarm_msgs.msg import NeighbourInfo, UavState
+from swarm_msgs.msg import UavState
 
 from . import model as m
+from . import state_codec
 from .agent import NeighbourState
 from .formation import SwarmInputError
 
@@ -44,48 +45,32 @@ def state_topic(uav: int) -> str:
     return f"/swarm/uav_{uav}/state"
 
 
-class StateWriter:
-    """Fills one reusable UavState message per agent (allocating 13 NeighbourInfo objects per
-    message would dominate the agent's time)."""
-
-    def __init__(self, uav: int, subswarm: int, step_s: float):
-        self.msg = UavState()
-        self.msg.uav_id = uav
-        self.msg.subswarm_id = subswarm
-        self.msg.header.frame_id = "map"
-        self.step_s = step_s
-        self.pool = [NeighbourInfo() for _ in range(m.MAX_NEIGHBOURS)]
-
-    def fill(self, tick: int, epoch: int, state: np.ndarray, nb_ids, carried_pos, mode: int):
-        msg = self.msg
-        ns = int(round(tick * self.step_s * 1e9))
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
-        msg.tick = tick
-        msg.epoch = epoch
-        x, y, z, heading, climb, speed, vz = (float(v) for v in state[:7])
-        p = msg.position
-        p.x, p.y, p.z = x, y, z
-        v = msg.velocity
-        v.x, v.y, v.z = speed * np.cos(heading), speed * np.sin(heading), vz
-        msg.heading, msg.climb_angle, msg.speed = heading, climb, speed
-        msg.waypoint_index = int(state[m.WAYPOINT])
-        msg.mode = MODE_OF_STATUS.get(state[m.STATUS], mode)
-        used = self.pool[: len(nb_ids)]
-        for info, uid, pos in zip(used, nb_ids, carried_pos):
-            info.uav_id = int(uid)
-            q = info.position
-            q.x, q.y, q.z = float(pos[0]), float(pos[1]), float(pos[2])
-        msg.neighbours = used
-        return msg
+def state_bytes(uav, subswarm, step_s, tick, epoch, state, nb_ids, carried_pos, mode) -> bytes:
+    """A UAV's state at `tick` as a serialized UavState (see state_codec)."""
+    heading, speed, vz = float(state[m.HEADING]), float(state[m.SPEED]), float(state[m.VZ])
+    vx, vy, vz = state_codec.velocity(heading, speed, vz)
+    return state_codec.write(
+        uav, tick, epoch, state_codec.stamp_ns(tick, step_s), float(state[m.X]),
+        float(state[m.Y]), float(state[m.Z]), vx, vy, vz, heading, float(state[m.CLIMB]), speed,
+        subswarm, int(state[m.WAYPOINT]), MODE_OF_STATUS.get(state[m.STATUS], mode), nb_ids,
+        carried_pos)
 
 
-def neighbour_state(msg: UavState) -> NeighbourState:
+def neighbour_state(payload) -> NeighbourState:
+    """What the model reads of a received state: serialized bytes of our layout (read in
+    place) or a UavState message (another writer's layout, deserialized by rclpy)."""
+    if isinstance(payload, NeighbourState):
+        return payload
+    return NeighbourState(*state_codec.read_neighbour_view(payload))
+
+
+def message_view(msg: UavState) -> NeighbourState:
     nbs = msg.neighbours
     ids = np.fromiter((n.uav_id for n in nbs), dtype=np.int64, count=len(nbs))
     pos = np.array([(n.position.x, n.position.y, n.position.z) for n in nbs],
                    dtype=float).reshape(len(nbs), 3)
     p = msg.position
-    return NeighbourState(int(msg.epoch), (p.x, p.y, p.z), ids, pos)
+    return NeighbourState((p.x, p.y, p.z), ids, pos)
 
 
 def routes_from_plan(plan):

@@ -10,10 +10,10 @@ from .formation import SwarmInputError
 
 
 def thesis_routes(depot=(0.0, 0.0), heading_deg=90.0, trunk_m=1200.0, leg_m=1500.0, legs=8,
-                  spread_deg=(0.0, -50.0, -25.0, 25.0, 50.0), zigzag_deg=40.0):
+                  spread_deg=(0.0, -50.0, -25.0, 25.0, 50.0), zigzag_deg=22.5):
     """One route per sub-swarm: a common trunk to the split point, then each sub-swarm on its
-    own bearing, turning zigzag_deg left and right at every leg (a series of turns), and
-    home again."""
+    own bearing, zigzag_deg either side of it (heading changes of twice that, 45 degrees by
+    default: the planner's turn limit) at every leg, and home again."""
     routes = []
     h0 = math.radians(heading_deg)
     split = (depot[0] + trunk_m * math.cos(h0), depot[1] + trunk_m * math.sin(h0))

@@ -1,0 +1,77 @@
+"""Agents exchanging states over an in-memory bus (every state delivered, in publish order)
+fly exactly the batch engine's trajectories, in both schedules."""
+import numpy as np
+import pytest
+
+from uav_agent.agent import AgentCore, NeighbourState
+from uav_agent.batch import make_schedule, run_batch
+from uav_agent.formation import Formation
+from uav_agent.scenarios import thesis_routes
+from uav_agent.swarm import build_swarm
+
+DURATION_S = 90.0
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return build_swarm(Formation(NumInitUavs=40, swarmHeight=3),
+                       thesis_routes(trunk_m=500.0, leg_m=700.0, legs=5))
+
+
+def fly_agents(setup, optimistic):
+    agents = [AgentCore(i, setup) for i in range(setup.num_uavs)]
+    schedule = make_schedule(setup, setup.formation.steps(DURATION_S), optimistic)
+    seen = {}
+    most_wanted = 0
+
+    def deliver(agent, published):
+        view = NeighbourState(tuple(published.state[:3]), published.nb_ids.astype(np.int64),
+                              published.carried_pos)
+        for other in agents:
+            other.receive(agent.uav, published.tick, agent.epoch, view)
+        seen[(agent.uav, published.tick)] = published.state[:3].copy()
+
+    for agent in agents:
+        deliver(agent, agent.current())
+    while not schedule.done:
+        grant = schedule.grant()
+        todo = [a for a in agents if not a.done]
+        for agent in todo:
+            agent.start(grant)
+        todo = [a for a in todo if a.grant is not None]
+        acks = {}
+        while todo:
+            waiting = []
+            for agent in todo:
+                most_wanted = max(most_wanted, len(agent.wanted()))
+                result = agent.advance()
+                if result is None:
+                    waiting.append(agent)
+                    continue
+                for published in result[0]:
+                    deliver(agent, published)
+                acks[agent.uav] = result[1]
+            assert len(waiting) < len(todo), "agents wait for each other"
+            todo = waiting
+        schedule.complete(acks)
+    return seen, schedule, most_wanted
+
+
+@pytest.mark.parametrize("optimistic", [False, True])
+def test_agents_fly_the_batch_trajectories(setup, optimistic):
+    batch = run_batch(setup, DURATION_S)
+    seen, schedule, most_wanted = fly_agents(setup, optimistic)
+    worst = max(float(np.abs(seen[(u, t)] - position[u]).max())
+                for t, position in zip(batch.track.ticks, batch.track.position)
+                for u in range(setup.num_uavs))
+    assert worst <= 1e-9
+    assert schedule.steps_per_mode == batch.schedule.steps_per_mode
+    assert 0 < most_wanted <= 13
+    assert (schedule.rollbacks > 0) == optimistic
+
+
+def test_batch_optimistic_windows_change_nothing(setup):
+    lock = run_batch(setup, DURATION_S)
+    warp = run_batch(setup, DURATION_S, optimistic=True)
+    assert warp.schedule.rollbacks > 0
+    assert np.array_equal(lock.states, warp.states)

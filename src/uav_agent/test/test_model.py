@@ -1,0 +1,163 @@
+"""The behaviour model: neighbourhood of table 3.1, rules, limits, terrain following, routes."""
+import math
+
+import numpy as np
+import pytest
+
+from uav_agent import model as m
+from uav_agent.formation import Formation, SwarmInputError, formation_from_dict, layout
+from uav_agent.metrics import swarm_metrics
+from uav_agent.swarm import build_swarm, oracle_neighbours
+
+B = Formation().b
+
+
+def lattice_states(formation, n):
+    lay = layout(formation, [n])
+    states = np.zeros((n, m.STATE_SIZE))
+    states[:, 0] = lay.body[:, 0]          # heading 0: forward = +x, left = +y
+    states[:, 1] = lay.body[:, 1]
+    states[:, 2] = 500.0 + lay.body[:, 2]
+    return states, lay
+
+
+def test_interior_member_of_five_layers_has_the_13_neighbours_of_table_3_1():
+    f = Formation(swarmHeight=5, swarmWidth=5, NumInitUavs=200)
+    states, lay = lattice_states(f, 200)
+    ids, req, count = oracle_neighbours(states, np.ones(200, bool), np.zeros(200, np.int64), True,
+                                        f.params())
+    # a member of the centre layer, centre column, a few rows back
+    centre = [i for i in range(200) if lay.body[i, 1] == 0 and lay.body[i, 2] == 0
+              and lay.body[i, 0] <= -3 * B][0]
+    assert count[centre] == 13
+    got = sorted(np.round(req[centre, :13] / B, 4))
+    assert got == sorted([1.0] * 3 + [0.7071] * 2 + [0.7071] * 6 + [1.0] * 2)
+    for j, r in zip(ids[centre, :13], req[centre, :13]):
+        d = np.linalg.norm(states[j, :3] - states[centre, :3])
+        assert d == pytest.approx(r)
+        assert states[j, 0] >= states[centre, 0]          # level or ahead, never behind
+
+
+def test_single_layer_interior_member_has_five_and_the_leader_two():
+    f = Formation(swarmHeight=1, NumInitUavs=60)
+    states, lay = lattice_states(f, 60)
+    _, _, count = oracle_neighbours(states, np.ones(60, bool), np.zeros(60, np.int64), True, f.params())
+    assert count.max() == 5
+    front_row = np.flatnonzero(lay.body[:, 0] == 0)
+    assert set(count[front_row]) <= {1, 2}                # only left and right
+
+
+def test_nearer_neighbour_shadows_one_behind_it():
+    params = Formation().params()
+    own = np.zeros(m.STATE_SIZE)
+    cand_pos = np.array([[0.0, 2 * B, 0.0], [0.0, B, 0.0], [0.0, -B, 0.0]])
+    ids = np.full(13, -1, np.int64)
+    req = np.zeros(13)
+    count = m.select_neighbours(own, np.array([5, 6, 7]), cand_pos, 3, params, ids, req)
+    assert count == 2 and sorted(ids[:2]) == [6, 7]
+
+
+def straight_route():
+    return np.array([[0.0, 0.0, 0.0], [5000.0, 0.0, 0.0], [5000.0, 5000.0, 0.0]])
+
+
+def one_step(state, mode=m.MODE_WARP, nb_pos=None, nb_req=None, params=None, terrain=None):
+    params = Formation().params() if params is None else params
+    out = np.empty(m.STATE_SIZE)
+    k = 0 if nb_pos is None else len(nb_pos)
+    m.step(state, np.zeros((13, 3)) if nb_pos is None else nb_pos,
+           np.ones(13) if nb_req is None else nb_req, k, mode, straight_route(), 3, params,
+           np.zeros((1, 1)) if terrain is None else terrain, out)
+    return out
+
+
+def fresh_state(heading=0.0, speed=30.0):
+    s = np.zeros(m.STATE_SIZE)
+    s[m.Z] = 150.0
+    s[m.HEADING] = s[m.REF_HEADING] = heading
+    s[m.SPEED] = speed
+    s[m.WAYPOINT] = 1
+    return s
+
+
+def test_turn_rate_and_speed_change_are_limited():
+    f = Formation()
+    params = f.params()
+    s = fresh_state(heading=math.pi / 2)          # facing north, the lane runs east
+    out = one_step(s)
+    assert abs(m.wrap_angle(out[m.HEADING] - s[m.HEADING])) == pytest.approx(
+        params[m.P_MAX_TURN_RATE] * f.simTimeInterval)
+    # a neighbour far ahead pulls with full cohesion: speed may rise by 10 % only
+    s = fresh_state()
+    nb = np.array([[10 * B, 0.0, 150.0]])
+    out = one_step(s, m.MODE_SYNC, nb, np.array([B]))
+    assert out[m.SPEED] == pytest.approx(30.0 * (1 + f.maxSpeedChange))
+
+
+def test_heading_change_over_pi_8_asks_for_a_sync():
+    s = fresh_state()
+    s[m.REF_HEADING] = -math.pi / 8 - 0.01
+    assert int(one_step(s)[m.EVENTS]) & m.EVENT_HEADING
+    assert not int(one_step(s, m.MODE_SYNC)[m.EVENTS]) & m.EVENT_HEADING
+
+
+def test_terrain_following_holds_the_set_altitude_with_a_climb_limit():
+    f = Formation()
+    terrain = np.full((50, 50), 400.0)            # a 400 m plateau under the route
+    from terrain_server.grid import Grid
+    params = f.params((terrain, Grid(50, 50, 200.0, -1000.0, -5000.0)))
+    s = fresh_state()
+    out = one_step(s, params=params, terrain=terrain)
+    assert out[m.VZ] == pytest.approx(f.maxClimbRate)          # climbs as fast as allowed
+    s[m.Z] = 550.0
+    for _ in range(40):
+        s = one_step(s, params=params, terrain=terrain)
+    assert s[m.Z] == pytest.approx(400.0 + f.swarmAltitude, abs=0.5)
+
+
+def test_route_is_flown_to_its_end_and_the_uav_finishes():
+    f = Formation(NumInitUavs=1, percentPath=(100.0,))
+    setup = build_swarm(f, [[(0, 0), (3000, 0), (3000, 1500), (0, 0)]])
+    s = setup.states[0].copy()
+    route, n = setup.route_of(0)
+    events = 0
+    for _ in range(2000):
+        out = np.empty(m.STATE_SIZE)
+        m.step(s, np.zeros((13, 3)), np.ones(13), 0, m.MODE_WARP, route, n, setup.params,
+               setup.terrain, out)
+        s = out
+        events |= int(s[m.EVENTS])
+        if s[m.STATUS] == m.STATUS_FINISHED:
+            break
+    assert s[m.STATUS] == m.STATUS_FINISHED and events & m.EVENT_TURN
+    assert math.hypot(s[m.X], s[m.Y]) < 200.0                 # back at base
+
+
+def test_percent_path_allocation_and_sausage_layout():
+    f = Formation(NumInitUavs=100)
+    assert f.subswarm_sizes() == [60, 10, 10, 10, 10]
+    lay = layout(f, f.subswarm_sizes())
+    lead = lay.body[lay.subswarm == 0, 0].min()
+    assert all(lay.body[lay.subswarm == s, 0].max() <= lead for s in range(1, 5))
+
+
+def test_bad_formation_input_names_the_parameter():
+    with pytest.raises(SwarmInputError, match="swarmHeight"):
+        formation_from_dict({"swarmHeight": 0})
+    with pytest.raises(SwarmInputError, match="unknown formation parameter"):
+        formation_from_dict({"swarmHieght": 3})
+    with pytest.raises(SwarmInputError, match="at least two distinct waypoints"):
+        build_swarm(Formation(percentPath=(100.0,)), [[(0, 0), (0, 0)]])
+
+
+def test_metrics_of_a_perfect_and_a_disturbed_formation():
+    f = Formation(NumInitUavs=60, swarmHeight=1)
+    states, lay = lattice_states(f, 60)
+    pos = np.stack([states[:, :3], states[:, :3]])
+    pos[1, 30, 1] += 0.5 * B                      # one UAV half a separation sideways
+    metrics = swarm_metrics([0, 1], pos, np.zeros((2, 60)), np.ones((2, 60), bool),
+                            np.zeros(60), f.params(), 0.5)
+    # a perfect lattice violates only where an edge member's empty slot holds a farther UAV
+    assert metrics.violation_fraction[0] < 0.01
+    assert metrics.violation_fraction[1] > metrics.violation_fraction[0] + 0.01
+    assert 3.0 < metrics.neighbourhood_size[0] < 5.0

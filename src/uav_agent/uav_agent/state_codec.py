@@ -1,0 +1,58 @@
+"""UavState in its CDR wire form, written and read without building Python message objects.
+
+An agent publishes one state per step and reads every state of up to 13 neighbours; with
+rclpy's generated classes (13 nested NeighbourInfo objects per message) that conversion cost
+more than the whole simulation step. Agents therefore publish the serialized bytes and take
+their neighbours' states raw, reading only the fields the model needs. The layout is fixed
+by swarm_msgs/msg/UavState.msg with frame_id "map"; `read` refuses any other layout (it
+returns None and the caller falls back to rclpy's deserializer), and test_state_codec.py
+checks both directions against rclpy's own (de)serialisation.
+"""
+import math
+import struct
+
+import numpy as np
+
+ENCAPSULATION = b"\x00\x01\x00\x00"           # CDR, little-endian
+FRAME = b"map\x00"
+# Body offsets (alignment is relative to the body, after the 4-byte encapsulation).
+_HEAD = struct.Struct("<iII4sI4xQQ3d3d3dIIB3xI")
+NEIGHBOUR = np.dtype([("uav_id", "<u4"), ("pad", "<u4"), ("position", "<f8", 3)])
+HEAD_SIZE = _HEAD.size                      # 128 bytes; the neighbours start 8-aligned
+_TICK = struct.Struct("<QQ")                # tick, epoch at body offset 24
+_POSITION = struct.Struct("<3d")            # at body offset 40
+
+
+def write(uav_id, tick, epoch, stamp_ns, x, y, z, vx, vy, vz, heading, climb, speed,
+          subswarm_id, waypoint_index, mode, nb_ids, carried_pos) -> bytes:
+    count = len(nb_ids)
+    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    head = _HEAD.pack(sec, nanosec, 4, FRAME, uav_id, tick, epoch, x, y, z, vx, vy, vz,
+                      heading, climb, speed, subswarm_id, waypoint_index, mode, count)
+    nbs = np.zeros(count, dtype=NEIGHBOUR)
+    nbs["uav_id"] = nb_ids
+    nbs["position"] = carried_pos
+    return ENCAPSULATION + head + nbs.tobytes()
+
+
+def read_tick(data: bytes):
+    """(tick, epoch) of a serialized UavState, or None if its layout is not ours."""
+    if len(data) < 4 + HEAD_SIZE or data[12:20] != b"\x04\x00\x00\x00" + FRAME:
+        return None
+    return _TICK.unpack_from(data, 4 + 24)
+
+
+def read_neighbour_view(data: bytes):
+    """(position (x, y, z), carried ids (k,), carried positions (k, 3)) of our layout."""
+    position = _POSITION.unpack_from(data, 4 + 40)
+    count = struct.unpack_from("<I", data, 4 + 124)[0]
+    nbs = np.frombuffer(data, dtype=NEIGHBOUR, count=count, offset=4 + HEAD_SIZE)
+    return position, nbs["uav_id"].astype(np.int64), nbs["position"].copy()
+
+
+def stamp_ns(tick: int, step_s: float) -> int:
+    return int(round(tick * step_s * 1e9))
+
+
+def velocity(heading, speed, vz):
+    return speed * math.cos(heading), speed * math.sin(heading), vz
