@@ -6,11 +6,12 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale clean
+	bench-swarm-experiments bench-swarm-scale test-faults clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
 	@echo "make test           run every test (sets itself up first)"
+	@echo "make test-faults    the fault-injection system tests alone (test/faults)"
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
 	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
@@ -25,8 +26,11 @@ setup:
 test: setup
 	@bash tools/run_tests.sh
 
+test-faults: setup
+	@$(RUN) python -m pytest -v test/faults
+
 mission: setup
-	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission $(if $(TERRAIN),--terrain $(TERRAIN),)
+	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission config/missions/default.yaml $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)
 
 bench-terrain: setup
 	@$(RUN) python benchmarks/terrain_viewshed --dem $(DEM)

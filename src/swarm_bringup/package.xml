@@ -9,6 +9,14 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
   <exec_depend>terrain_server</exec_depend>
+  <exec_depend>path_planner</exec_depend>
+  <exec_depend>router</exec_depend>
+  <exec_depend>sim_clock</exec_depend>
+  <exec_depend>uav_agent</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

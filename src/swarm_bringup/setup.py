@@ -17,5 +17,11 @@ setup(
     description="Mission launcher (one OS process per node), bag recorder and player, report.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["mission = swarm_bringup.mission:main"]},
+    entry_points={"console_scripts": [
+        "mission = swarm_bringup.mission:main",
+        "recorder = swarm_bringup.recorder:main",
+        "play = swarm_bringup.player:main",
+        "report = swarm_bringup.report:main",
+        "reindex = swarm_bringup.bag:main",
+    ]},
 )

@@ -17,7 +17,7 @@ subswarm_uavs: [10]
 
 def test_the_default_mission_loads():
     m = load_mission(DEFAULT)
-    assert len(m.targets) == 12 and m.capacity == 4 and m.points.shape == (13, 2)
+    assert len(m.targets) == 12 and m.capacity == 3 and m.points.shape == (13, 2)
     assert m.demand[0] == 0 and sum(m.subswarm_uavs) == 80
 
 

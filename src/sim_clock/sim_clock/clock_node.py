@@ -126,8 +126,12 @@ class SimClock(Node):
             for uav in missing:
                 self._declare_lost(uav, self.grant.tick, f"no ack within {self.ack_timeout:.1f} s")
                 self.schedule.remove(uav)
-            if missing:
-                self._complete()
+            if missing and self.schedule.live:
+                # the survivors may be waiting for a lost neighbour: restart the step without it
+                self.acks = {}
+                self._publish_grant(self.schedule.regrant())
+            elif missing:
+                self._end()
         if now - self.last_report > 5.0:
             self.last_report = now
             self._progress()
@@ -162,9 +166,11 @@ class SimClock(Node):
         if self.schedule.done:
             self._end()
             return
-        self.grant = self.schedule.grant()
+        self._publish_grant(self.schedule.grant())
+
+    def _publish_grant(self, g):
+        self.grant = g
         self.grant_started = time.monotonic()
-        g = self.grant
         stamp = self._time(g.tick)
         self.clock_pub.publish(Clock(clock=stamp))
         self.tick_pub.publish(Tick(tick=g.tick, sim_time=stamp, step_s=self.step_s, mode=g.mode,

@@ -108,6 +108,15 @@ class Schedule:
         self._grant = Grant(tick, mode, window, self.epoch, removed)
         return self._grant
 
+    def regrant(self) -> Grant:
+        """The current grant again, in a new epoch, with the UAVs removed since (lost agents):
+        every agent restarts that step without them, so none waits for a dead neighbour."""
+        g = self._grant
+        self.epoch += 1
+        removed, self._pending_removed = self._pending_removed, []
+        self._grant = Grant(g.tick, g.mode, g.window, self.epoch, removed)
+        return self._grant
+
     def complete(self, acks: dict) -> Outcome:
         """Take every live agent's ack of the current grant; decide where the swarm stands."""
         g = self._grant

@@ -1,77 +1,227 @@
-"""mission: run a mission's node graph, each node in its own OS process.
+"""mission: plan, simulate, record and report a whole mission, one OS process per node.
 
-At this stage the graph is the terrain server: it is started on a fresh ROS domain with
-discovery on loopback, waited for by its service, asked for its layers, and stopped."""
+Starts, on a fresh ROS domain with discovery on loopback: the recorder, the terrain server,
+N planners, the router, the sim clock and K agent hosts (the executables `ros2 run` starts),
+each waited for by its topics and services; the agents take the router's latched
+MissionPlan; the simulation runs to its end; every process is stopped by PID (SIGINT, then
+SIGTERM); the report is written from the bag. Exits non-zero with the failing node's log if
+any node fails.
+  mission config/missions/default.yaml [--planners 2] [--hosts 2] [--terrain DEM]"""
 import argparse
+import json
 import os
+import re
 import sys
 import time
 
+import yaml
+
 from .processes import NodeProcess, isolated_ros_env
+
+SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
+
+
+class MissionFailed(RuntimeError):
+    pass
 
 
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--terrain-config", default="config/terrain.yaml",
-                        help="ROS 2 parameter file of the terrain server")
-    parser.add_argument("--terrain", default="", help="override terrain_source: a DEM path or 'synthetic'")
-    parser.add_argument("--log-dir", default="log/mission", help="where each node's log is written")
-    parser.add_argument("--timeout", type=float, default=300.0, help="seconds to wait for the terrain server")
+    parser.add_argument("mission_file", nargs="?", default="config/missions/default.yaml")
+    parser.add_argument("--planners", type=int, default=2, help="planner processes in the pool")
+    parser.add_argument("--hosts", type=int, default=2, help="agent host processes")
+    parser.add_argument("--terrain", default="", help="a DEM (DTED, SRTM .hgt, GeoTIFF) instead of the synthetic terrain")
+    parser.add_argument("--terrain-config", default="config/terrain.yaml")
+    parser.add_argument("--planner-config", default="config/planner.yaml")
+    parser.add_argument("--formation", default="config/formation.yaml")
+    parser.add_argument("--bags", default="bags", help="directory for the mission's bag")
+    parser.add_argument("--log-dir", default="", help="node logs (default log/mission/<bag name>)")
+    parser.add_argument("--schedule", choices=["warp", "lockstep"], help="sim clock schedule (default: the mission's, else warp)")
+    parser.add_argument("--duration", type=float, help="simulated seconds at most (default: the mission's)")
+    parser.add_argument("--no-report", action="store_true")
+    parser.add_argument("--timeout", type=float, default=1800.0, help="wall seconds for the whole mission")
     return parser.parse_args(argv)
+
+
+def read_mission(path):
+    """The mission YAML (validated by the router's own loader) and its simulation section."""
+    from router.mission import MissionError, load_mission
+    try:
+        mission = load_mission(path)
+    except MissionError as exc:
+        raise MissionFailed(str(exc)) from None
+    with open(path) as handle:
+        doc = yaml.safe_load(handle) or {}
+    sim = doc.get("simulation") or {}
+    if not isinstance(sim, dict) or set(sim) - SIMULATION_KEYS:
+        raise MissionFailed(f"{path}: simulation: expected a mapping with keys {sorted(SIMULATION_KEYS)}, "
+                            f"got {sim!r}")
+    return mission, doc, sim
+
+
+class Graph:
+    """The mission's processes and a launcher node that watches topics and services."""
+
+    def __init__(self, env, log_dir, timeout):
+        self.env = env
+        self.log_dir = log_dir
+        self.deadline = time.monotonic() + timeout
+        self.procs = []
+        self.node = None
+
+    def start(self, package, executable, args, name=None):
+        label = name or executable
+        proc = NodeProcess(package, executable, args, env=self.env,
+                           log_path=os.path.join(self.log_dir, f"{label}.log"))
+        proc.name = label
+        self.procs.append(proc)
+        print(f"mission: started {label} (pid {proc.pid})", flush=True)
+        return proc
+
+    def check(self, allowed_exits=()):
+        """Raise with the log of any process that died (except those allowed to finish)."""
+        for p in self.procs:
+            if not p.alive() and p not in allowed_exits and p.proc.returncode is not None:
+                raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; "
+                                    f"its log ({p.log_path}):\n{p.log_text()[-4000:]}")
+        if time.monotonic() > self.deadline:
+            raise MissionFailed("the mission exceeded its --timeout")
+
+    def spin_until(self, done, what, timeout, allowed_exits=()):
+        import rclpy
+        end = time.monotonic() + timeout
+        while not done():
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+            self.check(allowed_exits)
+            if time.monotonic() > end:
+                raise MissionFailed(f"{what}: not ready after {timeout:.0f} s")
+
+    def stop_all(self):
+        for p in reversed(self.procs):
+            code = p.stop()
+            print(f"mission: stopped {p.name} (pid {p.pid}, exit {code})", flush=True)
+
+
+def run_mission(args):
+    mission, doc, sim = read_mission(args.mission_file)
+    num_uavs = sum(mission.subswarm_uavs)
+    schedule = args.schedule or sim.get("schedule", "warp")
+    duration = args.duration or float(sim.get("duration_s", 7200.0))
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    bag_name = f"{stamp}_{mission.name}"
+    log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
+    env = isolated_ros_env()
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+    print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
+          f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
+    graph = Graph(env, log_dir, args.timeout)
+    stages = {}
+    t0 = time.monotonic()
+    import rclpy
+    rclpy.init()
+    try:
+        graph.node = rclpy.create_node("mission_launcher")
+        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0)
+    finally:
+        if graph.node is not None:
+            graph.node.destroy_node()
+        rclpy.try_shutdown()
+        graph.stop_all()
+    stages["total_s"] = round(time.monotonic() - t0, 1)
+    with open(os.path.join(bag_path, "stages.json"), "w") as handle:
+        json.dump(stages, handle, indent=1)
+    print(f"mission: bag {bag_path}", flush=True)
+    if not args.no_report:
+        from .report import write_report
+        t = time.monotonic()
+        page = write_report(bag_path)
+        print(f"mission: report {page} ({time.monotonic() - t:.1f} s)", flush=True)
+    print(f"mission: done in {time.monotonic() - t0:.1f} s: " + json.dumps(stages), flush=True)
+    return 0
+
+
+def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0):
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from swarm_msgs.msg import MissionPlan, PlannerAnnounce
+    from swarm_msgs.srv import GetTerrain
+
+    latched = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    recorder = graph.start("swarm_bringup", "recorder", [
+        "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
+        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={os.path.abspath(args.formation)}"])
+    if not recorder.wait_for_log("recording to", 60.0):
+        graph.check()
+        raise MissionFailed(f"recorder did not start; its log:\n{recorder.log_text()}")
+
+    terrain_args = ["--ros-args", "--params-file", args.terrain_config]
+    if args.terrain:
+        terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
+    graph.start("terrain_server", "terrain_server", terrain_args)
+    client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
+    graph.spin_until(client.service_is_ready, "terrain_server", 600.0)
+    stages["terrain_s"] = round(time.monotonic() - t0, 1)
+    print(f"mission: terrain ready after {stages['terrain_s']} s", flush=True)
+
+    announced = {}
+    graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
+                                   lambda m: announced.__setitem__(m.planner_name, m), latched)
+    for i in range(args.planners):
+        graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
+                                                "-r", f"__node:=planner_{i}"], name=f"planner_{i}")
+    graph.spin_until(lambda: len(announced) >= args.planners, "planner pool", 300.0)
+    t_plan = time.monotonic()
+    plans = []
+    graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
+    graph.start("router", "router", ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
+                                     "-p", f"min_planners:={args.planners}"])
+    graph.spin_until(lambda: bool(plans), "router (mission plan)", args.timeout)
+    plan = plans[-1]
+    stages["planning_s"] = round(time.monotonic() - t_plan, 1)
+    print(f"mission: plan ready after {stages['planning_s']} s: {len(plan.routes)} routes, cost "
+          f"{plan.total_cost:.0f}, risk {plan.total_risk:.1f}, cache hit rate {plan.cache_hit_rate:.2f}", flush=True)
+
+    num_uavs = sum(r.num_uavs for r in plan.routes)
+    t_sim = time.monotonic()
+    overrides = []
+    for key, value in (sim.get("formation") or {}).items():
+        overrides += ["-p", f"{key}:={json.dumps(value) if isinstance(value, (list, bool)) else value}"]
+    common = ["--ros-args", "--params-file", args.formation] + overrides
+    clock = graph.start("sim_clock", "sim_clock", common + [
+        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
+        "-p", f"schedule:={schedule}"])
+    hosts = []
+    per = -(-num_uavs // args.hosts)
+    for k, first in enumerate(range(0, num_uavs, per)):
+        hosts.append(graph.start("uav_agent", "agent_host", common + [
+            "-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}",
+            "-p", f"num_agents:={min(per, num_uavs - first)}"], name=f"agent_host_{k}"))
+    finished = [clock] + hosts + [recorder]
+    graph.spin_until(lambda: not clock.alive(), "simulation", args.timeout, allowed_exits=finished)
+    if clock.proc.returncode != 0:
+        raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
+    stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
+    match = re.search(r"simulation ended: (\{.*\})", clock.log_text())
+    if match:
+        stages["clock"] = json.loads(match.group(1))
+    print(f"mission: simulation ended after {stages['simulation_s']} s", flush=True)
+    graph.spin_until(lambda: not recorder.alive(), "recorder (closing the bag)", 120.0, allowed_exits=finished)
+    match = re.search(r"bag closed: (\S+)", recorder.log_text())
+    if not match:
+        raise MissionFailed(f"recorder did not close its bag; its log:\n{recorder.log_text()[-4000:]}")
+    return match.group(1)
 
 
 def main(argv=None):
     args = parse_args(argv)
-    if not os.path.isfile(args.terrain_config):
-        print(f"mission: error: terrain config {args.terrain_config} not found", file=sys.stderr)
-        return 2
-    env = isolated_ros_env()
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
-    ros_args = ["--ros-args", "--params-file", args.terrain_config]
-    if args.terrain:
-        ros_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
-    print(f"mission: ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback")
-    t0 = time.monotonic()
-    server = NodeProcess("terrain_server", "terrain_server", ros_args, env=env,
-                         log_path=os.path.join(args.log_dir, "terrain_server.log"))
-    print(f"mission: started terrain_server (pid {server.pid})")
     try:
-        return _query_terrain(server, args.timeout, t0)
-    finally:
-        code = server.stop()
-        print(f"mission: stopped terrain_server (pid {server.pid}, exit {code})")
-
-
-def _query_terrain(server, timeout, t0):
-    import rclpy
-    from swarm_msgs.srv import GetTerrain
-
-    rclpy.init()
-    node = rclpy.create_node("mission_launcher")
-    try:
-        client = node.create_client(GetTerrain, "/terrain_server/get_terrain")
-        deadline = time.monotonic() + timeout
-        while not client.wait_for_service(timeout_sec=0.5):
-            if not server.alive() or time.monotonic() > deadline:
-                why = "exited" if not server.alive() else f"not ready after {timeout:.0f} s"
-                print(f"mission: error: terrain_server {why}; its log:\n{server.log_text()}", file=sys.stderr)
-                return 1
-        future = client.call_async(GetTerrain.Request(include_layers=True))
-        rclpy.spin_until_future_complete(node, future, timeout_sec=60.0)
-        response = future.result()
-        if response is None or not response.success:
-            print(f"mission: error: GetTerrain failed: {getattr(response, 'message', 'no answer')}", file=sys.stderr)
-            return 1
-        g = response.grid
-        print(f"mission: terrain ready after {time.monotonic() - t0:.1f} s")
-        print(f"  grid        {g.rows} x {g.cols} cells of {g.cell_size:g} m ({g.crs})")
-        print(f"  layers      {response.message}")
-        print(f"  threats     {', '.join(t.name for t in response.threats) or 'none'}")
-        print(f"  hash        {response.content_hash}")
-        return 0
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+        return run_mission(args)
+    except MissionFailed as exc:
+        print(f"mission: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("mission: interrupted; every process stopped", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -98,7 +98,7 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
             finally:
                 rclpy.try_shutdown()
         for p in agent_hosts:
-            p.proc.wait(timeout=30)
+            p.proc.wait(timeout=120)
     finally:
         for p in procs:
             p.stop()

@@ -226,11 +226,13 @@ def run(single: bool, args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        # Shutting the context down removes every agent's entities at once; destroying K
+        # nodes one by one took over 30 s for 160 agents (each removal is announced to the
+        # whole graph).
+        t0 = time.monotonic()
         executor.shutdown()
-        for agent in host.agents:
-            agent.destroy_node()
-        host.destroy_node()
         rclpy.try_shutdown()
+        print(f"{name}: shut down in {time.monotonic() - t0:.1f} s", file=sys.stderr, flush=True)
 
 
 def host_main(args=None):

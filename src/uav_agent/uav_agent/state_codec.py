@@ -50,6 +50,15 @@ def read_neighbour_view(data: bytes):
     return position, nbs["uav_id"].astype(np.int64), nbs["position"].copy()
 
 
+def read_record(data: bytes):
+    """(uav_id, tick, epoch, x, y, z, heading, subswarm_id, waypoint_index, mode) of our
+    layout, or None for any other (then use rclpy's deserializer)."""
+    if read_tick(data) is None:
+        return None
+    f = _HEAD.unpack_from(data, 4)
+    return (f[4], f[5], f[6], f[7], f[8], f[9], f[13], f[16], f[17], f[18])
+
+
 def stamp_ns(tick: int, step_s: float) -> int:
     return int(round(tick * step_s * 1e9))
 

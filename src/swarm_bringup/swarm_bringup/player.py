@@ -1,0 +1,93 @@
+"""play: republish a mission bag on its original topics, with its original timing.
+
+  play BAG [--rate R] [--loop] [--delay S]
+
+Every topic of the bag (/clock included, so nodes with use_sim_time follow the replay) is
+published with the QoS its recorder saw offered, message bytes unchanged; the gaps between
+messages are the recorded ones divided by --rate. A bag whose recorder was killed is
+reindexed first."""
+import argparse
+import sys
+import time
+
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from .bag import BagError, message_class, open_reader
+
+
+def rclpy_qos(conn) -> QoSProfile:
+    offered = conn.ext.offered_qos_profiles
+    if not offered:
+        return QoSProfile(depth=100)
+    q = offered[0]
+    reliability = (ReliabilityPolicy.BEST_EFFORT if q.reliability.name == "BEST_EFFORT"
+                   else ReliabilityPolicy.RELIABLE)
+    durability = (DurabilityPolicy.TRANSIENT_LOCAL if q.durability.name == "TRANSIENT_LOCAL"
+                  else DurabilityPolicy.VOLATILE)
+    return QoSProfile(depth=max(int(q.depth), 1), reliability=reliability, durability=durability)
+
+
+def play(bag, rate=1.0, loop=False, delay=1.0, log=print):
+    import rclpy
+    reader = open_reader(bag)
+    rclpy.init()
+    node = rclpy.create_node("bag_player")
+    try:
+        publishers = {}
+        for conn in reader.connections:
+            if conn.topic not in publishers:
+                publishers[conn.topic] = node.create_publisher(message_class(conn.msgtype), conn.topic,
+                                                               rclpy_qos(conn))
+        log(f"play: {bag}: {sum(c.msgcount for c in reader.connections)} messages on "
+            f"{len(publishers)} topics at rate {rate:g}")
+        end = time.monotonic() + delay                   # let subscribers discover the topics
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        count = 0
+        while True:
+            first = None
+            start = time.monotonic()
+            for conn, stamp, data in reader.messages():
+                if first is None:
+                    first = stamp
+                due = start + (stamp - first) / 1e9 / rate
+                wait = due - time.monotonic()
+                if wait > 0:
+                    time.sleep(wait)
+                publishers[conn.topic].publish(data)
+                count += 1
+            if not loop:
+                break
+        end = time.monotonic() + delay                   # let reliable readers take the tail
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        log(f"play: {count} messages published")
+        return count
+    finally:
+        reader.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("bag")
+    parser.add_argument("--rate", type=float, default=1.0)
+    parser.add_argument("--loop", action="store_true")
+    parser.add_argument("--delay", type=float, default=1.0, help="seconds to wait for subscribers before playing")
+    args = parser.parse_args(argv)
+    if args.rate <= 0:
+        print("play: error: --rate must be positive", file=sys.stderr)
+        return 2
+    try:
+        play(args.bag, args.rate, args.loop, args.delay)
+    except BagError as exc:
+        print(f"play: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        pass
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

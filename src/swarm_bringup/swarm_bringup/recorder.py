@@ -1,0 +1,224 @@
+"""recorder node: writes every mission topic to a rosbag2 bag with MCAP storage (rosbags).
+
+Subscribes raw (the bytes go to the bag untouched) to each topic of the mission as it appears
+in the graph, with the QoS its publishers offer; embeds every message definition so that
+Foxglove and rosbags decode swarm_msgs; adds 3-D markers for the planned routes
+(/mission/markers) and the UAVs (/swarm/markers) beside the terrain server's terrain and
+threat markers and /tf_static. Closes a chunk every flush_period_s, so a recorder killed
+with SIGKILL loses at most that much (`reindex BAG` closes such a bag). Ends by itself after
+the sim clock's last tick:
+  recorder --ros-args -p output_dir:=bags -p mission_name:=default
+"""
+import datetime
+import fnmatch
+import os
+import sys
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import ColorRGBA
+from swarm_msgs.msg import MissionPlan, Tick, UavState
+from visualization_msgs.msg import Marker, MarkerArray
+from geometry_msgs.msg import Point
+
+from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore
+
+TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
+PARAMETERS = {
+    "output_dir": ("bags", "directory the bag folder is created in"),
+    "bag_name": ("", "bag folder name (default: <UTC timestamp>_<mission_name>)"),
+    "mission_name": ("mission", "mission name, part of the bag name and its metadata"),
+    "topics": (TOPICS, "topic name patterns to record (fnmatch)"),
+    "flush_period_s": (1.0, "close an MCAP chunk at least this often, seconds"),
+    "marker_period_s": (1.0, "publish UAV markers into the bag this often, seconds"),
+    "formation_file": ("", "formation parameter file to embed in the bag's metadata"),
+    "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
+}
+PALETTE = [(0.12, 0.47, 0.71), (1.0, 0.5, 0.05), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16),
+           (0.58, 0.4, 0.74), (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.5, 0.5, 0.5)]
+
+
+def colour(index, alpha=1.0):
+    r, g, b = PALETTE[index % len(PALETTE)]
+    return ColorRGBA(r=r, g=g, b=b, a=alpha)
+
+
+class Recorder(Node):
+    def __init__(self):
+        super().__init__("recorder")
+        for key, (default, text) in PARAMETERS.items():
+            self.declare_parameter(key, default, ParameterDescriptor(description=text))
+        p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        name = p["bag_name"] or (datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+                                 + f"_{p['mission_name']}")
+        self.path = os.path.abspath(os.path.join(p["output_dir"], name))
+        os.makedirs(p["output_dir"], exist_ok=True)
+        self.store = swarm_typestore()
+        self.writer = open_writer(self.path)
+        self.writer.set_custom_data("mission_name", p["mission_name"])
+        if p["formation_file"]:
+            with open(p["formation_file"]) as handle:
+                self.writer.set_custom_data("formation_yaml", handle.read())
+        self.patterns = list(p["topics"])
+        self.flush_period = p["flush_period_s"]
+        self.stop_after_end = p["stop_after_end"]
+        self.connections = {}
+        self.subscriptions_by_topic = {}
+        self.counts = {}
+        self.latest_state = {}
+        self.ended_at = None
+        self.closed = False
+        self.last_flush = time.monotonic()
+        self.create_timer(0.5, self.discover)
+        self.create_timer(p["marker_period_s"], self.write_uav_markers)
+        self.create_timer(self.flush_period, self.flush)
+        self.discover()
+        self.get_logger().info(f"recording to {self.path}")
+
+    # --- topics -------------------------------------------------------------------------------
+    def discover(self):
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subscriptions_by_topic or not any(fnmatch.fnmatch(topic, p) for p in self.patterns):
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers or len(types) != 1:
+                continue
+            offered = publishers[0].qos_profile
+            volatile = any(i.qos_profile.durability == DurabilityPolicy.VOLATILE for i in publishers)
+            best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in publishers)
+            qos = QoSProfile(depth=5000,
+                             durability=DurabilityPolicy.VOLATILE if volatile else DurabilityPolicy.TRANSIENT_LOCAL,
+                             reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE)
+            type_name = types[0]
+            try:
+                msg_class = message_class(type_name)
+                self.connections[topic] = self.writer.add_connection(
+                    topic, type_name, typestore=self.store, offered_qos_profiles=[bag_qos(offered)])
+            except (KeyError, ImportError, AttributeError, ValueError) as exc:
+                self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
+                self.subscriptions_by_topic[topic] = None
+                continue
+            self.subscriptions_by_topic[topic] = self.create_subscription(
+                msg_class, topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
+
+    def on_message(self, topic, data):
+        if self.closed:
+            return
+        self._write(topic, data)
+        if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
+            self.latest_state[topic] = data
+        elif topic == "/mission/plan":
+            self._write_synthetic("/mission/markers", route_markers(deserialize_message(data, MissionPlan)),
+                                  latched=True)
+        elif topic == "/swarm/tick" and deserialize_message(data, Tick).window == 0:
+            self.ended_at = time.monotonic()
+
+    def _write(self, topic, data, stamp=None):
+        self.writer.write(self.connections[topic], stamp or time.time_ns(), data)
+        self.counts[topic] = self.counts.get(topic, 0) + 1
+
+    def _write_synthetic(self, topic, msg, latched=False):
+        if topic not in self.connections:
+            qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self.connections[topic] = self.writer.add_connection(
+                topic, "visualization_msgs/msg/MarkerArray", typestore=self.store,
+                offered_qos_profiles=[bag_qos(qos)])
+        self._write(topic, serialize_message(msg))
+
+    def write_uav_markers(self):
+        if self.closed or not self.latest_state:
+            return
+        states = [deserialize_message(d, UavState) for d in self.latest_state.values()]
+        self._write_synthetic("/swarm/markers", uav_markers(states))
+
+    def flush(self):
+        if self.closed:
+            return
+        flush_chunk(self.writer)
+        if self.stop_after_end and self.ended_at and time.monotonic() - self.ended_at > 2.0:
+            self.close()
+
+    def close(self):
+        if self.closed:
+            return
+        self.write_uav_markers()
+        self.closed = True
+        self.writer.close()
+        total = sum(self.counts.values())
+        self.get_logger().info(f"bag closed: {self.path} ({total} messages on {len(self.counts)} topics)")
+
+
+def route_markers(plan: MissionPlan) -> MarkerArray:
+    out = MarkerArray()
+    for i, route in enumerate(plan.routes):
+        line = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, ns="routes", id=i)
+        line.header = plan.header
+        line.scale.x = 120.0
+        line.color = colour(i)
+        line.points = [Point(x=w.position.x, y=w.position.y, z=w.position.z) for w in route.waypoints]
+        line.pose.orientation.w = 1.0
+        out.markers.append(line)
+    for i, target in enumerate(plan.targets):
+        sphere = Marker(type=Marker.SPHERE, action=Marker.ADD, ns="targets", id=i)
+        sphere.header = plan.header
+        sphere.pose.position = target
+        sphere.pose.orientation.w = 1.0
+        sphere.scale.x = sphere.scale.y = sphere.scale.z = 600.0
+        sphere.color = ColorRGBA(r=1.0, g=0.85, b=0.0, a=0.9)
+        out.markers.append(sphere)
+    depot = Marker(type=Marker.CUBE, action=Marker.ADD, ns="depot", id=0)
+    depot.header = plan.header
+    depot.pose.position = plan.depot
+    depot.pose.orientation.w = 1.0
+    depot.scale.x = depot.scale.y = depot.scale.z = 800.0
+    depot.color = ColorRGBA(r=1.0, g=1.0, b=1.0, a=0.9)
+    out.markers.append(depot)
+    return out
+
+
+def uav_markers(states) -> MarkerArray:
+    out = MarkerArray()
+    groups = {}
+    for s in states:
+        if s.mode not in (UavState.MODE_FINISHED, UavState.MODE_LOST):
+            groups.setdefault(s.subswarm_id, []).append(s)
+    stamp = max((s.header.stamp for s in states), key=lambda t: (t.sec, t.nanosec))
+    for sub, members in sorted(groups.items()):
+        m = Marker(type=Marker.SPHERE_LIST, action=Marker.ADD, ns="uavs", id=int(sub))
+        m.header.frame_id = "map"
+        m.header.stamp = stamp
+        m.pose.orientation.w = 1.0
+        m.scale.x = m.scale.y = m.scale.z = 60.0
+        m.color = colour(int(sub))
+        m.points = [Point(x=s.position.x, y=s.position.y, z=s.position.z) for s in members]
+        out.markers.append(m)
+    return out
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = Recorder()
+    except (BagError, OSError) as exc:
+        print(f"recorder: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    try:
+        while rclpy.ok() and not node.closed:
+            rclpy.spin_once(node, timeout_sec=0.2)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

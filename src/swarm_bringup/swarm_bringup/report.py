@@ -1,0 +1,290 @@
+"""report: report.html and PNG plots of a mission bag (a recorded run or a replay).
+
+  report BAG
+
+Terrain with threats, planned routes and flown tracks per sub-swarm; the cost/risk points of
+the triplets the plan uses (and which of them are Pareto-optimal); swarm metrics over time
+(neighbourhood size, threshold violations, violation magnitude, fan-out, from the recorded
+states with the offline metrics of 5.3.1); a summary: targets reached and when, plan cost
+and risk, simulated time, wall time per stage (stages.json, written by the launcher)."""
+import argparse
+import html
+import json
+import os
+import sys
+
+import numpy as np
+import yaml
+
+from .bag import BagError, open_reader
+
+
+class Recording:
+    """What the report reads from a bag."""
+
+    def __init__(self, bag_path):
+        from rclpy.serialization import deserialize_message
+        from swarm_msgs.msg import MissionPlan, UavLost, UavState
+        from uav_agent import state_codec
+        from visualization_msgs.msg import MarkerArray
+
+        reader = open_reader(bag_path)
+        self.path = bag_path
+        self.custom = {}
+        try:
+            self.custom = dict(reader.metadata.get("custom_data") or {})
+        except AttributeError:
+            pass
+        self.plan = None
+        self.terrain_markers = None
+        self.lost = []
+        states = {}
+        self.topics = {c.topic: c.msgtype for c in reader.connections}
+        for conn, stamp, data in reader.messages():
+            topic = conn.topic
+            if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
+                rec = state_codec.read_record(data)
+                if rec is None:
+                    m = deserialize_message(data, UavState)
+                    rec = (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z,
+                           m.heading, m.subswarm_id, m.waypoint_index, m.mode)
+                key = (rec[0], rec[1])
+                if key not in states or rec[2] >= states[key][2]:
+                    states[key] = rec
+            elif topic == "/mission/plan":
+                self.plan = deserialize_message(data, MissionPlan)
+            elif topic == "/terrain/markers":
+                self.terrain_markers = deserialize_message(data, MarkerArray)
+            elif topic == "/swarm/lost":
+                self.lost.append(deserialize_message(data, UavLost))
+        reader.close()
+        self.stages = {}
+        stages_path = os.path.join(bag_path, "stages.json")
+        if os.path.exists(stages_path):
+            with open(stages_path) as handle:
+                self.stages = json.load(handle)
+        self._arrays(states)
+
+    def _arrays(self, states):
+        if not states:
+            self.ticks = np.zeros(0, dtype=int)
+            self.num_uavs = 0
+            return
+        uavs = sorted({k[0] for k in states})
+        ticks = sorted({k[1] for k in states})
+        self.num_uavs = max(uavs) + 1
+        index = {t: i for i, t in enumerate(ticks)}
+        T, n = len(ticks), self.num_uavs
+        self.ticks = np.array(ticks)
+        self.position = np.full((T, n, 3), np.nan)
+        self.heading = np.zeros((T, n))
+        self.alive = np.zeros((T, n), dtype=bool)
+        self.waypoint = np.zeros((T, n), dtype=int)
+        self.subswarm = np.zeros(n, dtype=int)
+        for (uav, tick), rec in states.items():
+            i = index[tick]
+            self.position[i, uav] = rec[3:6]
+            self.heading[i, uav] = rec[6]
+            self.subswarm[uav] = rec[7]
+            self.waypoint[i, uav] = rec[8]
+            self.alive[i, uav] = rec[9] not in (4, 5)        # MODE_FINISHED, MODE_LOST
+        # a UAV keeps its last position (and is not alive) after it finished
+        for u in range(n):
+            last = None
+            for i in range(T):
+                if np.isnan(self.position[i, u, 0]):
+                    if last is not None:
+                        self.position[i, u] = self.position[last, u]
+                        self.waypoint[i, u] = self.waypoint[last, u]
+                else:
+                    last = i
+
+
+def _formation(recording):
+    from uav_agent.formation import Formation, formation_from_dict
+    text = recording.custom.get("formation_yaml")
+    if not text:
+        return Formation()
+    doc = yaml.safe_load(text) or {}
+    section = doc.get("/**") or next(iter(doc.values()), {})
+    return formation_from_dict(dict(section.get("ros__parameters", {})), where="bag formation")
+
+
+def _plot_map(rec, path):
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 8))
+    if rec.terrain_markers:
+        for m in rec.terrain_markers.markers:
+            if m.ns == "terrain" and m.points:
+                pts = np.array([(p.x, p.y, p.z) for p in m.points])
+                tri = np.arange(len(pts)).reshape(-1, 3)
+                ax.tripcolor(pts[:, 0], pts[:, 1], tri, pts[:, 2], cmap="terrain", shading="gouraud")
+            elif m.type == m.LINE_STRIP and m.points:
+                pts = np.array([(p.x, p.y) for p in m.points])
+                ax.plot(pts[:, 0], pts[:, 1], color=(m.color.r, m.color.g, m.color.b), lw=1.0)
+    colours = plt.cm.tab10(np.arange(10))
+    if rec.plan is not None:
+        for i, route in enumerate(rec.plan.routes):
+            pts = np.array([(w.position.x, w.position.y) for w in route.waypoints])
+            ax.plot(pts[:, 0], pts[:, 1], "--", color=colours[i % 10], lw=1.5,
+                    label=f"sub-swarm {route.subswarm_id}: {route.num_uavs} UAVs, targets "
+                          f"{list(route.target_ids)}")
+        t = np.array([(p.x, p.y) for p in rec.plan.targets])
+        if len(t):
+            ax.scatter(t[:, 0], t[:, 1], marker="*", s=120, color="gold", edgecolor="k", zorder=5)
+            for k, (x, y) in enumerate(t):
+                ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
+        ax.scatter([rec.plan.depot.x], [rec.plan.depot.y], marker="s", s=80, color="white",
+                   edgecolor="k", zorder=5)
+    if rec.num_uavs:
+        for u in range(0, rec.num_uavs, max(1, rec.num_uavs // 20)):
+            ax.plot(rec.position[:, u, 0], rec.position[:, u, 1], color=colours[rec.subswarm[u] % 10],
+                    lw=0.6, alpha=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (east), m")
+    ax.set_ylabel("y (north), m")
+    ax.set_title("Terrain, threats, planned routes (dashed) and flown tracks")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _plot_pareto(rec, path):
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    pts = np.array([(p.cost, p.risk) for p in rec.plan.triplets]) if rec.plan and rec.plan.triplets else np.zeros((0, 2))
+    if len(pts):
+        front = [i for i, (c, r) in enumerate(pts)
+                 if not any((c2 <= c and r2 <= r) and (c2 < c or r2 < r) for c2, r2 in pts)]
+        ax.scatter(pts[:, 0], pts[:, 1], s=25, label="triplets of the plan")
+        f = pts[sorted(front, key=lambda i: pts[i, 0])]
+        ax.plot(f[:, 0], f[:, 1], "r-o", ms=4, label="non-dominated")
+        ax.legend(fontsize=8)
+    ax.set_xlabel("cost (eq. 3.1)")
+    ax.set_ylabel("risk (eq. 3.2)")
+    ax.set_title("Cost and risk of the triplet paths used")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _plot_metrics(metrics, path):
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    t = metrics.time_s
+    axes[0].plot(t, metrics.neighbourhood_size)
+    axes[0].set_ylabel("neighbours / UAV")
+    axes[1].plot(t, metrics.violation_fraction)
+    axes[1].set_ylabel("violating pairs")
+    axes[2].plot(t, metrics.violation_magnitude)
+    axes[2].set_ylabel("violation, m")
+    for s in range(metrics.fan_out.shape[1]):
+        axes[3].plot(t, metrics.fan_out[:, s], label=f"sub-swarm {s}")
+    axes[3].set_ylabel("fan-out, m")
+    axes[3].legend(fontsize=7)
+    axes[3].set_xlabel("simulated time, s")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title("Swarm metrics (5.3.1) over time")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def arrivals(rec, step_s):
+    """Target id -> (sub-swarm, sim time the first UAV of its sub-swarm passed it)."""
+    out = {}
+    if rec.plan is None or not rec.num_uavs:
+        return out
+    for s, route in enumerate(rec.plan.routes):
+        members = np.flatnonzero(rec.subswarm == route.subswarm_id)
+        for k, w in enumerate(route.waypoints):
+            if w.target_id == w.TARGET_NONE or not len(members):
+                continue
+            passed = np.flatnonzero((rec.waypoint[:, members] > k).any(axis=1))
+            out[int(w.target_id)] = (int(route.subswarm_id),
+                                     float(rec.ticks[passed[0]] * step_s) if len(passed) else None)
+    return out
+
+
+def write_report(bag_path) -> str:
+    import matplotlib
+    matplotlib.use("Agg")
+    from uav_agent.metrics import swarm_metrics
+    rec = Recording(bag_path)
+    out_dir = os.path.join(bag_path, "report")
+    os.makedirs(out_dir, exist_ok=True)
+    formation = _formation(rec)
+    step_s = formation.simTimeInterval
+    images = []
+    _plot_map(rec, os.path.join(out_dir, "map.png"))
+    images.append(("map.png", "Terrain, threats, routes and tracks"))
+    if rec.plan is not None:
+        _plot_pareto(rec, os.path.join(out_dir, "pareto.png"))
+        images.append(("pareto.png", "Triplet cost and risk"))
+    summary = {}
+    if rec.num_uavs:
+        stride = max(1, len(rec.ticks) // 600)         # at most 600 samples of the metrics
+        sel = slice(None, None, stride)
+        metrics = swarm_metrics(rec.ticks[sel], rec.position[sel], rec.heading[sel], rec.alive[sel],
+                                rec.subswarm, formation.params(), step_s,
+                                formation.sameSubswarmNeighbours)
+        _plot_metrics(metrics, os.path.join(out_dir, "metrics.png"))
+        images.append(("metrics.png", "Swarm metrics"))
+        summary = metrics.summary()
+    reached = arrivals(rec, step_s)
+    rows = [("Mission", rec.custom.get("mission_name", rec.plan.mission_name if rec.plan else "?")),
+            ("UAVs", rec.num_uavs),
+            ("Simulated time", f"{rec.ticks[-1] * step_s:.0f} s" if len(rec.ticks) else "none"),
+            ("UAVs lost", ", ".join(str(m.uav_id) for m in rec.lost) or "none")]
+    if rec.plan is not None:
+        rows += [("Plan cost", f"{rec.plan.total_cost:.0f}"), ("Plan risk", f"{rec.plan.total_risk:.2f}"),
+                 ("Router generations", rec.plan.generations),
+                 ("Triplet cache hit rate", f"{rec.plan.cache_hit_rate:.1%}")]
+    for key, value in rec.stages.items():
+        if key.endswith("_s"):
+            rows.append((f"Wall time: {key[:-2]}", f"{value} s"))
+    if summary:
+        rows += [("Mean neighbourhood size", f"{summary['mean_neighbourhood_size']:.2f}"),
+                 ("Mean violation fraction", f"{summary['mean_violation_fraction']:.3f}"),
+                 ("Mean violation magnitude", f"{summary['mean_violation_magnitude_m']:.1f} m")]
+    target_rows = "".join(
+        f"<tr><td>{t}</td><td>{s}</td><td>{'not reached' if at is None else f'{at:.0f} s'}</td></tr>"
+        for t, (s, at) in sorted(reached.items()))
+    page = os.path.join(out_dir, "report.html")
+    with open(page, "w") as handle:
+        handle.write(
+            "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            f"<title>Mission report: {html.escape(str(rows[0][1]))}</title>"
+            "<style>body{font-family:sans-serif;margin:2em;max-width:1000px}"
+            "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px}"
+            "img{max-width:100%;border:1px solid #ddd;margin:1em 0}</style></head><body>"
+            f"<h1>Mission report: {html.escape(str(rows[0][1]))}</h1>"
+            f"<p>Bag: <code>{html.escape(os.path.abspath(bag_path))}</code></p>"
+            "<h2>Summary</h2><table>"
+            + "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
+            + "</table><h2>Targets</h2><table><tr><th>target</th><th>sub-swarm</th><th>reached at</th></tr>"
+            + target_rows + "</table>"
+            + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)
+            + "</body></html>")
+    with open(os.path.join(out_dir, "summary.json"), "w") as handle:
+        json.dump(dict(rows=[list(map(str, r)) for r in rows], targets=reached, metrics=summary), handle, indent=1)
+    return page
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("bag")
+    args = parser.parse_args(argv)
+    try:
+        print(write_report(args.bag))
+    except BagError as exc:
+        print(f"report: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

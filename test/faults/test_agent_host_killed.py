@@ -1,0 +1,61 @@
+"""Fault: an agent host killed (SIGKILL) mid-mission. The sim clock declares its UAVs lost
+within its ack timeout, the rest of the swarm flies on (removeUAV semantics: they drop the
+lost from their neighbourhoods), the loss is in the bag, and the simulation completes."""
+import json
+import os
+import re
+import time
+
+import yaml
+
+from swarm_bringup.bag import open_reader
+from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from uav_agent.scenarios import thesis_routes
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+FORMATION = os.path.join(ROOT, "config", "formation.yaml")
+
+
+def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
+    routes = thesis_routes(trunk_m=400.0, leg_m=600.0, legs=4)
+    (tmp_path / "routes.yaml").write_text(yaml.safe_dump({"routes": [
+        {"waypoints": r.tolist(), "num_uavs": n} for r, n in zip(routes, [8, 3, 3, 3, 3])]}))
+    env = isolated_ros_env()
+    common = ["--ros-args", "--params-file", FORMATION, "-p", "NumInitUavs:=20"]
+    recorder = NodeProcess("swarm_bringup", "recorder", [
+        "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=lost"], env=env,
+        log_path=str(tmp_path / "recorder.log"))
+    assert recorder.wait_for_log("recording to", 30.0)
+    clock = NodeProcess("sim_clock", "sim_clock", common + [
+        "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
+        "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))
+    hosts = [NodeProcess("uav_agent", "agent_host", common + [
+        "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
+        "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
+        env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
+    try:
+        assert clock.wait_for_log("simulation starts", 120.0), clock.log_text()
+        time.sleep(1.5)
+        assert clock.alive() and "simulation ended" not in clock.log_text()
+        killed_at = time.monotonic()
+        hosts[1].kill()
+        assert clock.wait_for_log("lost at tick", 30.0), clock.log_text()[-2000:]
+        declared_after = time.monotonic() - killed_at
+        clock.proc.wait(timeout=180)
+        assert clock.proc.returncode == 0, clock.log_text()[-3000:]
+        hosts[0].proc.wait(timeout=30)
+        assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
+    finally:
+        for p in [recorder, clock] + hosts:
+            p.stop()
+    summary = json.loads(re.search(r"simulation ended: (\{.*\})", clock.log_text()).group(1))
+    assert sorted(summary["lost"]) == list(range(10, 20))
+    assert declared_after < 3.0 + 5.0                   # the ack timeout plus slack
+    assert summary["sim_time_s"] > 60.0
+    reader = open_reader(str(tmp_path / "lost"))
+    lost = [c for c in reader.connections if c.topic == "/swarm/lost"]
+    states = [c for c in reader.connections if c.topic == "/swarm/uav_0/state"]
+    assert sum(c.msgcount for c in lost) == 10
+    ticks = max(int(data[4 + 24]) | int(data[4 + 25]) << 8 for _, _, data in reader.messages(connections=states))
+    reader.close()
+    assert ticks * 0.5 > 60.0                           # a survivor flew on well past the loss

@@ -1,0 +1,132 @@
+"""System tests of the main job: a short mission end to end (launcher, every node its own
+process, bag, report), a replay recorded again carrying the same UavState bytes, and the
+report page in headless Chromium."""
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from swarm_bringup.bag import open_reader
+from swarm_bringup.processes import NodeProcess, isolated_ros_env
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+MISSION = {
+    "name": "short", "depot": {"x": 6000.0, "y": 5000.0},
+    "targets": [{"x": 9000.0, "y": 8000.0, "demand": 1}, {"x": 4000.0, "y": 8500.0, "demand": 1},
+                {"x": 9500.0, "y": 4000.0, "demand": 1}],
+    "vehicles": {"capacity": 2}, "subswarm_uavs": [8, 6],
+    "weights": {"alpha": 1.0, "beta": 1.0, "delta": 1000.0, "lambda_kill": 3000.0, "omega": 1.0},
+    "router": {"population": 6, "generations": 3, "seed": 1},
+    "simulation": {"schedule": "warp", "duration_s": 900.0, "formation": {"swarmHeight": 1}},
+}
+THREATS = {"threats": [{"name": "t1", "x": 7000.0, "y": 9000.0, "antenna_height": 5.0,
+                        "detect_radius": 3000.0, "kill_radius": 1200.0, "lethality": 0.5}]}
+
+
+@pytest.fixture(scope="module")
+def mission_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mission")
+    (tmp / "threats.yaml").write_text(yaml.safe_dump(THREATS))
+    (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
+        terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
+        synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5,
+        threats_file=str(tmp / "threats.yaml"), clearance=60.0, hideability_radius=1000.0,
+        cache_dir=str(tmp / "cache"))}}))
+    (tmp / "mission.yaml").write_text(yaml.safe_dump(MISSION))
+    started = time.monotonic()
+    proc = subprocess.run(
+        [sys.executable, "-m", "swarm_bringup.mission", str(tmp / "mission.yaml"), "--planners", "2",
+         "--hosts", "2", "--terrain-config", str(tmp / "terrain.yaml"), "--bags", str(tmp / "bags"),
+         "--log-dir", str(tmp / "logs"), "--timeout", "170"],
+        cwd=ROOT, capture_output=True, text=True, timeout=200)
+    wall = time.monotonic() - started
+    bags = sorted((tmp / "bags").glob("*_short")) if (tmp / "bags").exists() else []
+    return dict(tmp=tmp, proc=proc, wall=wall, bag=str(bags[0]) if bags else None)
+
+
+def test_short_mission_end_to_end(mission_run):
+    proc = mission_run["proc"]
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert mission_run["wall"] < 180.0
+    assert "mission: report" in proc.stdout and mission_run["bag"]
+    assert os.path.exists(os.path.join(mission_run["bag"], "report", "report.html"))
+
+
+def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
+    from mcap.reader import make_reader
+    bag = mission_run["bag"]
+    reader = open_reader(bag)
+    topics = {c.topic: c for c in reader.connections}
+    counts = {c.topic: c.msgcount for c in reader.connections}
+    reader.close()
+    for needed in ("/mission/plan", "/swarm/tick", "/swarm/uav_0/state", "/tf_static",
+                   "/terrain/markers", "/mission/markers", "/swarm/markers", "/clock"):
+        assert counts.get(needed, 0) > 0, f"{needed} missing from the bag"
+    assert all(c.msgdef.data for c in topics.values())
+    mcap_file = [f for f in os.listdir(bag) if f.endswith(".mcap")][0]
+    with open(os.path.join(bag, mcap_file), "rb") as handle:
+        summary = make_reader(handle).get_summary()
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert "swarm_msgs/msg/UavState" in schemas and schemas["swarm_msgs/msg/UavState"].data
+    assert all(summary.schemas[ch.schema_id].data for ch in summary.channels.values())
+
+
+def state_messages(bag):
+    reader = open_reader(bag)
+    out = {}
+    for conn, _, data in reader.messages():
+        if conn.topic.startswith("/swarm/uav_") and conn.topic.endswith("/state"):
+            out.setdefault(conn.topic, []).append(bytes(data))
+    reader.close()
+    return out
+
+
+def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
+    env = isolated_ros_env()
+    recorder = NodeProcess("swarm_bringup", "recorder", [
+        "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=replay",
+        "-p", "mission_name:=replay"], env=env, log_path=str(tmp_path / "recorder.log"))
+    try:
+        assert recorder.wait_for_log("recording to", 30.0)
+        player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
+                                 "--rate", "20", "--delay", "3"], env=env, capture_output=True,
+                                text=True, timeout=300)
+        assert player.returncode == 0, player.stderr
+        assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
+    finally:
+        recorder.stop()
+    original = state_messages(mission_run["bag"])
+    replayed = state_messages(str(tmp_path / "replay"))
+    assert set(replayed) == set(original)
+    for topic, messages in original.items():
+        assert sorted(replayed[topic]) == sorted(messages), topic
+
+
+def chromium():
+    path = shutil.which("chromium")
+    if path is None and os.geteuid() == 0 and shutil.which("apt-get"):
+        subprocess.run(["apt-get", "install", "-y", "-q", "chromium"], check=False,
+                       capture_output=True, timeout=900)
+        path = shutil.which("chromium")
+    return path
+
+
+def test_report_page_renders_without_console_errors(mission_run, tmp_path):
+    browser = chromium()
+    assert browser, "Debian chromium is not installed and could not be installed with apt-get"
+    page = os.path.join(mission_run["bag"], "report", "report.html")
+    shot = tmp_path / "report.png"
+    proc = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu",
+                           "--enable-logging=stderr", "--v=0", "--window-size=1100,1600",
+                           f"--screenshot={shot}", f"file://{page}"],
+                          capture_output=True, text=True, timeout=120)
+    console = [line for line in proc.stderr.splitlines() if "CONSOLE" in line or "ERR_FILE_NOT_FOUND" in line]
+    assert not console, console
+    import matplotlib.image
+    pixels = matplotlib.image.imread(str(shot))
+    assert pixels.shape[0] > 100 and float(np.std(pixels[..., :3])) > 0.02, "blank screenshot"
