@@ -23,8 +23,10 @@
     cohesionWeight: 0.2       # rule r1
     separationWeight: 0.2     # rule r2
     targetWeight: 0.8         # rule r3 while synchronised (1.0 in warp)
-    speedGain: 0.5            # speed response to the along-track pull of the neighbours
+    speedGain: 2.0            # speed response to the summed along-track pull of the neighbours
     laneLookahead: 150.0      # pursuit look-ahead along the UAV's lane, m
+    captureRadius: 150.0      # a waypoint this near (plus the UAV's lane offset) counts as passed, m
+    ruleDeadband: 0.0         # r1 / r2 act only beyond this relative separation error
     neighbourRange: 3.0       # detection range, in b
     shadowAngle: 30.0         # a nearer neighbour shadows others within this angle, deg
     levelTolerance: 0.25      # a UAV this far behind (in b) still counts as level

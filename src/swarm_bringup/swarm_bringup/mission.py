@@ -165,7 +165,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
 
     announced = {}
     graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
-                                   lambda m: announced.__setitem__(m.planner_name, m), latched)
+                                   lambda m: announced.__setitem__(m.name, m), latched)
     for i in range(args.planners):
         graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
                                                 "-r", f"__node:=planner_{i}"], name=f"planner_{i}")

@@ -39,8 +39,9 @@ class Formation:
     separationWeight: float = 0.2   # r2
     targetWeight: float = 0.8       # r3 while synchronised (1.0 in warp)
     ruleDeadband: float = 0.0      # r1 / r2 act only beyond this relative separation error
-    speedGain: float = 0.5
+    speedGain: float = 2.0
     laneLookahead: float = 150.0    # m, pursuit look-ahead along the lane
+    captureRadius: float = 150.0    # m beyond its lane offset: the waypoint counts as passed
     neighbourRange: float = 3.0     # in b: farther UAVs are not detected
     shadowAngle: float = 30.0       # deg
     levelTolerance: float = 0.25    # in b: a UAV this far behind still counts as level
@@ -113,6 +114,7 @@ class Formation:
         p[m.P_TERRAIN] = 1.0 if (self.terrainFollowing and terrain is not None) else 0.0
         p[m.P_SPEED_GAIN] = self.speedGain
         p[m.P_DEADBAND] = self.ruleDeadband
+        p[m.P_CAPTURE] = self.captureRadius
         p[m.P_CLIMB_TAU] = self.climbTau
         p[m.P_TERRAIN_AHEAD] = self.terrainLookahead
         p[m.P_LEVEL_TOL] = self.levelTolerance

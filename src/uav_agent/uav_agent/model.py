@@ -61,7 +61,8 @@ P_X0 = 21             # terrain grid: map x of the south-west corner
 P_Y0 = 22
 P_CELL = 23           # terrain cell size, m
 P_DEADBAND = 24       # relative separation error the rules tolerate
-PARAM_SIZE = 25
+P_CAPTURE = 25        # waypoint capture radius, m (added to the UAV's lane offset)
+PARAM_SIZE = 26
 
 MAX_NEIGHBOURS = 13
 
@@ -296,13 +297,25 @@ def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
     elif abs(wrap_angle(heading - own[REF_HEADING])) > params[P_SYNC_ANGLE]:
         events |= EVENT_HEADING
 
-    # Waypoint passage: the UAV crossed the plane through waypoint k normal to its leg.
+    # Waypoint passage: the UAV crossed the bisector plane of the turn at waypoint k (the
+    # plane normal to its leg at the last waypoint, or where the route reverses). A plane
+    # normal to the incoming leg alone is never crossed by a UAV that cuts a sharp corner),
+    # or came within the capture radius of it (beyond its lane offset): a turn sharper than
+    # the UAV can fly would otherwise leave it orbiting the waypoint.
     while k < n_route:
         ax, ay = route[k - 1, 0], route[k - 1, 1]
         bx, by = route[k, 0], route[k, 1]
         length = math.hypot(bx - ax, by - ay)
         ux, uy = ((bx - ax) / length, (by - ay) / length) if length > 1e-9 else (1.0, 0.0)
-        if (nx - bx) * ux + (ny - by) * uy < 0.0:
+        if k + 1 < n_route:
+            cx2, cy2 = route[k + 1, 0] - bx, route[k + 1, 1] - by
+            nlen = math.hypot(cx2, cy2)
+            if nlen > 1e-9:
+                sx2, sy2 = ux + cx2 / nlen, uy + cy2 / nlen
+                if math.hypot(sx2, sy2) > 0.1:
+                    ux, uy = sx2, sy2
+        near = math.hypot(nx - bx, ny - by) < params[P_CAPTURE] + abs(lane)
+        if (nx - bx) * ux + (ny - by) * uy < 0.0 and not near:
             break
         if route[k, 2] != 0.0:
             out[TURNS] += 1.0
