@@ -18,7 +18,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 MISSION = {
     "name": "short", "depot": {"x": 6000.0, "y": 5000.0},
     "targets": [{"x": 9000.0, "y": 8000.0, "demand": 1}, {"x": 4000.0, "y": 8500.0, "demand": 1},
-                {"x": 9500.0, "y": 4000.0, "demand": 1}],
+                {"x": 9500.0, "y": 4000.0, "demand": 1}, {"x": 3000.0, "y": 4000.0, "demand": 1}],
     "vehicles": {"capacity": 2}, "subswarm_uavs": [8, 6],
     "weights": {"alpha": 1.0, "beta": 1.0, "delta": 1000.0, "lambda_kill": 3000.0, "omega": 1.0},
     "router": {"population": 6, "generations": 3, "seed": 1},

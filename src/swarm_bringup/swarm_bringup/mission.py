@@ -81,7 +81,8 @@ class Graph:
     def check(self, allowed_exits=()):
         """Raise with the log of any process that died (except those allowed to finish)."""
         for p in self.procs:
-            if not p.alive() and p not in allowed_exits and p.proc.returncode is not None:
+            code = p.proc.poll()
+            if code is not None and (p not in allowed_exits or code != 0):
                 raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; "
                                     f"its log ({p.log_path}):\n{p.log_text()[-4000:]}")
         if time.monotonic() > self.deadline:

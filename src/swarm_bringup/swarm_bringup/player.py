@@ -10,7 +10,7 @@ import argparse
 import sys
 import time
 
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .bag import BagError, message_class, open_reader
 
@@ -24,7 +24,10 @@ def rclpy_qos(conn) -> QoSProfile:
                    else ReliabilityPolicy.RELIABLE)
     durability = (DurabilityPolicy.TRANSIENT_LOCAL if q.durability.name == "TRANSIENT_LOCAL"
                   else DurabilityPolicy.VOLATILE)
-    return QoSProfile(depth=max(int(q.depth), 1), reliability=reliability, durability=durability)
+    # KEEP_ALL: at --rate > 1 a reader may lag; a reliable writer then waits for it instead
+    # of overwriting samples it has not delivered
+    return QoSProfile(depth=max(int(q.depth), 1), history=HistoryPolicy.KEEP_ALL,
+                      reliability=reliability, durability=durability)
 
 
 def play(bag, rate=1.0, loop=False, delay=1.0, log=print):

@@ -19,7 +19,7 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import ColorRGBA
 from swarm_msgs.msg import MissionPlan, Tick, UavState
@@ -72,6 +72,7 @@ class Recorder(Node):
         self.counts = {}
         self.latest_state = {}
         self.ended_at = None
+        self.last_message = time.monotonic()
         self.closed = False
         self.last_flush = time.monotonic()
         self.create_timer(0.5, self.discover)
@@ -91,7 +92,7 @@ class Recorder(Node):
             offered = publishers[0].qos_profile
             volatile = any(i.qos_profile.durability == DurabilityPolicy.VOLATILE for i in publishers)
             best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in publishers)
-            qos = QoSProfile(depth=5000,
+            qos = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_ALL,
                              durability=DurabilityPolicy.VOLATILE if volatile else DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE)
             type_name = types[0]
@@ -109,6 +110,7 @@ class Recorder(Node):
     def on_message(self, topic, data):
         if self.closed:
             return
+        self.last_message = time.monotonic()
         self._write(topic, data)
         if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
             self.latest_state[topic] = data
@@ -141,7 +143,8 @@ class Recorder(Node):
         if self.closed:
             return
         flush_chunk(self.writer)
-        if self.stop_after_end and self.ended_at and time.monotonic() - self.ended_at > 2.0:
+        # after the last tick, close once the other topics' queues have run dry too
+        if self.stop_after_end and self.ended_at and time.monotonic() - self.last_message > 2.0:
             self.close()
 
     def close(self):

@@ -77,7 +77,17 @@ def routes_from_plan(plan):
     """(routes, sizes) of a MissionPlan: one waypoint list per sub-swarm route."""
     if not plan.routes:
         raise SwarmInputError(f"mission plan '{plan.mission_name}' has no routes")
-    routes = [[(w.position.x, w.position.y) for w in r.waypoints] for r in plan.routes]
+    depot = (plan.depot.x, plan.depot.y)
+    routes = []
+    for r in plan.routes:
+        points = [(w.position.x, w.position.y) for w in r.waypoints]
+        # every sub-swarm takes off from and returns to the mission's depot itself (the
+        # planner's paths start and end at the centre of the depot's cell)
+        if not points or np.hypot(points[0][0] - depot[0], points[0][1] - depot[1]) > 1.0:
+            points.insert(0, depot)
+        if np.hypot(points[-1][0] - depot[0], points[-1][1] - depot[1]) > 1.0:
+            points.append(depot)
+        routes.append(points)
     sizes = [int(r.num_uavs) for r in plan.routes]
     return routes, sizes
 
