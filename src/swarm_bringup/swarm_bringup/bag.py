@@ -148,9 +148,10 @@ def reindex(bag_dir) -> dict:
             recovered[conn.topic] = recovered.get(conn.topic, 0) + 1
         reader.close()
         writer.close()
-        os.replace(os.path.join(tmp_dir, os.path.basename(tmp_dir) + "_0.mcap"), path)
+        written = mcap_files(tmp_dir)[0]
+        os.replace(written, path)
         with open(os.path.join(tmp_dir, "metadata.yaml")) as handle:
-            meta = handle.read().replace(os.path.basename(tmp_dir) + "_0.mcap", os.path.basename(path))
+            meta = handle.read().replace(os.path.basename(written), os.path.basename(path))
         with open(os.path.join(bag_dir, "metadata.yaml"), "w") as handle:
             handle.write(meta)
         shutil.rmtree(tmp_dir, ignore_errors=True)
@@ -189,3 +190,7 @@ def main(argv=None):
         return 2
     print(f"reindex: {args.bag}: recovered {sum(counts.values())} messages on {len(counts)} topics")
     return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
