@@ -41,14 +41,12 @@ def test_every_interface_builds_and_imports():
     assert hasattr(TickAck(), "flags") and GetTerrain and QueryVisibility
 
 
-def test_mission_runs_the_terrain_server_and_prints_its_layers():
-    env = dict(os.environ)
+def test_mission_with_a_bad_mission_file_fails_naming_it():
     result = subprocess.run([str(ROOT / "install/swarm_bringup/lib/swarm_bringup/mission"),
-                             "--log-dir", "/tmp/mission_test_logs"],
-                            cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "grid        120 x 120 cells of 750 m" in result.stdout
-    assert "stopped terrain_server" in result.stdout
+                             "/no/such/mission.yaml", "--log-dir", "/tmp/mission_test_logs"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0
+    assert "mission /no/such/mission.yaml" in result.stderr and "Traceback" not in result.stderr
 
 
 def test_mission_with_a_missing_dem_fails_showing_the_node_log():

@@ -28,6 +28,9 @@ class Mission:
         return np.vstack([np.asarray(self.depot, float)[None, :], self.targets])
 
 
+ROUTER_KEYS = {"population": 2, "generations": 0, "seed": 0}   # each with its least value
+
+
 def _num(value, where):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
         raise MissionError(f"{where}: expected a finite number, got {value!r}")
@@ -81,5 +84,15 @@ def load_mission(path) -> Mission:
             raise MissionError(f"{where}: weights.{k}: unknown weight")
         if _num(v, f"{where}: weights.{k}") < 0:
             raise MissionError(f"{where}: weights.{k}: must be >= 0")
-    return Mission(str(doc["name"]), depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   {k: float(v) for k, v in weights.items()}, dict(doc.get("router") or {}))
+    router = doc.get("router") or {}
+    if not isinstance(router, dict):
+        raise MissionError(f"{where}: router: expected a mapping of population, generations, seed")
+    for k, v in router.items():
+        if k not in ROUTER_KEYS:
+            raise MissionError(f"{where}: router.{k}: unknown setting (known: {', '.join(ROUTER_KEYS)})")
+        if isinstance(v, bool) or not isinstance(v, int) or not ROUTER_KEYS[k] <= v <= 10**9:
+            raise MissionError(f"{where}: router.{k}: expected an integer >= {ROUTER_KEYS[k]}, got {v!r}")
+    if not isinstance(doc["name"], str) or not doc["name"]:
+        raise MissionError(f"{where}: name: expected a non-empty string, got {doc['name']!r}")
+    return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
+                   {k: float(v) for k, v in weights.items()}, dict(router))

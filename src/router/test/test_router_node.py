@@ -77,8 +77,9 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
             assert all(len(r.target_ids) <= 3 for r in plan.routes)
             assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in plan.routes)
             assert abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
+            assert router.wait_for_log("plan published", 30.0)      # logged just after publishing
             log = router.log_text()
-            assert "generation 3/3" in log and "plan published" in log
+            assert "generation 3/3" in log
             assert "prefetched=" in log
             assert os.listdir(tmp_path / "triplets")                       # cache persisted
         finally:

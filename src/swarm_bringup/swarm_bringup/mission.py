@@ -53,9 +53,22 @@ def read_mission(path):
     with open(path) as handle:
         doc = yaml.safe_load(handle) or {}
     sim = doc.get("simulation") or {}
+    where = f"mission {path}: simulation"
     if not isinstance(sim, dict) or set(sim) - SIMULATION_KEYS:
-        raise MissionFailed(f"{path}: simulation: expected a mapping with keys {sorted(SIMULATION_KEYS)}, "
-                            f"got {sim!r}")
+        raise MissionFailed(f"{where}: expected a mapping with keys {sorted(SIMULATION_KEYS)}, got {sim!r}")
+    if sim.get("schedule", "warp") not in ("warp", "lockstep"):
+        raise MissionFailed(f"{where}.schedule: expected warp or lockstep, got {sim['schedule']!r}")
+    duration = sim.get("duration_s", 7200.0)
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0 < duration < 1e7:
+        raise MissionFailed(f"{where}.duration_s: expected seconds > 0, got {duration!r}")
+    formation = sim.get("formation") or {}
+    if not isinstance(formation, dict):
+        raise MissionFailed(f"{where}.formation: expected a mapping of formation parameters")
+    from uav_agent.formation import SwarmInputError, formation_from_dict
+    try:
+        formation_from_dict(formation, where="values")
+    except SwarmInputError as exc:
+        raise MissionFailed(f"{where}.formation: {exc}") from None
     return mission, doc, sim
 
 

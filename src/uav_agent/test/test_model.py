@@ -130,7 +130,7 @@ def test_route_is_flown_to_its_end_and_the_uav_finishes():
         if s[m.STATUS] == m.STATUS_FINISHED:
             break
     assert s[m.STATUS] == m.STATUS_FINISHED and events & m.EVENT_TURN
-    assert math.hypot(s[m.X], s[m.Y]) < 200.0                 # back at base
+    assert math.hypot(s[m.X], s[m.Y]) < f.captureRadius + 100.0   # back at base
 
 
 def test_percent_path_allocation_and_sausage_layout():

@@ -222,3 +222,19 @@ class AgentCore:
     def _served(self, published, flags):
         self.grant = None
         return published, Ack(self.tick, flags, int(self.state[m.TURNS]))
+
+
+def warm_up(setup: SwarmSetup) -> None:
+    """Compile the model's kernels (numba) before the agents report ready: a first SYNC step
+    that compiles for seconds would look like a lost agent to the sim clock."""
+    core = AgentCore(0, setup)
+    ids = np.full(m.MAX_NEIGHBOURS, -1, dtype=np.int64)
+    req = np.zeros(m.MAX_NEIGHBOURS)
+    for mode in (m.MODE_SYNC, m.MODE_TURN_SYNC):
+        m.neighbourhood(0, core.state, mode, core.nb_ids, core.nb_req, core.nb_count, EMPTY_POS,
+                        EMPTY_IDS, EMPTY_COUNT, EMPTY_CARRIED, core.removed, core._subswarm_all,
+                        core._same, setup.params, ids, req)
+    out = np.empty(m.STATE_SIZE)
+    for mode in (m.MODE_WARP, m.MODE_SYNC):
+        m.step(core.state, EMPTY_POS, core.nb_req, core.nb_count, mode, core.route, core.n_route,
+               setup.params, setup.terrain, out)

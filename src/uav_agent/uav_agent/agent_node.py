@@ -27,7 +27,7 @@ from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from swarm_msgs.srv import GetTerrain
 
 from . import model as m
-from .agent import AgentCore
+from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
 from . import state_codec
 from .ros_io import (PLAN_QOS, TICK_QOS, ack_qos, elevation_from_response, message_view,
@@ -148,6 +148,7 @@ class AgentHost(Node):
         terrain = self._terrain(p["terrain_service"], p["terrain_timeout"])
         t0 = time.perf_counter()
         self.setup = build_swarm(formation, routes, terrain, sizes)
+        warm_up(self.setup)
         n = self.setup.num_uavs
         if single:
             if not 0 <= p["uav_id"] < n:
@@ -166,7 +167,7 @@ class AgentHost(Node):
         self.get_logger().info(
             f"flying UAVs {self.uavs[0]}..{self.uavs[-1]} of {n} in {len(self.setup.route_len)} "
             f"sub-swarms ({'terrain following' if terrain is not None else 'flat ground'}); "
-            f"set-up {time.perf_counter() - t0:.1f} s; ready")
+            f"set-up and kernels {time.perf_counter() - t0:.1f} s; ready")
 
     def _routes(self, p):
         if p["routes_file"]:

@@ -1,0 +1,101 @@
+"""Fault: a planner killed (SIGKILL) while it solves. The router re-dispatches its goal to
+the other planner and the final plan equals the plan of a fault-free run with the same
+seeds: no triplet is lost, none is solved differently."""
+import os
+import textwrap
+
+import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from swarm_msgs.msg import MissionPlan
+
+from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TERRAIN = """
+terrain_server:
+  ros__parameters:
+    terrain_source: synthetic
+    cell_size: 750.0
+    synthetic_rows: 60
+    synthetic_cols: 60
+    synthetic_seed: 5
+    threats_file: ""
+    hideability_radius: 3000.0
+    cache_dir: {cache}
+"""
+MISSION = """
+name: faults
+depot: {x: 4000.0, y: 4000.0}
+targets:
+  - {x: 12000.0, y: 30000.0}
+  - {x: 25000.0, y: 38000.0}
+  - {x: 40000.0, y: 30000.0}
+  - {x: 38000.0, y: 12000.0}
+  - {x: 20000.0, y: 16000.0}
+  - {x: 30000.0, y: 24000.0}
+vehicles: {capacity: 3}
+subswarm_uavs: [10, 10, 10]
+router: {population: 6, generations: 3, seed: 2}
+"""
+
+
+def plan_once(tmp, kill_after_first_job):
+    env = isolated_ros_env()
+    (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
+    (tmp / "mission.yaml").write_text(textwrap.dedent(MISSION))
+    procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
+                         env=env, log_path=str(tmp / "terrain.log"))]
+    for k in range(2):
+        procs.append(NodeProcess("path_planner", "planner", [
+            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"],
+            env=env, log_path=str(tmp / f"planner_{k}.log")))
+    with in_ros_env(env):
+        rclpy.init()
+        node = rclpy.create_node("fault_test")
+        try:
+            for p in procs[1:]:
+                assert p.wait_for_log("ready:", timeout=300), p.log_text()
+            router = NodeProcess("router", "router", [
+                "--ros-args", "-p", f"mission_file:={tmp / 'mission.yaml'}",
+                "-p", f"cache_dir:={tmp / 'triplets'}", "-p", "min_planners:=2"],
+                env=env, log_path=str(tmp / "router.log"))
+            procs.append(router)
+            if kill_after_first_job:
+                for _ in range(3000):
+                    if "job " in procs[2].log_text() or not router.alive():
+                        break
+                    rclpy.spin_once(node, timeout_sec=0.05)
+                assert "job " in procs[2].log_text(), router.log_text()[-2000:]
+                procs[2].kill()                     # SIGKILL while the pool keeps it busy
+            plans = []
+            latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
+            for _ in range(6000):
+                rclpy.spin_once(node, timeout_sec=0.05)
+                if plans or not router.alive():
+                    break
+            assert plans, router.log_text()[-3000:]
+            return plans[0], router.log_text()
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+            for p in procs:
+                p.stop()
+
+
+def routes_of(plan):
+    return [(list(r.target_ids), [(round(w.position.x, 6), round(w.position.y, 6)) for w in r.waypoints],
+             round(r.cost, 6)) for r in plan.routes]
+
+
+def test_killed_planner_changes_nothing_in_the_plan(tmp_path):
+    (tmp_path / "clean").mkdir()
+    (tmp_path / "fault").mkdir()
+    clean, _ = plan_once(tmp_path / "clean", kill_after_first_job=False)
+    faulty, log = plan_once(tmp_path / "fault", kill_after_first_job=True)
+    assert "re-dispatch" in log or "redispatched=" in log
+    assert routes_of(faulty) == routes_of(clean)
+    assert abs(faulty.total_cost - clean.total_cost) < 1e-6
+    served = sorted(t for r in faulty.routes for t in r.target_ids)
+    assert served == list(range(6))                 # zero lost triplets: every target planned
