@@ -1,9 +1,12 @@
-"""Fault: a planner killed (SIGKILL) while it solves. The router re-dispatches its goal to
-the other planner and the final plan equals the plan of a fault-free run with the same
-seeds: no triplet is lost, none is solved differently."""
+"""Faults during planning. A planner killed (SIGKILL) while it solves: the router
+re-dispatches its goal to the other planner and the final plan equals the plan of a
+fault-free run with the same seeds (no triplet lost, none solved differently). The terrain
+server killed and restarted mid-plan: it loads its layers from its cache, and the planners
+and the router carry on to the same plan."""
 import os
 import textwrap
 
+import pytest
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import MissionPlan
@@ -39,7 +42,7 @@ router: {population: 6, generations: 3, seed: 2}
 """
 
 
-def plan_once(tmp, kill_after_first_job):
+def plan_once(tmp, kill_after_first_job=False, restart_terrain=False):
     env = isolated_ros_env()
     (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
     (tmp / "mission.yaml").write_text(textwrap.dedent(MISSION))
@@ -60,6 +63,13 @@ def plan_once(tmp, kill_after_first_job):
                 "-p", f"cache_dir:={tmp / 'triplets'}", "-p", "min_planners:=2"],
                 env=env, log_path=str(tmp / "router.log"))
             procs.append(router)
+            if restart_terrain:
+                procs[0].kill()
+                procs[0] = NodeProcess("terrain_server", "terrain_server", [
+                    "--ros-args", "--params-file", str(tmp / "terrain.yaml")], env=env,
+                    log_path=str(tmp / "terrain_restarted.log"))
+                assert procs[0].wait_for_log("ready: serving", 120.0), procs[0].log_text()
+                assert "layers loaded from cache" in procs[0].log_text()
             if kill_after_first_job:
                 for _ in range(3000):
                     if "job " in procs[2].log_text() or not router.alive():
@@ -89,13 +99,22 @@ def routes_of(plan):
              round(r.cost, 6)) for r in plan.routes]
 
 
-def test_killed_planner_changes_nothing_in_the_plan(tmp_path):
-    (tmp_path / "clean").mkdir()
+@pytest.fixture(scope="module")
+def clean(tmp_path_factory):
+    return plan_once(tmp_path_factory.mktemp("clean"))[0]
+
+
+def test_killed_planner_changes_nothing_in_the_plan(tmp_path, clean):
     (tmp_path / "fault").mkdir()
-    clean, _ = plan_once(tmp_path / "clean", kill_after_first_job=False)
     faulty, log = plan_once(tmp_path / "fault", kill_after_first_job=True)
     assert "re-dispatch" in log or "redispatched=" in log
     assert routes_of(faulty) == routes_of(clean)
     assert abs(faulty.total_cost - clean.total_cost) < 1e-6
     served = sorted(t for r in faulty.routes for t in r.target_ids)
     assert served == list(range(6))                 # zero lost triplets: every target planned
+
+
+def test_terrain_server_restarted_mid_plan(tmp_path, clean):
+    (tmp_path / "restart").mkdir()
+    restarted, _ = plan_once(tmp_path / "restart", restart_terrain=True)
+    assert routes_of(restarted) == routes_of(clean)

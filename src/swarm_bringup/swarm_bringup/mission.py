@@ -11,6 +11,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import sys
 import time
 
@@ -226,8 +227,14 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     return match.group(1)
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     args = parse_args(argv)
+    # SIGTERM (a supervisor, a test's timeout) stops the mission like Ctrl-C: every node stopped
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         return run_mission(args)
     except MissionFailed as exc:

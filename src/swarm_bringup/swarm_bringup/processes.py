@@ -3,6 +3,7 @@
 Used by the mission launcher and by the system tests: every node runs as its own process,
 exactly the file `ros2 run <pkg> <exe>` would start, with its output in a log file."""
 import contextlib
+import ctypes
 import os
 import random
 import shutil
@@ -51,6 +52,16 @@ def executable(package, name):
                             "run `make setup` and source install/setup.bash")
 
 
+def _die_with_parent():
+    """In the child before exec: SIGTERM it when the process that started it dies, so that a
+    launcher killed outright (SIGKILL, a test's timeout) leaves no node running."""
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)           # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 class NodeProcess:
     """One node executable as a child process, output to `log_path`."""
 
@@ -61,7 +72,7 @@ class NodeProcess:
         self._log = open(self.log_path, "wb")
         self.proc = subprocess.Popen([executable(package, name), *args], env=env, cwd=cwd,
                                      stdout=self._log, stderr=subprocess.STDOUT,
-                                     start_new_session=True)
+                                     start_new_session=True, preexec_fn=_die_with_parent)
 
     @property
     def pid(self):
