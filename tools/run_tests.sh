@@ -10,5 +10,6 @@ status=0
 colcon --log-base log test --executor sequential --event-handlers console_direct- console_cohesion+ \
   --pytest-args -q -p no:cacheprovider || status=1
 colcon test-result --verbose --test-result-base build || status=1
-SWARM_FUZZ_SCALE=${SWARM_FUZZ_SCALE:-0.2} python -m pytest -q -p no:cacheprovider test/ || status=1
+# the two-host test (network namespaces, root) runs in `make test-faults` only
+SWARM_FUZZ_SCALE=${SWARM_FUZZ_SCALE:-0.2} python -m pytest -q -p no:cacheprovider -m "not netns" test/ || status=1
 exit $status

@@ -42,8 +42,13 @@ router: {population: 6, generations: 3, seed: 2}
 """
 
 
-def plan_once(tmp, kill_after_first_job=False, restart_terrain=False):
-    env = isolated_ros_env()
+def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=None,
+              env_remote=None, planner_wrapper=()):
+    """One planning run; env_local / env_remote adapt the environment of the nodes in this
+    namespace and of the planners (run through planner_wrapper, e.g. another netns)."""
+    base = isolated_ros_env()
+    env = env_local(base) if env_local else base
+    planner_env = env_remote(base) if env_remote else env
     (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
     (tmp / "mission.yaml").write_text(textwrap.dedent(MISSION))
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
@@ -51,7 +56,7 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False):
     for k in range(2):
         procs.append(NodeProcess("path_planner", "planner", [
             "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"],
-            env=env, log_path=str(tmp / f"planner_{k}.log")))
+            env=planner_env, log_path=str(tmp / f"planner_{k}.log"), wrapper=planner_wrapper))
     with in_ros_env(env):
         rclpy.init()
         node = rclpy.create_node("fault_test")

@@ -64,6 +64,18 @@ def open_writer(path):
     return writer
 
 
+def write_fast(writer, connection, timestamp, data):
+    """Writer.write without its check that the connection is registered (a scan comparing
+    the NamedTuples of every connection: most of the recorder's time with 90 topics). The
+    bookkeeping close() needs is kept."""
+    writer.storage.write(connection, timestamp, data)
+    writer.counts[connection.id] += 1
+    if timestamp < writer.min_timestamp:
+        writer.min_timestamp = timestamp
+    if timestamp > writer.max_timestamp:
+        writer.max_timestamp = timestamp
+
+
 def flush_chunk(writer):
     """Close the pending MCAP chunk and push it to disk, so that a recorder killed at any
     moment loses at most what arrived since (rosbags closes chunks only at 1 MiB)."""

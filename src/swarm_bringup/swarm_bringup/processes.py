@@ -65,12 +65,13 @@ def _die_with_parent():
 class NodeProcess:
     """One node executable as a child process, output to `log_path`."""
 
-    def __init__(self, package, name, args=(), env=None, log_path=None, cwd=None):
+    def __init__(self, package, name, args=(), env=None, log_path=None, cwd=None, wrapper=()):
+        """wrapper: a command that runs the node, e.g. ("ip", "netns", "exec", "ns1")."""
         self.label = f"{package}/{name}"
         self.log_path = log_path or f"/tmp/{package}_{name}_{os.getpid()}.log"
         os.makedirs(os.path.dirname(os.path.abspath(self.log_path)), exist_ok=True)
         self._log = open(self.log_path, "wb")
-        self.proc = subprocess.Popen([executable(package, name), *args], env=env, cwd=cwd,
+        self.proc = subprocess.Popen([*wrapper, executable(package, name), *args], env=env, cwd=cwd,
                                      stdout=self._log, stderr=subprocess.STDOUT,
                                      start_new_session=True, preexec_fn=_die_with_parent)
 

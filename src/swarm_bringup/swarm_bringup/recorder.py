@@ -19,14 +19,14 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import ColorRGBA
 from swarm_msgs.msg import MissionPlan, Tick, UavState
 from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
-from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore
+from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
 PARAMETERS = {
@@ -92,7 +92,8 @@ class Recorder(Node):
             offered = publishers[0].qos_profile
             volatile = any(i.qos_profile.durability == DurabilityPolicy.VOLATILE for i in publishers)
             best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in publishers)
-            qos = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_ALL,
+            # KEEP_LAST, deep: KEEP_ALL would let a busy recorder throttle the swarm itself
+            qos = QoSProfile(depth=5000,
                              durability=DurabilityPolicy.VOLATILE if volatile else DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE)
             type_name = types[0]
@@ -121,7 +122,7 @@ class Recorder(Node):
             self.ended_at = time.monotonic()
 
     def _write(self, topic, data, stamp=None):
-        self.writer.write(self.connections[topic], stamp or time.time_ns(), data)
+        write_fast(self.writer, self.connections[topic], stamp or time.time_ns(), data)
         self.counts[topic] = self.counts.get(topic, 0) + 1
 
     def _write_synthetic(self, topic, msg, latched=False):

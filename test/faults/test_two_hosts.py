@@ -1,0 +1,80 @@
+"""Two hosts: the planners in their own network namespace, joined to the default one by a
+veth pair (made here, inside the test's sandbox), DDS discovery across that link (static
+peers, UDP only so nothing crosses through shared memory); the terrain server and the router
+in the default namespace. The plan equals the single-host plan; then with 10 % packet loss
+on the link (tc netem) it still completes and still equals it."""
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from test_planner_killed import plan_once, routes_of
+
+NS = f"swarm_ns_{os.getpid()}"
+HOST_IP, NS_IP = "10.77.0.1", "10.77.0.2"
+pytestmark = pytest.mark.netns
+
+
+def sh(*cmd, ns=None):
+    full = (["ip", "netns", "exec", ns] if ns else []) + list(cmd)
+    subprocess.run(full, check=True, capture_output=True, timeout=30)
+
+
+@pytest.fixture
+def link():
+    if os.geteuid() != 0 or not shutil.which("ip") or not shutil.which("tc"):
+        pytest.fail("needs root and iproute2 (ip, tc) to build the two-host link")
+    sh("ip", "netns", "add", NS)
+    try:
+        sh("ip", "link", "add", "swveth0", "type", "veth", "peer", "name", "swveth1")
+        sh("ip", "link", "set", "swveth1", "netns", NS)
+        sh("ip", "addr", "add", f"{HOST_IP}/24", "dev", "swveth0")
+        sh("ip", "link", "set", "swveth0", "up")
+        sh("ip", "addr", "add", f"{NS_IP}/24", "dev", "swveth1", ns=NS)
+        sh("ip", "link", "set", "swveth1", "up", ns=NS)
+        sh("ip", "link", "set", "lo", "up", ns=NS)
+        yield NS
+    finally:
+        subprocess.run(["ip", "link", "del", "swveth0"], capture_output=True)
+        subprocess.run(["ip", "netns", "del", NS], capture_output=True)
+
+
+def two_host_env(env, peer):
+    env = dict(env)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+    env["ROS_STATIC_PEERS"] = peer
+    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
+    return env
+
+
+SPLIT = dict(env_local=lambda e: two_host_env(e, NS_IP), env_remote=lambda e: two_host_env(e, HOST_IP))
+
+
+@pytest.fixture(scope="module")
+def single(tmp_path_factory):
+    return plan_once(tmp_path_factory.mktemp("single"))[0]
+
+
+def test_planners_on_another_host(tmp_path, link, single):
+    two, log = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
+    assert "found planner_0" in log and "found planner_1" in log
+    assert routes_of(two) == routes_of(single)
+
+
+def netem_available():
+    probe = subprocess.run(["tc", "qdisc", "add", "dev", "lo", "root", "netem", "delay", "0ms"],
+                           capture_output=True, text=True)
+    if probe.returncode == 0:
+        subprocess.run(["tc", "qdisc", "del", "dev", "lo", "root"], capture_output=True)
+    return probe.returncode == 0, probe.stderr.strip()
+
+
+def test_planners_on_another_host_with_ten_percent_loss(tmp_path, link, single):
+    ok, why = netem_available()
+    if not ok:
+        pytest.skip(f"this kernel has no netem qdisc ({why}), so no packet loss can be emulated")
+    sh("tc", "qdisc", "add", "dev", "swveth1", "root", "netem", "loss", "10%", ns=link)
+    sh("tc", "qdisc", "add", "dev", "swveth0", "root", "netem", "loss", "10%")
+    lossy, _ = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
+    assert routes_of(lossy) == routes_of(single)
