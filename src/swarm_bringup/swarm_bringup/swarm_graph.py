@@ -51,10 +51,8 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                                  ["--ros-args", "--params-file", terrain_params_file], env=env,
                                  log_path=os.path.join(log_dir, "terrain_server.log"), cwd=ROOT))
     terrain_arg = "terrain_service:=/terrain_server/get_terrain" if terrain_params_file else "terrain_service:=''"
-    clock = NodeProcess("sim_clock", "sim_clock", common + [
-        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
-        "-p", f"schedule:={schedule}"], env=env, log_path=os.path.join(log_dir, "sim_clock.log"))
-    procs.append(clock)
+    clock_args = common + ["-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
+                           "-p", f"schedule:={schedule}"]
     agent_hosts = []
     for k, (first, count) in enumerate(_hosts_args(num_uavs, hosts)):
         agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + [
@@ -72,12 +70,24 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                 qos = QoSProfile(depth=4096, reliability=ReliabilityPolicy.RELIABLE,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
                 from swarm_msgs.msg import UavState
+                subs = []
                 if record:
                     for uav in range(num_uavs):
-                        node.create_subscription(UavState, f"/swarm/uav_{uav}/state",
-                                                 lambda data, u=uav: raw.setdefault(u, []).append(data),
-                                                 qos, raw=True)
+                        subs.append(node.create_subscription(
+                            UavState, f"/swarm/uav_{uav}/state",
+                            lambda data, u=uav: raw.setdefault(u, []).append(data), qos, raw=True))
                 deadline = time.monotonic() + timeout_s
+                # the clock starts only once the observer hears every agent: a state published
+                # before its reader matched could be overwritten in the writer's history
+                while not all(s.get_publisher_count() > 0 for s in subs):
+                    rclpy.spin_once(node, timeout_sec=0.05)
+                    dead = [p for p in procs if not p.alive()]
+                    if dead or time.monotonic() > deadline:
+                        what = f"{dead[0].label} exited:\n{dead[0].log_text()[-3000:]}" if dead else "timeout"
+                        raise RuntimeError(f"agents never appeared on their state topics ({what})")
+                clock = NodeProcess("sim_clock", "sim_clock", clock_args, env=env,
+                                    log_path=os.path.join(log_dir, "sim_clock.log"))
+                procs.append(clock)
                 last_poll = 0.0
                 while clock.alive():
                     rclpy.spin_once(node, timeout_sec=0.05)
