@@ -22,6 +22,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
+from sim_clock.clock_node import TICK_QOS   # the clock's own profile, so both always match
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from swarm_msgs.srv import GetTerrain
@@ -30,7 +31,7 @@ from . import model as m
 from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
 from . import state_codec
-from .ros_io import (PLAN_QOS, TICK_QOS, ack_qos, elevation_from_response, message_view,
+from .ros_io import (PLAN_QOS, ack_qos, elevation_from_response, message_view,
                      neighbour_state, routes_from_plan, state_bytes, state_qos, state_topic)
 from .scenarios import load_routes
 from .swarm import build_swarm

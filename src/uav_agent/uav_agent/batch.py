@@ -8,8 +8,8 @@ import time
 import numba as nb
 import numpy as np
 
-from sim_clock.schedule import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED,
-                                MODE_NAMES, Ack, Schedule, TURN_SYNC, WARP)
+from sim_clock.schedule import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED, Ack,
+                                Schedule, TURN_SYNC, WARP)
 
 from . import model as m
 from .swarm import SwarmSetup, gather_positions, oracle_neighbours

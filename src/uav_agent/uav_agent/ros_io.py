@@ -1,7 +1,6 @@
 """Messages <-> model arrays, and the QoS of the swarm topics (shared by agents, clock and
 recorder so that they always match)."""
 import numpy as np
-from geometry_msgs.msg import Point
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import UavState
 
@@ -22,9 +21,6 @@ def state_qos(depth: int) -> QoSProfile:
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-# /swarm/tick: the latest grant is latched, so a late agent still gets it.
-TICK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def ack_qos(num_uavs: int) -> QoSProfile:
@@ -33,9 +29,6 @@ def ack_qos(num_uavs: int) -> QoSProfile:
     return QoSProfile(depth=max(64, 2 * num_uavs), reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-
-EVENT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -102,7 +95,3 @@ def elevation_from_response(response):
                               f"{g.rows} x {g.cols}")
     grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y))
     return data.reshape(g.rows, g.cols), grid
-
-
-def point(x, y, z) -> Point:
-    return Point(x=float(x), y=float(y), z=float(z))
