@@ -34,3 +34,26 @@
     terrainLookahead: 4.0     # terrain sampled this far ahead, s
     terrainFollowing: true    # false: flat ground at 0 m (the thesis' 2-D environment)
     sameSubswarmNeighbours: true   # neighbours only within one's own sub-swarm
+    # Beyond the thesis (7.3): the rule set and the flight model. rules: thesis and
+    # flight_model: thesis reproduce the thesis' experiments exactly.
+    rules: slot               # slot: each UAV holds its designed slot; thesis: r1-r3 of 3.5.2
+    flight_model: fixed_wing  # fixed_wing: bank, airspeed envelope, wind; thesis: 3.5.2 kinematics
+    stallSpeed: 15.0          # m/s; the fixed wing flies at least 1.2 x this (and minSpeed)
+    maxAccel: 2.0             # longitudinal acceleration limit, m/s^2
+    maxRollRate: 45.0         # deg/s
+    maxFlightPathAngle: 20.0  # deg
+    maxDescentRate: 8.0       # m/s
+    terrainHorizon: 40.0      # s of ground track ahead the fixed wing can clear at the climb limit
+    windEast: 0.0             # steady wind (velocity of the air over ground), east, m/s
+    windNorth: 0.0            # north, m/s
+    gustAmplitude: 0.0        # RMS gust per axis, m/s (seeded field of travelling modes)
+    gustLength: 800.0         # typical gust wavelength, m
+    gustSeed: 1
+    slotGain: 0.3             # slot rules: velocity command per metre of slot error, 1/s
+    headingGain: 1.0          # slot rules: turn-rate command per rad of heading error, 1/s
+    neighbourWeight: 0.5      # slot rules: share of the neighbours' common slot error followed
+    slotSpeed: 6.0            # slot rules: largest correction speed, m/s
+    separationRadius: 0.6     # slot rules: neighbours nearer than this (in b) are pushed away
+    flyOverAngle: 50.0        # deg: route turns sharper than this are flown over the waypoint
+    turnSpeedMargin: 2.0      # m/s of the airspeed envelope kept free in formation turns
+    bandClimbRate: 2.0        # m/s: climb into and out of a deconfliction altitude band

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+from sim_clock.protocol import FLAG_WAYPOINT_REACHED
 from swarm_bringup.swarm_graph import run_swarm_graph
 from terrain_server.scenario import build_terrain
 from terrain_server.summary import settings_from_yaml
@@ -19,7 +20,8 @@ from uav_agent.swarm import build_swarm
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 NUM_UAVS = 36
 SIZES = [12, 6, 6, 6, 6]
-OVERRIDES = {"NumInitUavs": NUM_UAVS, "swarmHeight": 3}   # three layers: up to 13 neighbours
+OVERRIDES = {"NumInitUavs": NUM_UAVS, "swarmHeight": 3,   # three layers: up to 13 neighbours
+             "windEast": 4.0, "gustAmplitude": 1.0}     # and the fixed wing in gusty wind
 DURATION_S = 75.0
 TOLERANCE_M = 1e-6
 
@@ -56,7 +58,8 @@ def test_batch_scenario_has_a_split_turns_and_every_mode(scenario):
     centroids = [position[-1, setup.subswarm == s, :2].mean(axis=0) for s in range(len(SIZES))]
     spread = max(math.dist(centroids[0], c) for c in centroids[1:])
     assert spread > 300.0, "the sub-swarms did not split"
-    assert any(flags & 2 for events in batch.arrival_ticks.values() for _, flags in events)
+    assert any(flags & FLAG_WAYPOINT_REACHED for events in batch.arrival_ticks.values()
+               for _, flags in events)
 
 
 @pytest.mark.parametrize("schedule", ["lockstep", "warp"])

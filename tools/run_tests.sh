@@ -7,6 +7,8 @@ source tools/env.sh
 # Isolation: the tests pick their own ROS_DOMAIN_ID per graph; discovery stays on loopback.
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 status=0
+# The linter, configured once for the workspace (ruff.toml).
+ruff check . || status=1
 colcon --log-base log test --executor sequential --event-handlers console_direct- console_cohesion+ \
   --pytest-args -q -p no:cacheprovider || status=1
 colcon test-result --verbose --test-result-base build || status=1

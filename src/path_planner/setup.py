@@ -14,7 +14,8 @@ setup(
     zip_safe=True,
     maintainer="Swarm team",
     maintainer_email="swarm-team@example.com",
-    description="Triplet path planner: the multi-objective evolutionary planner, the exact lattice reference and the planner node.",
+    description=("Triplet path planner: the multi-objective evolutionary planner, the exact lattice reference "
+                 "and the planner node."),
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={"console_scripts": [

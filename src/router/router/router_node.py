@@ -138,7 +138,6 @@ class RouterNode(Node):
                            generations=self.generations, cache_hit_rate=self.cache.hit_rate)
         plan.header.frame_id = self.p["frame_id"]
         plan.header.stamp = self.get_clock().now().to_msg()
-        target_at = {(round(float(x), 3), round(float(y), 3)): i for i, (x, y) in enumerate(m.targets)}
         routes = sorted(best.routes, key=len, reverse=True)
         if len(routes) > len(m.subswarm_uavs):
             self.get_logger().warn(f"{len(routes)} routes but {len(m.subswarm_uavs)} sub-swarms in subswarm_uavs; "
@@ -153,10 +152,11 @@ class RouterNode(Node):
                     plan.triplets.append(ParetoPoint(cost=entry["cost"], risk=entry["risk"],
                                                      waypoints=[Point(x=p[0], y=p[1], z=p[2]) for p in entry["waypoints"]]))
             cost = routes_cost([r], self.cache)
-            wps = []
-            for p in route_waypoints(r, self.cache):
-                tid = target_at.get((round(p[0], 3), round(p[1], 3)), Waypoint.TARGET_NONE)
-                wps.append(Waypoint(position=Point(x=p[0], y=p[1], z=p[2]), target_id=tid))
+            points, where = route_waypoints(r, self.cache, m.points)
+            target_at = {k: int(t - 1) for t, k in zip(r, where)}      # node id 1.. = target 0..
+            wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]),
+                            target_id=target_at.get(k, Waypoint.TARGET_NONE))
+                   for k, p in enumerate(points)]
             xy = np.array([[w.position.x, w.position.y] for w in wps])
             route = Route(subswarm_id=i, num_uavs=m.subswarm_uavs[i] if i < len(m.subswarm_uavs) else 0,
                           target_ids=[int(t - 1) for t in r], waypoints=wps, cost=cost,

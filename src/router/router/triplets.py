@@ -82,13 +82,24 @@ def routes_cost(routes, cache):
     return total
 
 
-def route_waypoints(route, cache):
+def route_waypoints(route, cache, points=None):
     """Concatenated waypoints (4.2.5): the first triplet's whole path, then the part of each
     later triplet after its mid. The heading change where two parts join is not bounded by
-    this rule; the swarm's turn-rate limit flies it."""
+    this rule; the swarm's turn-rate limit flies it. Returns (waypoints, where) with
+    where[i] the index of the route's i-th target among the waypoints, by construction (the
+    first triplet's mid and end, then the end of each later part but the last). The planner's
+    waypoints are cell centres; with `points` (node id -> (x, y)) each target's waypoint is
+    moved onto the target itself, so that the centre lane flies over it."""
     keys = route_triplets(route)
-    points = [tuple(p) for p in cache.entries[keys[0]]["waypoints"]]
+    first = cache.entries[keys[0]]
+    waypoints = [tuple(p) for p in first["waypoints"]]
+    where = [first["mid"]] + ([len(waypoints) - 1] if len(route) > 1 else [])
     for key in keys[1:]:
         entry = cache.entries[key]
-        points += [tuple(p) for p in entry["waypoints"][entry["mid"] + 1:]]
-    return points
+        waypoints += [tuple(p) for p in entry["waypoints"][entry["mid"] + 1:]]
+        where.append(len(waypoints) - 1)
+    where = where[: len(route)]
+    if points is not None:
+        for target, k in zip(route, where):
+            waypoints[k] = (float(points[target][0]), float(points[target][1])) + tuple(waypoints[k][2:])
+    return waypoints, where

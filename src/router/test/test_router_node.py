@@ -44,8 +44,9 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp_path / "terrain.yaml")],
                          env=env, log_path=str(tmp_path / "terrain.log"))]
     for k in range(2):
-        procs.append(NodeProcess("path_planner", "planner", ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
-                                                             "-r", f"__node:=planner_{k}"],
+        planner_args = ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
+                        "-r", f"__node:=planner_{k}"]
+        procs.append(NodeProcess("path_planner", "planner", planner_args,
                                  env=env, log_path=str(tmp_path / f"planner_{k}.log")))
     with in_ros_env(env):
         rclpy.init()

@@ -20,11 +20,12 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import Rollback, Tick, TickAck, UavLost
 
-from .schedule import MODE_NAMES, STOP_FLAGS, Ack, Schedule
+from .protocol import MODE_NAMES, STOP_FLAGS, steps
+from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
+from .schedule import Ack, Schedule
 
 PARAMETERS = {
     "NumInitUavs": (100, "formation: UAVs in the swarm (used when num_uavs is 0)"),
@@ -38,12 +39,6 @@ PARAMETERS = {
     "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
     "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
 }
-
-TICK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-EVENT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-CLOCK_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class ClockError(ValueError):
@@ -66,19 +61,17 @@ class SimClock(Node):
             raise ClockError(f"max_window={p['max_window']}: must be at least 1 step")
         self.step_s = p["simTimeInterval"]
         self.num_uavs = p["num_uavs"] or p["NumInitUavs"]
-        steps = lambda seconds: max(1, int(round(seconds / self.step_s)))   # noqa: E731
-        self.schedule = Schedule(steps(p["syncPeriod"]), steps(p["syncDuration"]),
-                                 steps(p["duration_s"]), p["schedule"] == "warp", p["max_window"])
+        self.schedule = Schedule(steps(p["syncPeriod"], self.step_s),
+                                 steps(p["syncDuration"], self.step_s),
+                                 steps(p["duration_s"], self.step_s), p["schedule"] == "warp",
+                                 p["max_window"])
         self.ack_timeout = p["ack_timeout_s"]
         self.start_timeout = p["start_timeout_s"]
-        depth = max(64, 2 * self.num_uavs)
-        ack_qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
         self.tick_pub = self.create_publisher(Tick, "/swarm/tick", TICK_QOS)
         self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
         self.lost_pub = self.create_publisher(UavLost, "/swarm/lost", EVENT_QOS)
-        self.create_subscription(TickAck, "/swarm/ack", self.on_ack, ack_qos)
+        self.create_subscription(TickAck, "/swarm/ack", self.on_ack, ack_qos(self.num_uavs))
         self.ready = {}
         self.acks = {}
         self.grant = None

@@ -16,13 +16,8 @@ trajectories.
 """
 from dataclasses import dataclass, field
 
-WARP, SYNC, TURN_SYNC = 0, 1, 2
-MODE_NAMES = {WARP: "warp", SYNC: "sync", TURN_SYNC: "turn_sync"}
-
-FLAG_SYNC_REQUESTED = 1     # the same bits as swarm_msgs/TickAck
-FLAG_WAYPOINT_REACHED = 2
-FLAG_FINISHED = 4
-STOP_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED
+from .protocol import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED,  # noqa: F401
+                       MODE_NAMES, STOP_FLAGS, SYNC, TURN_SYNC, WARP)
 
 
 @dataclass

@@ -117,6 +117,18 @@ class Graph:
             print(f"mission: stopped {p.name} (pid {p.pid}, exit {code})", flush=True)
 
 
+def merged_formation_file(base, overrides, path) -> str:
+    """Write `base` (a ros__parameters file) with `overrides` applied to `path`."""
+    with open(base) as handle:
+        doc = yaml.safe_load(handle) or {}
+    section = doc.setdefault("/**", {}).setdefault("ros__parameters", {})
+    section.update(overrides)
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w") as handle:
+        yaml.safe_dump(doc, handle, sort_keys=False)
+    return os.path.abspath(path)
+
+
 def run_mission(args):
     mission, doc, sim = read_mission(args.mission_file)
     num_uavs = sum(mission.subswarm_uavs)
@@ -162,9 +174,13 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
 
     latched = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    # One formation file for every node and the bag: config/formation.yaml with the
+    # mission's simulation.formation overrides (the report rebuilds the slots from it).
+    formation_file = merged_formation_file(args.formation, sim.get("formation") or {},
+                                           os.path.join(graph.log_dir, "formation.yaml"))
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
-        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={os.path.abspath(args.formation)}"])
+        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}"])
     if not recorder.wait_for_log("recording to", 60.0):
         graph.check()
         raise MissionFailed(f"recorder did not start; its log:\n{recorder.log_text()}")
@@ -198,10 +214,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
 
     num_uavs = sum(r.num_uavs for r in plan.routes)
     t_sim = time.monotonic()
-    overrides = []
-    for key, value in (sim.get("formation") or {}).items():
-        overrides += ["-p", f"{key}:={json.dumps(value) if isinstance(value, (list, bool)) else value}"]
-    common = ["--ros-args", "--params-file", args.formation] + overrides
+    common = ["--ros-args", "--params-file", formation_file]
     clock = graph.start("sim_clock", "sim_clock", common + [
         "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
         "-p", f"schedule:={schedule}"])

@@ -66,6 +66,7 @@ class Recording:
         self._arrays(states)
 
     def _arrays(self, states):
+        from swarm_msgs.msg import UavState
         if not states:
             self.ticks = np.zeros(0, dtype=int)
             self.num_uavs = 0
@@ -87,7 +88,7 @@ class Recording:
             self.heading[i, uav] = rec[6]
             self.subswarm[uav] = rec[7]
             self.waypoint[i, uav] = rec[8]
-            self.alive[i, uav] = rec[9] not in (4, 5)        # MODE_FINISHED, MODE_LOST
+            self.alive[i, uav] = rec[9] not in (UavState.MODE_FINISHED, UavState.MODE_LOST)
         # a UAV keeps its last position (and is not alive) after it finished
         for u in range(n):
             last = None
@@ -193,6 +194,49 @@ def _plot_metrics(metrics, path):
     plt.close(fig)
 
 
+def _terrain_ground(rec):
+    """ground(x, y) interpolated on the terrain mesh of /terrain/markers, or None."""
+    if not rec.terrain_markers:
+        return None
+    from matplotlib.tri import LinearTriInterpolator, Triangulation
+    for mk in rec.terrain_markers.markers:
+        if mk.ns == "terrain" and mk.points:
+            pts = np.array([(p.x, p.y, p.z) for p in mk.points])
+            xyz, inverse = np.unique(pts, axis=0, return_inverse=True)
+            interpolate = LinearTriInterpolator(
+                Triangulation(xyz[:, 0], xyz[:, 1], inverse.reshape(-1, 3)), xyz[:, 2])
+            return lambda x, y: np.ma.filled(interpolate(x, y), np.nan)
+    return None
+
+
+def _plot_formation(fm, path):
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
+    t = fm.time_s
+    axes[0].plot(t, fm.min_separation_within_m / fm.b, label="within a sub-swarm")
+    axes[0].plot(t, fm.min_separation_between_m / fm.b, label="between sub-swarms")
+    axes[0].axhline(0.5, color="r", lw=0.8, ls=":")
+    axes[0].set_ylabel("nearest pair, b")
+    axes[0].legend(fontsize=7)
+    for s in range(fm.velocity_correlation.shape[1]):
+        axes[1].plot(t, fm.velocity_correlation[:, s], label=f"sub-swarm {s}")
+        axes[2].plot(t, fm.largest_cluster_fraction[:, s])
+        axes[3].plot(t, fm.slot_error_p95_b[:, s])
+    axes[1].set_ylabel("velocity correlation")
+    axes[1].legend(fontsize=7)
+    axes[2].set_ylabel("largest cluster")
+    axes[3].set_ylabel("slot error p95, b")
+    axes[4].plot(t, fm.min_agl_m)
+    axes[4].set_ylabel("lowest AGL, m")
+    axes[4].set_xlabel("simulated time, s")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title("Formation measures (Vasarhelyi et al. 2018) per sub-swarm")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def arrivals(rec, step_s):
     """Target id -> (sub-swarm, sim time the first UAV of its sub-swarm passed it)."""
     out = {}
@@ -212,7 +256,8 @@ def arrivals(rec, step_s):
 def write_report(bag_path) -> str:
     import matplotlib
     matplotlib.use("Agg")
-    from uav_agent.metrics import swarm_metrics
+    from uav_agent.formation import layout
+    from uav_agent.metrics import formation_metrics, swarm_metrics
     rec = Recording(bag_path)
     out_dir = os.path.join(bag_path, "report")
     os.makedirs(out_dir, exist_ok=True)
@@ -234,6 +279,14 @@ def write_report(bag_path) -> str:
         _plot_metrics(metrics, os.path.join(out_dir, "metrics.png"))
         images.append(("metrics.png", "Swarm metrics"))
         summary = metrics.summary()
+        sizes = [int(np.sum(rec.subswarm == s)) for s in range(int(rec.subswarm.max()) + 1)]
+        design = layout(formation, sizes).body
+        fm = formation_metrics(rec.ticks[sel] // stride, rec.position[sel], rec.alive[sel],
+                               rec.subswarm, design, formation.params(), step_s * stride,
+                               _terrain_ground(rec), formation.sameSubswarmNeighbours)
+        _plot_formation(fm, os.path.join(out_dir, "formation.png"))
+        images.append(("formation.png", "Formation measures"))
+        summary["formation"] = fm.summary()
     reached = arrivals(rec, step_s)
     rows = [("Mission", rec.custom.get("mission_name", rec.plan.mission_name if rec.plan else "?")),
             ("UAVs", rec.num_uavs),
@@ -250,6 +303,16 @@ def write_report(bag_path) -> str:
         rows += [("Mean neighbourhood size", f"{summary['mean_neighbourhood_size']:.2f}"),
                  ("Mean violation fraction", f"{summary['mean_violation_fraction']:.3f}"),
                  ("Mean violation magnitude", f"{summary['mean_violation_magnitude_m']:.1f} m")]
+        f = summary["formation"]
+        rows += [("Nearest pair in a sub-swarm / between sub-swarms",
+                  f"{f['min_separation_b']:.2f} b / {f['min_separation_between_b']:.2f} b"),
+                 ("Near-miss pairs (< 0.5 b) in / between sub-swarms",
+                  f"{f['near_miss_pairs']} / {f['near_miss_pairs_between']}"),
+                 ("Lowest velocity correlation", f"{f['velocity_correlation_min']:.3f}"),
+                 ("Smallest largest-cluster fraction", f"{f['largest_cluster_fraction_min']:.3f}"),
+                 ("Lowest neighbourhood retention", f"{f['neighbourhood_retention_min']:.3f}"),
+                 ("Slot error p95", f"{f['slot_error_p95_b']:.3f} b"),
+                 ("Lowest height above the terrain mesh", f"{f['min_agl_m']:.0f} m")]
     target_rows = "".join(
         f"<tr><td>{t}</td><td>{s}</td><td>{'not reached' if at is None else f'{at:.0f} s'}</td></tr>"
         for t, (s, at) in sorted(reached.items()))

@@ -2,6 +2,7 @@
 fly exactly the batch engine's trajectories, in both schedules."""
 import numpy as np
 import pytest
+from sim_clock.protocol import steps
 
 from uav_agent.agent import AgentCore, NeighbourState
 from uav_agent.batch import make_schedule, run_batch
@@ -20,7 +21,7 @@ def setup():
 
 def fly_agents(setup, optimistic):
     agents = [AgentCore(i, setup) for i in range(setup.num_uavs)]
-    schedule = make_schedule(setup, setup.formation.steps(DURATION_S), optimistic)
+    schedule = make_schedule(setup, steps(DURATION_S, setup.formation.simTimeInterval), optimistic)
     seen = {}
     most_wanted = 0
 

@@ -10,6 +10,7 @@ from uav_agent.metrics import swarm_metrics
 from uav_agent.swarm import build_swarm, oracle_neighbours
 
 B = Formation().b
+THESIS = dict(rules="thesis", flight_model="thesis")
 
 
 def lattice_states(formation, n):
@@ -61,12 +62,17 @@ def straight_route():
     return np.array([[0.0, 0.0, 0.0], [5000.0, 0.0, 0.0], [5000.0, 5000.0, 0.0]])
 
 
-def one_step(state, mode=m.MODE_WARP, nb_pos=None, nb_req=None, params=None, terrain=None):
-    params = Formation().params() if params is None else params
+NO_REF = np.zeros((1, m.REF_SIZE))
+
+
+def one_step(state, mode=m.MODE_WARP, nb_pos=None, nb_req=None, params=None, terrain=None,
+             ref=NO_REF, tick=0):
+    params = Formation(**THESIS).params() if params is None else params
     out = np.empty(m.STATE_SIZE)
     k = 0 if nb_pos is None else len(nb_pos)
     m.step(state, np.zeros((13, 3)) if nb_pos is None else nb_pos,
-           np.ones(13) if nb_req is None else nb_req, k, mode, straight_route(), 3, params,
+           np.ones(13) if nb_req is None else nb_req, np.zeros((13, 3)), k, mode,
+           straight_route(), 3, ref, tick, params,
            np.zeros((1, 1)) if terrain is None else terrain, out)
     return out
 
@@ -81,7 +87,7 @@ def fresh_state(heading=0.0, speed=30.0):
 
 
 def test_turn_rate_and_speed_change_are_limited():
-    f = Formation()
+    f = Formation(**THESIS)
     params = f.params()
     s = fresh_state(heading=math.pi / 2)          # facing north, the lane runs east
     out = one_step(s)
@@ -102,7 +108,7 @@ def test_heading_change_over_pi_8_asks_for_a_sync():
 
 
 def test_terrain_following_holds_the_set_altitude_with_a_climb_limit():
-    f = Formation()
+    f = Formation(**THESIS)
     terrain = np.full((50, 50), 400.0)            # a 400 m plateau under the route
     from terrain_server.grid import Grid
     params = f.params((terrain, Grid(50, 50, 200.0, -1000.0, -5000.0)))
@@ -115,16 +121,18 @@ def test_terrain_following_holds_the_set_altitude_with_a_climb_limit():
     assert s[m.Z] == pytest.approx(400.0 + f.swarmAltitude, abs=0.5)
 
 
-def test_route_is_flown_to_its_end_and_the_uav_finishes():
-    f = Formation(NumInitUavs=1, percentPath=(100.0,))
+@pytest.mark.parametrize("rules", ["thesis", "slot"])
+def test_route_is_flown_to_its_end_and_the_uav_finishes(rules):
+    f = Formation(NumInitUavs=1, percentPath=(100.0,), rules=rules,
+                  flight_model="thesis" if rules == "thesis" else "fixed_wing")
     setup = build_swarm(f, [[(0, 0), (3000, 0), (3000, 1500), (0, 0)]])
     s = setup.states[0].copy()
     route, n = setup.route_of(0)
     events = 0
-    for _ in range(2000):
+    for tick in range(2000):
         out = np.empty(m.STATE_SIZE)
-        m.step(s, np.zeros((13, 3)), np.ones(13), 0, m.MODE_WARP, route, n, setup.params,
-               setup.terrain, out)
+        m.step(s, np.zeros((13, 3)), np.ones(13), np.zeros((13, 3)), 0, m.MODE_WARP, route, n,
+               setup.ref_of(0), tick, setup.params, setup.terrain, out)
         s = out
         events |= int(s[m.EVENTS])
         if s[m.STATUS] == m.STATUS_FINISHED:
@@ -133,12 +141,17 @@ def test_route_is_flown_to_its_end_and_the_uav_finishes():
     assert math.hypot(s[m.X], s[m.Y]) < f.captureRadius + 100.0   # back at base
 
 
-def test_percent_path_allocation_and_sausage_layout():
-    f = Formation(NumInitUavs=100)
+@pytest.mark.parametrize("rules", ["thesis", "slot"])
+def test_percent_path_allocation_and_sausage_layout(rules):
+    f = Formation(NumInitUavs=100, rules=rules, swarmHeight=3)
     assert f.subswarm_sizes() == [60, 10, 10, 10, 10]
     lay = layout(f, f.subswarm_sizes())
-    lead = lay.body[lay.subswarm == 0, 0].min()
-    assert all(lay.body[lay.subswarm == s, 0].max() <= lead for s in range(1, 5))
+    for s in range(1, 5):
+        ahead = lay.body[lay.subswarm == s - 1, 0].min()
+        if rules == "thesis":
+            assert lay.body[lay.subswarm == s, 0].max() <= ahead
+        else:   # a row of its own, one empty row between
+            assert lay.body[lay.subswarm == s, 0].max() == pytest.approx(ahead - B)
 
 
 def test_bad_formation_input_names_the_parameter():

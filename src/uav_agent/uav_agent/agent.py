@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim_clock.protocol import ack_flags, warp_stops
 from sim_clock.schedule import Ack, Grant
 
 from . import model as m
-from .batch import event_flags
 from .swarm import SwarmSetup
 
 EMPTY_POS = np.zeros((m.MAX_NEIGHBOURS, 3))
@@ -45,6 +45,7 @@ class AgentCore:
         self.uav = uav
         self.setup = setup
         self.route, self.n_route = setup.route_of(uav)
+        self.ref = setup.ref_of(uav)
         self.state = setup.states[uav].copy()
         self.nb_ids = setup.nb_ids[uav].copy()
         self.nb_req = setup.nb_req[uav].copy()
@@ -159,14 +160,14 @@ class AgentCore:
         out = np.empty(m.STATE_SIZE)
         flags = 0
         for _ in range(g.window):
-            m.step(self.state, EMPTY_POS, self.nb_req, 0, m.MODE_WARP, self.route, self.n_route,
-                   self.setup.params, self.setup.terrain, out)
+            m.step(self.state, EMPTY_POS, self.nb_req, EMPTY_POS, 0, m.MODE_WARP, self.route,
+                   self.n_route, self.ref, self.tick, self.setup.params, self.setup.terrain, out)
             self.state, out = out, self.state
             self.tick += 1
             self.history[self.tick] = self._snapshot()
             published.append(self.current())
-            flags = event_flags(self.state[m.EVENTS])
-            if flags:
+            flags = ack_flags(self.state[m.EVENTS])
+            if warp_stops(flags):
                 break
         return self._served(published, flags)
 
@@ -206,18 +207,20 @@ class AgentCore:
         if got is None:
             return None
         positions = np.zeros((m.MAX_NEIGHBOURS, 3))
+        slots = np.zeros((m.MAX_NEIGHBOURS, 3))
         for j, entry in enumerate(got):
             positions[j] = entry.position
+            slots[j] = self.setup.states[ids[j], [m.FORE, m.LANE, m.LAYER_Z]]   # from the plan
         out = np.empty(m.STATE_SIZE)
-        m.step(self.state, positions, req, count, g.mode, self.route, self.n_route,
-               self.setup.params, self.setup.terrain, out)
+        m.step(self.state, positions, req, slots, count, g.mode, self.route, self.n_route,
+               self.ref, tick, self.setup.params, self.setup.terrain, out)
         self.state = out
         self.nb_ids, self.nb_req, self.nb_count = ids, req, count
         self.carried_pos = positions
         self._new = None
         self.tick += 1
         self.history[self.tick] = self._snapshot()
-        return self._served([self.current()], event_flags(self.state[m.EVENTS]))
+        return self._served([self.current()], ack_flags(self.state[m.EVENTS]))
 
     def _served(self, published, flags):
         self.grant = None
@@ -236,5 +239,5 @@ def warm_up(setup: SwarmSetup) -> None:
                         core._same, setup.params, ids, req)
     out = np.empty(m.STATE_SIZE)
     for mode in (m.MODE_WARP, m.MODE_SYNC):
-        m.step(core.state, EMPTY_POS, core.nb_req, core.nb_count, mode, core.route, core.n_route,
-               setup.params, setup.terrain, out)
+        m.step(core.state, EMPTY_POS, core.nb_req, EMPTY_POS, core.nb_count, mode, core.route,
+               core.n_route, core.ref, 0, setup.params, setup.terrain, out)

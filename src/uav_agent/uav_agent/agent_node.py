@@ -22,7 +22,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
-from sim_clock.clock_node import TICK_QOS   # the clock's own profile, so both always match
+from sim_clock.qos import LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from swarm_msgs.srv import GetTerrain
@@ -31,8 +31,8 @@ from . import model as m
 from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
 from . import state_codec
-from .ros_io import (PLAN_QOS, ack_qos, elevation_from_response, message_view,
-                     neighbour_state, routes_from_plan, state_bytes, state_qos, state_topic)
+from .ros_io import (elevation_from_response, message_view, neighbour_state, routes_from_plan,
+                     state_bytes, state_topic)
 from .scenarios import load_routes
 from .swarm import build_swarm
 
@@ -174,7 +174,7 @@ class AgentHost(Node):
         if p["routes_file"]:
             return load_routes(p["routes_file"])
         plans = []
-        sub = self.create_subscription(MissionPlan, p["plan_topic"], plans.append, PLAN_QOS)
+        sub = self.create_subscription(MissionPlan, p["plan_topic"], plans.append, LATCHED_QOS)
         self.get_logger().info(f"waiting for the mission plan on {p['plan_topic']}")
         deadline = time.monotonic() + p["plan_timeout"]
         while not plans and time.monotonic() < deadline:

@@ -8,8 +8,8 @@ import time
 import numba as nb
 import numpy as np
 
-from sim_clock.schedule import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED, Ack,
-                                Schedule, TURN_SYNC, WARP)
+from sim_clock.protocol import TURN_SYNC, WARP, ack_flags, steps, warp_stops
+from sim_clock.schedule import Ack, Schedule
 
 from . import model as m
 from .swarm import SwarmSetup, gather_positions, oracle_neighbours
@@ -80,11 +80,13 @@ def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, s
 
 
 @nb.njit(cache=True)
-def step_all(states, out, mode, nb_ids, nb_req, nb_count, active, routes, route_len, subswarm,
-             params, terrain):
-    """model.step for every active UAV with its neighbours' positions in `states`."""
+def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, route_len, refs,
+             ref_len, subswarm, params, terrain):
+    """model.step for every active UAV with its neighbours' positions in `states` (and their
+    slots, which their states carry as the plan gave them)."""
     n = states.shape[0]
     nb_pos = np.empty((m.MAX_NEIGHBOURS, 3))
+    nb_slot = np.empty((m.MAX_NEIGHBOURS, 3))
     for i in range(n):
         if not active[i]:
             for q in range(m.STATE_SIZE):
@@ -96,22 +98,18 @@ def step_all(states, out, mode, nb_ids, nb_req, nb_count, active, routes, route_
             nb_pos[j, 0] = states[u, m.X]
             nb_pos[j, 1] = states[u, m.Y]
             nb_pos[j, 2] = states[u, m.Z]
+            nb_slot[j, 0] = states[u, m.FORE]
+            nb_slot[j, 1] = states[u, m.LANE]
+            nb_slot[j, 2] = states[u, m.LAYER_Z]
         s = subswarm[i]
-        m.step(states[i], nb_pos, nb_req[i], nb_count[i], mode, routes[s], route_len[s], params,
-               terrain, out[i])
-
-
-def event_flags(events: float) -> int:
-    """TickAck flags for a step's EVENT_* bits (one mapping, shared with the agent)."""
-    e = int(events)
-    return ((FLAG_SYNC_REQUESTED if e & m.EVENT_HEADING else 0)
-            | (FLAG_WAYPOINT_REACHED if e & m.EVENT_TURN else 0)
-            | (FLAG_FINISHED if e & m.EVENT_FINISHED else 0))
+        m.step(states[i], nb_pos, nb_req[i], nb_slot, nb_count[i], mode, routes[s], route_len[s],
+               refs[s, : ref_len[s]], tick, params, terrain, out[i])
 
 
 def make_schedule(setup: SwarmSetup, end_tick: int, optimistic: bool) -> Schedule:
     f = setup.formation
-    schedule = Schedule(f.steps(f.syncPeriod), f.steps(f.syncDuration), end_tick, optimistic)
+    dt = f.simTimeInterval
+    schedule = Schedule(steps(f.syncPeriod, dt), steps(f.syncDuration, dt), end_tick, optimistic)
     for uav in range(setup.num_uavs):
         schedule.add_agent(uav, int(setup.subswarm[uav]))
     return schedule
@@ -124,7 +122,7 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     if discovery not in ("local", "oracle"):
         raise ValueError(f"discovery must be 'local' or 'oracle', not {discovery!r}")
     f = setup.formation
-    end_tick = f.steps(duration_s)
+    end_tick = steps(duration_s, f.simTimeInterval)
     n = setup.num_uavs
     states = setup.states.copy()
     nb_ids, nb_req = setup.nb_ids.copy(), setup.nb_req.copy()
@@ -135,12 +133,13 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     schedule = make_schedule(setup, end_tick, optimistic)
     track = Track(f.simTimeInterval)
     arrivals = {}
-    args = (setup.routes, setup.route_len, subswarm, setup.params, setup.terrain)
+    args = (setup.routes, setup.route_len, setup.refs, setup.ref_len, subswarm, setup.params,
+            setup.terrain)
     new_ids, new_req = np.empty_like(nb_ids), np.empty_like(nb_req)
     new_count = np.empty_like(nb_count)
     nxt = np.empty_like(states)
     started = time.perf_counter()
-    steps = 0
+    stepped = 0
     last_report = started
     while not schedule.done:
         g = schedule.grant()
@@ -162,14 +161,14 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
             nb_count, new_count = new_count, nb_count
             carried = gather_positions(states, nb_ids, nb_count)
         if g.window == 1:
-            step_all(states, nxt, g.mode, nb_ids, nb_req, nb_count, active, *args)
+            step_all(states, nxt, g.tick, g.mode, nb_ids, nb_req, nb_count, active, *args)
             states, nxt = nxt, states
-            acks = {int(u): Ack(g.tick + 1, event_flags(states[u, m.EVENTS]), int(states[u, m.TURNS]))
+            acks = {int(u): Ack(g.tick + 1, ack_flags(states[u, m.EVENTS]), int(states[u, m.TURNS]))
                     for u in np.flatnonzero(active)}
-            steps += 1
+            stepped += 1
         else:
             states, acks, snapshots = _warp_window(g, states, active, nb_ids, nb_req, nb_count, args)
-            steps += g.window
+            stepped += g.window
         outcome = schedule.complete(acks)
         if outcome.rollback:
             states = snapshots[outcome.next_tick]
@@ -183,7 +182,7 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     if record:
         track.add(schedule.tick, states, ~removed & (states[:, m.STATUS] != m.STATUS_FINISHED),
                   nb_count, WARP)
-    return BatchResult(states, track, schedule, time.perf_counter() - started, steps, arrivals)
+    return BatchResult(states, track, schedule, time.perf_counter() - started, stepped, arrivals)
 
 
 def _warp_window(g, states, active, nb_ids, nb_req, nb_count, args):
@@ -195,12 +194,12 @@ def _warp_window(g, states, active, nb_ids, nb_req, nb_count, args):
     acks = {}
     nxt = np.empty_like(states)
     for tick in range(g.tick, g.tick + g.window):
-        step_all(states, nxt, WARP, nb_ids, nb_req, nb_count, running, *args)
+        step_all(states, nxt, tick, WARP, nb_ids, nb_req, nb_count, running, *args)
         states = nxt.copy()
         for u in np.flatnonzero(running):
             reached[u] = tick + 1
-            flags = event_flags(states[u, m.EVENTS])
-            if flags or tick + 1 == g.tick + g.window:
+            flags = ack_flags(states[u, m.EVENTS])
+            if warp_stops(flags) or tick + 1 == g.tick + g.window:
                 acks[int(u)] = Ack(tick + 1, flags, int(states[u, m.TURNS]))
                 running[u] = False
         snapshots[tick + 1] = states.copy()

@@ -8,6 +8,7 @@ import numpy as np
 import yaml
 
 from . import model as m
+from .reference import gust_modes
 
 
 class SwarmInputError(ValueError):
@@ -49,6 +50,41 @@ class Formation:
     terrainLookahead: float = 4.0   # s
     terrainFollowing: bool = True
     sameSubswarmNeighbours: bool = True  # neighbours only within one's own sub-swarm
+    # Beyond the thesis (7.3): the rule set and the flight model.
+    rules: str = "slot"             # slot: hold the designed slot; thesis: r1-r3 as in 3.5.2
+    flight_model: str = "fixed_wing"  # fixed_wing: bank, airspeed, wind; thesis: 3.5.2 kinematics
+    stallSpeed: float = 15.0        # m/s; the fixed wing flies at least 1.2 x this
+    maxAccel: float = 2.0           # m/s^2, longitudinal acceleration limit (fixed wing)
+    maxRollRate: float = 45.0       # deg/s (fixed wing)
+    maxFlightPathAngle: float = 20.0  # deg (fixed wing)
+    maxDescentRate: float = 8.0     # m/s (fixed wing)
+    terrainHorizon: float = 40.0    # s of ground track ahead the fixed wing clears at the climb limit
+    windEast: float = 0.0           # steady wind, velocity of the air over ground, m/s
+    windNorth: float = 0.0
+    gustAmplitude: float = 0.0      # RMS of the seeded gusts per axis, m/s
+    gustLength: float = 800.0       # typical gust wavelength, m
+    gustSeed: int = 1
+    slotGain: float = 0.3           # slot rules: velocity command per metre of slot error, 1/s
+    headingGain: float = 1.0        # slot rules: turn-rate command per rad of heading error, 1/s
+    neighbourWeight: float = 0.5    # slot rules: share of the neighbours' common slot error followed
+    slotSpeed: float = 6.0          # slot rules: largest correction speed, m/s
+    separationRadius: float = 0.6   # slot rules: neighbours nearer than this (in b) are pushed away
+    flyOverAngle: float = 50.0      # deg: sharper route turns are flown over the waypoint
+    turnSpeedMargin: float = 2.0    # m/s of the airspeed envelope kept free in formation turns
+    bandClimbRate: float = 2.0      # m/s: climb into and out of a deconfliction band
+
+    @property
+    def slot_rules(self) -> bool:
+        return self.rules == "slot"
+
+    @property
+    def fixed_wing(self) -> bool:
+        return self.flight_model == "fixed_wing"
+
+    def airspeed_range(self):
+        """(lowest, highest) airspeed the flight model flies, m/s."""
+        low = max(self.minSpeed, 1.2 * self.stallSpeed) if self.fixed_wing else self.minSpeed
+        return low, self.maxSpeed
 
     @property
     def b(self) -> float:
@@ -77,10 +113,27 @@ class Formation:
         need(self.swarmAltitude - (self.swarmHeight - 1) * self.b / 4 > 0, "swarmAltitude",
              "puts the lowest layer at or below the ground")
         need(self.climbTau > 0, "climbTau", "must be positive")
+        need(self.rules in ("slot", "thesis"), "rules", "must be 'slot' or 'thesis'")
+        need(self.flight_model in ("fixed_wing", "thesis"), "flight_model",
+             "must be 'fixed_wing' or 'thesis'")
+        need(self.stallSpeed > 0 and 1.2 * self.stallSpeed < self.maxSpeed, "stallSpeed",
+             f"must be positive and 1.2 x it below maxSpeed {self.maxSpeed}")
+        low, high = self.airspeed_range()
+        need(low <= self.uavSpeed <= high, "uavSpeed",
+             f"must lie within the airspeed envelope {low:g} .. {high:g} m/s")
+        for name in ("maxAccel", "maxRollRate", "maxDescentRate", "terrainHorizon", "gustLength",
+                     "slotGain", "headingGain", "slotSpeed", "bandClimbRate"):
+            need(getattr(self, name) > 0, name, "must be positive")
+        need(0 < self.maxFlightPathAngle < 60, "maxFlightPathAngle", "must lie in (0, 60) degrees")
+        need(self.gustAmplitude >= 0, "gustAmplitude", "must not be negative")
+        need(0 <= self.neighbourWeight <= 1, "neighbourWeight", "must lie in [0, 1]")
+        need(0 <= self.separationRadius < 1, "separationRadius", "must lie in [0, 1) (in b)")
+        need(0 <= self.flyOverAngle <= 180, "flyOverAngle", "must lie in [0, 180] degrees")
+        need(self.turnSpeedMargin >= 0, "turnSpeedMargin", "must not be negative")
+        wind = math.hypot(self.windEast, self.windNorth) + 2 * self.gustAmplitude
+        need(wind < low, "windEast", f"a wind of {wind:.1f} m/s (steady + 2 x gusts) is not "
+             f"below the lowest airspeed {low:g} m/s: the swarm could not hold a track")
         return self
-
-    def steps(self, seconds: float) -> int:
-        return int(round(seconds / self.simTimeInterval))
 
     def subswarm_sizes(self, num_uavs=None):
         """UAVs per sub-swarm from percentPath (largest remainders), summing to the swarm."""
@@ -118,6 +171,26 @@ class Formation:
         p[m.P_CLIMB_TAU] = self.climbTau
         p[m.P_TERRAIN_AHEAD] = self.terrainLookahead
         p[m.P_LEVEL_TOL] = self.levelTolerance
+        p[m.P_RULES] = m.RULES_SLOT if self.slot_rules else m.RULES_THESIS
+        p[m.P_FLIGHT] = m.FLIGHT_FIXED_WING if self.fixed_wing else m.FLIGHT_THESIS
+        if self.fixed_wing:
+            p[m.P_MIN_SPEED], p[m.P_MAX_SPEED] = self.airspeed_range()
+            p[m.P_TERRAIN_AHEAD] = self.terrainHorizon
+        p[m.P_MAX_ACCEL] = self.maxAccel
+        p[m.P_MAX_ROLL_RATE] = math.radians(self.maxRollRate)
+        p[m.P_MAX_BANK] = math.radians(self.maxBank)
+        p[m.P_MAX_FPA] = math.radians(self.maxFlightPathAngle)
+        p[m.P_MAX_DESCENT_RATE] = self.maxDescentRate
+        p[m.P_WIND_X], p[m.P_WIND_Y] = self.windEast, self.windNorth
+        p[m.P_SLOT_GAIN] = self.slotGain
+        p[m.P_HEADING_GAIN] = self.headingGain
+        p[m.P_NB_WEIGHT] = self.neighbourWeight
+        p[m.P_SLOT_SPEED] = self.slotSpeed
+        p[m.P_SEPARATION] = self.separationRadius * self.b
+        modes = gust_modes(self.gustAmplitude, self.gustLength, self.gustSeed,
+                           (self.windEast, self.windNorth)) if self.fixed_wing else np.zeros((0, 6))
+        p[m.P_GUSTS] = len(modes)
+        p[m.P_GUSTS + 1: m.P_GUSTS + 1 + modes.size] = modes.ravel()
         if terrain is not None:
             grid = terrain[1]
             p[m.P_X0], p[m.P_Y0], p[m.P_CELL] = grid.origin_x, grid.origin_y, grid.cell_size
@@ -175,22 +248,35 @@ class Layout:
     layer_z: np.ndarray     # (n,) vertical offset of the layer, metres
 
 
-def layout(formation: Formation, sizes) -> Layout:
+def layout(formation: Formation, sizes, separate_subswarms=None) -> Layout:
     """Sausage-link layout: rows of the diamond lattice (half-b steps fore-aft, alternating
     column parity), each row filled across all layers, front row first; the first sizes[0]
-    UAVs form sub-swarm 0 (the leading section), and so on."""
+    UAVs form sub-swarm 0 (the leading section), and so on. With separate_subswarms (the
+    slot rules' default) each sub-swarm starts on a row of its own with one empty row before
+    it, so no two sub-swarms share a row and each can turn about its own centre."""
+    if separate_subswarms is None:
+        separate_subswarms = formation.slot_rules
     n = int(sum(sizes))
     b = formation.b
     half_w = formation.swarmWidth - 1           # column index m spans -half_w..half_w
     layers = [h - (formation.swarmHeight - 1) / 2.0 for h in range(formation.swarmHeight)]
     slots = []
     row = 0
+    group_ends = np.cumsum(sizes)
+    group = 0
     while len(slots) < n:
         for level_index, level in enumerate(layers):
             for col in range(-half_w, half_w + 1):
                 if (col + row + level_index) % 2 == 0:
+                    if separate_subswarms and len(slots) == group_ends[group]:
+                        break
                     slots.append((-row * b / 2.0, col * b / 2.0, level * b / 2.0))
         row += 1
+        if separate_subswarms:
+            while group < len(sizes) and len(slots) >= group_ends[group]:
+                group += 1
+                if group < len(sizes) and len(slots) < n:
+                    row += 1                    # an empty row between two sub-swarms
     body = np.array(slots[:n], dtype=float).reshape(n, 3)
     subswarm = np.repeat(np.arange(len(sizes)), sizes)
     return Layout(body, subswarm, body[:, 1].copy(), body[:, 2].copy())

@@ -11,37 +11,48 @@ import math
 
 import numba as nb
 import numpy as np
+from sim_clock import protocol
 
 # --- state vector of one UAV -------------------------------------------------------------
 X, Y, Z = 0, 1, 2
-HEADING = 3           # rad
-CLIMB = 4             # climb angle, rad
-SPEED = 5             # horizontal speed, m/s
+HEADING = 3           # rad: yaw (thesis kinematics: also the ground track)
+CLIMB = 4             # climb (flight-path) angle, rad
+SPEED = 5             # horizontal ground speed, m/s
 VZ = 6                # vertical speed, m/s
 REF_HEADING = 7       # heading at the last synchronised step (sync trigger reference)
 WAYPOINT = 8          # index of the next waypoint of the route
 TURNS = 9             # number of turn waypoints passed
 STATUS = 10           # STATUS_* below
-LANE = 11             # lateral offset of this UAV's lane from the route, metres (left +)
+LANE = 11             # lateral offset of this UAV's lane (thesis) / slot (slot rules), m, left +
 LAYER_Z = 12          # vertical offset of this UAV's layer from the swarm altitude, metres
 EVENTS = 13           # bit set of EVENT_* raised by the last step
-STATE_SIZE = 14
+BANK = 14             # bank angle, rad, right wing down positive turns right (fixed wing)
+AIRSPEED = 15         # true airspeed, m/s (thesis kinematics: the speed itself)
+VX = 16               # ground velocity east, m/s
+VY = 17               # ground velocity north, m/s
+FORE = 18             # fore-aft offset of this UAV's slot from its sub-swarm's reference, m
+STATE_SIZE = 19
 
 STATUS_FLYING, STATUS_RETURNING, STATUS_FINISHED = 0.0, 1.0, 2.0
-EVENT_HEADING = 1     # heading moved more than syncAngle from the last synchronised heading
-EVENT_TURN = 2        # passed a turn waypoint of the route
-EVENT_FINISHED = 4    # passed the last waypoint (back at base): remove from the simulation
+# Step events: the ack flag bits of the tick/ack protocol (sim_clock/protocol.py).
+EVENT_HEADING = protocol.FLAG_SYNC_REQUESTED    # heading moved more than syncAngle since sync
+EVENT_TURN = protocol.FLAG_WAYPOINT_REACHED     # passed a turn waypoint of the route
+EVENT_FINISHED = protocol.FLAG_FINISHED         # passed the last waypoint: remove from the run
 
-# --- step modes (the same numbers as swarm_msgs Tick.MODE_*) ------------------------------
-MODE_WARP, MODE_SYNC, MODE_TURN_SYNC = 0, 1, 2
+# --- step modes (sim_clock/protocol.py, the same numbers as swarm_msgs Tick.MODE_*) ---------
+MODE_WARP, MODE_SYNC, MODE_TURN_SYNC = protocol.WARP, protocol.SYNC, protocol.TURN_SYNC
+
+# --- rule sets and flight models (P_RULES, P_FLIGHT) ---------------------------------------
+RULES_THESIS, RULES_SLOT = 0.0, 1.0          # r1-r3 of 3.5.2 / designed-slot keeping
+FLIGHT_THESIS, FLIGHT_FIXED_WING = 0.0, 1.0  # turn-rate + 10 %/step / bank, airspeed, wind
 
 # --- parameter vector ----------------------------------------------------------------------
 P_DT = 0              # step, s
-P_SPEED = 1           # cruise speed, m/s
-P_MIN_SPEED = 2
-P_MAX_SPEED = 3
-P_MAX_SPEED_CHANGE = 4  # largest speed change per step as a fraction of the speed (0.1)
-P_MAX_TURN_RATE = 5   # rad/s
+P_SPEED = 1           # cruise speed, m/s (fixed wing: cruise airspeed)
+P_MIN_SPEED = 2       # m/s (fixed wing: lowest airspeed flown, above the stall)
+P_MAX_SPEED = 3       # m/s (fixed wing: highest airspeed)
+P_MAX_SPEED_CHANGE = 4  # thesis kinematics: largest speed change per step, fraction (0.1)
+P_MAX_TURN_RATE = 5   # thesis kinematics: rad/s
 P_MAX_CLIMB_RATE = 6  # m/s
 P_ALTITUDE = 7        # AGL of the centre layer, m
 P_B = 8               # separation b, m
@@ -62,7 +73,34 @@ P_Y0 = 22
 P_CELL = 23           # terrain cell size, m
 P_DEADBAND = 24       # relative separation error the rules tolerate
 P_CAPTURE = 25        # waypoint capture radius, m (added to the UAV's lane offset)
-PARAM_SIZE = 26
+P_RULES = 26          # RULES_*
+P_FLIGHT = 27         # FLIGHT_*
+P_MAX_ACCEL = 28      # fixed wing: longitudinal acceleration limit, m/s^2
+P_MAX_ROLL_RATE = 29  # fixed wing: rad/s
+P_MAX_BANK = 30       # fixed wing: rad
+P_MAX_FPA = 31        # fixed wing: flight-path angle limit, rad
+P_MAX_DESCENT_RATE = 32  # m/s
+P_WIND_X = 33         # steady wind (the air's velocity over ground), east, m/s
+P_WIND_Y = 34         # north, m/s
+P_SLOT_GAIN = 35      # slot rules: velocity command per metre of slot error, 1/s
+P_HEADING_GAIN = 36   # slot rules: turn-rate command per radian of heading error, 1/s
+P_NB_WEIGHT = 37      # slot rules: share of the neighbours' common slot error followed, [0, 1]
+P_SLOT_SPEED = 38     # slot rules: largest correction speed, m/s
+P_SEPARATION = 39     # slot rules: a neighbour nearer than this (m) is pushed away from
+P_GUSTS = 40          # number of gust modes; then GUST_FIELDS values per mode
+GUST_FIELDS = 6       # kx (rad/m), ky, omega (rad/s), phase (rad), amplitude east, north (m/s)
+MAX_GUSTS = 8
+PARAM_SIZE = P_GUSTS + 1 + GUST_FIELDS * MAX_GUSTS
+
+# --- reference table of a sub-swarm (slot rules), one row per tick -----------------------
+R_X, R_Y, R_HEADING, R_SPEED, R_BAND = 0, 1, 2, 3, 4   # m, m, rad (ground track), m/s, m
+REF_SIZE = 5
+
+GRAVITY = 9.80665     # m/s^2
+# Waypoint passage: where the unit vectors of the legs before and after a waypoint sum to
+# less than this (a near reversal), the passage plane is normal to the incoming leg instead
+# of the bisector.
+REVERSAL_SUM = 0.1
 
 MAX_NEIGHBOURS = 13
 
@@ -188,120 +226,300 @@ def _lane_point(route, n_route, k, lane, s):
 
 
 @nb.njit(cache=True)
-def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
-    """One simulation step of one UAV: rules r1 (cohesion) and r2 (separation) from its
-    neighbours in SYNC and TURN_SYNC modes, r3 (target seeking: pursuit of its lane along the
-    route) always; speed change at most P_MAX_SPEED_CHANGE per step, turn-rate and climb-rate
-    limits, terrain following at the set altitude plus its layer offset. Writes the next
-    state into `out` (which may not alias `own`)."""
-    for i in range(STATE_SIZE):
-        out[i] = own[i]
-    out[EVENTS] = 0.0
-    if own[STATUS] == STATUS_FINISHED:
-        return
-    dt = params[P_DT]
-    px, py, pz = own[X], own[Y], own[Z]
+def lane_pursuit(own, route, n_route, params):
+    """Rule r3 (thesis): unit vector toward the point one look-ahead ahead of this UAV's
+    projection on its lane."""
     k = int(own[WAYPOINT])
-    lane = own[LANE]
-
-    # r3: pursue the point one look-ahead ahead of this UAV's projection on its lane.
     ax, ay = route[k - 1, 0], route[k - 1, 1]
     bx, by = route[k, 0], route[k, 1]
     length = math.hypot(bx - ax, by - ay)
     ux, uy = ((bx - ax) / length, (by - ay) / length) if length > 1e-9 else (1.0, 0.0)
-    along = (px - ax) * ux + (py - ay) * uy
-    tx, ty = _lane_point(route, n_route, k, lane, along + params[P_LOOKAHEAD])
-    gx, gy = tx - px, ty - py
+    along = (own[X] - ax) * ux + (own[Y] - ay) * uy
+    tx, ty = _lane_point(route, n_route, k, own[LANE], along + params[P_LOOKAHEAD])
+    gx, gy = tx - own[X], ty - own[Y]
     gnorm = math.hypot(gx, gy)
     if gnorm > 1e-9:
-        gx, gy = gx / gnorm, gy / gnorm
-    else:
-        gx, gy = math.cos(own[HEADING]), math.sin(own[HEADING])
+        return gx / gnorm, gy / gnorm
+    return math.cos(own[HEADING]), math.sin(own[HEADING])
 
-    # r1 and r2: unit vectors toward (cohesion) or away from (separation) each neighbour,
-    # weighted by the relative separation error (clipped to 1), averaged over neighbours.
+
+@nb.njit(cache=True)
+def cohesion_separation(own, nb_pos, nb_req, n_nb, params):
+    """Rules r1 and r2 (thesis 3.5.2): unit vectors toward (cohesion) or away from
+    (separation) each neighbour, weighted by the relative separation error beyond the
+    deadband (clipped to 1). Returns the summed pull (x, y, z): r1 acts beyond the threshold
+    distance, r2 inside it."""
+    cx = cy = cz = 0.0
+    band = params[P_DEADBAND]
+    for j in range(n_nb):
+        dx = nb_pos[j, 0] - own[X]
+        dy = nb_pos[j, 1] - own[Y]
+        dz = nb_pos[j, 2] - own[Z]
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if d < 1e-9:
+            continue
+        err = (d - nb_req[j]) / nb_req[j]
+        if err > band:
+            err = min(err - band, 1.0)
+        elif err < -band:
+            err = max(err + band, -1.0)
+        else:
+            continue
+        w = params[P_W_COHESION] if err > 0.0 else params[P_W_SEPARATION]
+        cx += w * err * dx / d
+        cy += w * err * dy / d
+        cz += w * err * dz / d
+    return cx, cy, cz
+
+
+@nb.njit(cache=True)
+def thesis_commands(own, nb_pos, nb_req, n_nb, mode, route, n_route, params):
+    """Rules r1-r3 as the thesis weighs them: (heading command as a direction x, y; speed
+    command, m/s; vertical pull, m/s)."""
+    gx, gy = lane_pursuit(own, route, n_route, params)
     cx = cy = cz = 0.0
     if mode != MODE_WARP and n_nb > 0:
-        for j in range(n_nb):
-            dx = nb_pos[j, 0] - px
-            dy = nb_pos[j, 1] - py
-            dz = nb_pos[j, 2] - pz
-            d = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if d < 1e-9:
-                continue
-            err = (d - nb_req[j]) / nb_req[j]
-            # r1 acts beyond the threshold distance, r2 inside it (3.5.2): no pull within
-            # the deadband, then growing with the violation, clipped at one.
-            band = params[P_DEADBAND]
-            if err > band:
-                err = min(err - band, 1.0)
-            elif err < -band:
-                err = max(err + band, -1.0)
-            else:
-                continue
-            w = params[P_W_COHESION] if err > 0.0 else params[P_W_SEPARATION]
-            cx += w * err * dx / d
-            cy += w * err * dy / d
-            cz += w * err * dz / d
+        cx, cy, cz = cohesion_separation(own, nb_pos, nb_req, n_nb, params)
         wt = params[P_W_TARGET]
     else:
         wt = 1.0
-    # Steering takes the mean pull of the neighbours; speed (below) takes their summed pull
-    # along the heading, so a UAV that fell behind its forward neighbours catches up.
+    # Steering takes the mean pull of the neighbours; speed takes their summed pull along
+    # the heading, so a UAV that fell behind its forward neighbours catches up.
     sx, sy = cx, cy
     if n_nb > 0:
         cx /= n_nb
         cy /= n_nb
         cz /= n_nb
-    hx = wt * gx + cx
-    hy = wt * gy + cy
+    return wt * gx + cx, wt * gy + cy, sx, sy, cz * params[P_SPEED]
 
-    # Heading within the turn-rate limit.
-    heading = own[HEADING]
+
+@nb.njit(cache=True)
+def ref_at(ref, tick):
+    """Row `tick` of a sub-swarm's reference table; past its end, straight on at its speed."""
+    last = ref.shape[0] - 1
+    if tick <= last:
+        return ref[tick, R_X], ref[tick, R_Y], ref[tick, R_HEADING], ref[tick, R_BAND]
+    h = ref[last, R_HEADING]
+    run = (tick - last) * ref[last, R_SPEED]
+    return ref[last, R_X] + run * math.cos(h), ref[last, R_Y] + run * math.sin(h), h, ref[last, R_BAND]
+
+
+@nb.njit(cache=True)
+def slot_position(ref, tick, dt, fore, lane):
+    """(x, y, band) of the slot (fore, lane) of a rigid formation whose reference point
+    flies the table `ref` (the formation turns about a common centre: outer lanes faster)."""
+    rx, ry, h, band = ref_at(ref, tick)
+    ch, sh = math.cos(h), math.sin(h)
+    return rx + ch * fore - sh * lane, ry + sh * fore + ch * lane, band
+
+
+@nb.njit(cache=True)
+def slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params):
+    """Slot rules: the ground velocity that takes this UAV to its designed slot, from its
+    own route's reference (the plan and the clock) and, in SYNC modes, its neighbours'
+    states: each neighbour's position minus its own slot is the formation's displacement
+    that neighbour sees; this UAV follows P_NB_WEIGHT of their mean, so the formation keeps
+    its shape when a gust pushes it, and neighbours nearer than P_SEPARATION are pushed
+    away. Returns (vx, vy) commanded, the slot's turn rate (rad/s), band altitude (m)."""
+    dt = params[P_DT]
+    sx0, sy0, _ = slot_position(ref, tick, dt, own[FORE], own[LANE])
+    sx1, sy1, band = slot_position(ref, tick + 1, dt, own[FORE], own[LANE])
+    _, _, h0, _ = ref_at(ref, tick)
+    _, _, h1, _ = ref_at(ref, tick + 1)
+    ex, ey = sx0 - own[X], sy0 - own[Y]
+    rx = ry = 0.0
+    if mode != MODE_WARP and n_nb > 0:
+        mx = my = 0.0
+        for j in range(n_nb):
+            nx, ny, _ = slot_position(ref, tick, dt, nb_slot[j, 0], nb_slot[j, 1])
+            mx += nb_pos[j, 0] - nx
+            my += nb_pos[j, 1] - ny
+            dx = own[X] - nb_pos[j, 0]
+            dy = own[Y] - nb_pos[j, 1]
+            dz = own[Z] - nb_pos[j, 2]
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if 1e-9 < d < params[P_SEPARATION]:
+                push = (params[P_SEPARATION] - d) / d
+                rx += push * dx
+                ry += push * dy
+        w = params[P_NB_WEIGHT] / n_nb
+        ex += w * mx
+        ey += w * my
+    gain = params[P_SLOT_GAIN]
+    cx, cy = gain * ex + rx, gain * ey + ry
+    c = math.hypot(cx, cy)
+    if c > params[P_SLOT_SPEED]:
+        cx *= params[P_SLOT_SPEED] / c
+        cy *= params[P_SLOT_SPEED] / c
+    return ((sx1 - sx0) / dt + cx, (sy1 - sy0) / dt + cy, wrap_angle(h1 - h0) / dt, band)
+
+
+@nb.njit(cache=True)
+def wind(params, x, y, t):
+    """Wind (velocity of the air over ground, m/s) at (x, y) and time t: the steady vector
+    plus seeded gusts, a frozen field of sinusoidal modes (formation.gust_modes)."""
+    wx, wy = params[P_WIND_X], params[P_WIND_Y]
+    for g in range(int(params[P_GUSTS])):
+        o = P_GUSTS + 1 + g * GUST_FIELDS
+        s = math.sin(params[o] * x + params[o + 1] * y - params[o + 2] * t + params[o + 3])
+        wx += params[o + 4] * s
+        wy += params[o + 5] * s
+    return wx, wy
+
+
+@nb.njit(cache=True)
+def terrain_floor(terrain, params, x, y, ch, sh, speed):
+    """Thesis: the highest ground under the next position and just ahead of it."""
+    ahead = speed * params[P_TERRAIN_AHEAD]
+    return max(ground(terrain, params, x, y),
+               ground(terrain, params, x + ch * ahead, y + sh * ahead),
+               ground(terrain, params, x + 0.5 * ch * ahead, y + 0.5 * sh * ahead))
+
+
+TERRAIN_SAMPLES = 16   # fixed wing: ground samples along the track ahead
+CLIMB_RESERVE = 0.85   # share of the climb limit the terrain profile plans with
+
+
+@nb.njit(cache=True)
+def terrain_profile_floor(terrain, params, x, y, vx, vy, climb):
+    """Fixed wing: the altitude to hold now so that every point of the ground track in the
+    next P_TERRAIN_AHEAD seconds can still be cleared climbing at CLIMB_RESERVE x `climb`
+    (m/s); the ground under the UAV itself always counts in full."""
+    floor = ground(terrain, params, x, y)
+    horizon = params[P_TERRAIN_AHEAD]
+    for k in range(1, TERRAIN_SAMPLES + 1):
+        t = horizon * k / TERRAIN_SAMPLES
+        g = ground(terrain, params, x + vx * t, y + vy * t) - CLIMB_RESERVE * climb * t
+        floor = max(floor, g)
+    return floor
+
+
+@nb.njit(cache=True)
+def turn_within_limit(heading, hx, hy, params):
+    """The thesis' kinematics: heading toward (hx, hy) within the turn-rate limit."""
     if hx * hx + hy * hy > 1e-18:
         turn = wrap_angle(math.atan2(hy, hx) - heading)
-        limit = params[P_MAX_TURN_RATE] * dt
+        limit = params[P_MAX_TURN_RATE] * params[P_DT]
         turn = min(max(turn, -limit), limit)
         heading = wrap_angle(heading + turn)
+    return heading
 
-    # Speed: cruise, faster when the formation pulls ahead, slower when it pulls back.
-    ch, sh = math.cos(heading), math.sin(heading)
-    along_pull = sx * ch + sy * sh
-    speed_cmd = params[P_SPEED] * (1.0 + params[P_SPEED_GAIN] * along_pull)
+
+@nb.njit(cache=True)
+def advance_thesis(own, heading, speed_cmd, climb_pull, z_offset, params, terrain, out):
+    """The thesis' kinematics after the turn: speed toward speed_cmd (within the speed range)
+    at most P_MAX_SPEED_CHANGE a step, straight on along the heading, climb toward the set
+    altitude over the highest ground just ahead within the climb-rate limit."""
+    dt = params[P_DT]
     speed_cmd = min(max(speed_cmd, params[P_MIN_SPEED]), params[P_MAX_SPEED])
     speed = own[SPEED]
     dv = params[P_MAX_SPEED_CHANGE] * speed
     speed = min(max(speed_cmd, speed - dv), speed + dv)
-
-    # Terrain following: hold the set altitude over the highest ground just ahead.
-    nx = px + ch * speed * dt
-    ny = py + sh * speed * dt
-    ahead = speed * params[P_TERRAIN_AHEAD]
-    floor = max(ground(terrain, params, nx, ny),
-                ground(terrain, params, nx + ch * ahead, ny + sh * ahead),
-                ground(terrain, params, nx + 0.5 * ch * ahead, ny + 0.5 * sh * ahead))
-    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z]
-    vz = (z_cmd - pz) / params[P_CLIMB_TAU] + cz * params[P_SPEED]
+    ch, sh = math.cos(heading), math.sin(heading)
+    nx = own[X] + ch * speed * dt
+    ny = own[Y] + sh * speed * dt
+    floor = terrain_floor(terrain, params, nx, ny, ch, sh, speed)
+    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z] + z_offset
+    vz = (z_cmd - own[Z]) / params[P_CLIMB_TAU] + climb_pull
     vz = min(max(vz, -params[P_MAX_CLIMB_RATE]), params[P_MAX_CLIMB_RATE])
-
     out[X] = nx
     out[Y] = ny
-    out[Z] = pz + vz * dt
+    out[Z] = own[Z] + vz * dt
     out[HEADING] = heading
     out[SPEED] = speed
+    out[AIRSPEED] = speed
+    out[VX] = ch * speed
+    out[VY] = sh * speed
     out[VZ] = vz
     out[CLIMB] = math.atan2(vz, speed)
-    events = 0
-    if mode != MODE_WARP:
-        out[REF_HEADING] = heading
-    elif abs(wrap_angle(heading - own[REF_HEADING])) > params[P_SYNC_ANGLE]:
-        events |= EVENT_HEADING
 
-    # Waypoint passage: the UAV crossed the bisector plane of the turn at waypoint k (the
-    # plane normal to its leg at the last waypoint, or where the route reverses). A plane
-    # normal to the incoming leg alone is never crossed by a UAV that cuts a sharp corner),
-    # or came within the capture radius of it (beyond its lane offset): a turn sharper than
-    # the UAV can fly would otherwise leave it orbiting the waypoint.
+
+@nb.njit(cache=True)
+def fly_thesis(own, hx, hy, speed_pull_x, speed_pull_y, climb_pull, params, terrain, out):
+    """The thesis' kinematics flying r1-r3: the heading toward (hx, hy), the speed from cruise
+    by the formation's pull along the new heading."""
+    heading = turn_within_limit(own[HEADING], hx, hy, params)
+    along_pull = speed_pull_x * math.cos(heading) + speed_pull_y * math.sin(heading)
+    speed_cmd = params[P_SPEED] * (1.0 + params[P_SPEED_GAIN] * along_pull)
+    advance_thesis(own, heading, speed_cmd, climb_pull, 0.0, params, terrain, out)
+
+
+@nb.njit(cache=True)
+def fly_thesis_velocity(own, vx, vy, z_offset, params, terrain, out):
+    """The thesis' kinematics flying a commanded ground velocity (slot rules without the
+    fixed-wing model)."""
+    heading = turn_within_limit(own[HEADING], vx, vy, params)
+    advance_thesis(own, heading, math.hypot(vx, vy), 0.0, z_offset, params, terrain, out)
+
+
+@nb.njit(cache=True)
+def fly_fixed_wing(own, vx_cmd, vy_cmd, turn_ff, z_offset, tick, params, terrain, out):
+    """A fixed-wing point mass in coordinated turns: the commanded ground velocity less the
+    wind gives the air velocity to fly; bank follows the turn-rate command within the bank
+    limit and the roll-rate limit, the turn rate is g tan(bank) / airspeed; airspeed follows
+    its command within the acceleration limit and the envelope; the climb holds the set
+    height over the ground profile ahead within the climb, descent and flight-path-angle
+    limits. The ground track is the air velocity plus the wind."""
+    dt = params[P_DT]
+    t = tick * dt
+    wx, wy = wind(params, own[X], own[Y], t)
+    ax, ay = vx_cmd - wx, vy_cmd - wy
+    heading = own[HEADING]
+    v = own[AIRSPEED]
+    if ax * ax + ay * ay > 1e-18:
+        heading_err = wrap_angle(math.atan2(ay, ax) - heading)
+    else:
+        heading_err = 0.0
+    rate_cmd = turn_ff + params[P_HEADING_GAIN] * heading_err
+    bank_max = params[P_MAX_BANK]
+    bank_cmd = min(max(math.atan(rate_cmd * v / GRAVITY), -bank_max), bank_max)
+    roll = params[P_MAX_ROLL_RATE] * dt
+    bank = own[BANK] + min(max(bank_cmd - own[BANK], -roll), roll)
+    dv = params[P_MAX_ACCEL] * dt
+    v_cmd = min(max(math.hypot(ax, ay), params[P_MIN_SPEED]), params[P_MAX_SPEED])
+    v_new = v + min(max(v_cmd - v, -dv), dv)
+    v_mid = 0.5 * (v + v_new)
+    heading_new = wrap_angle(heading + GRAVITY * math.tan(0.5 * (own[BANK] + bank)) / v_mid * dt)
+    h_mid = heading + 0.5 * wrap_angle(heading_new - heading)
+    # vertical: set height over the ground ahead, within the limits
+    gx_est = v_mid * math.cos(h_mid) + wx
+    gy_est = v_mid * math.sin(h_mid) + wy
+    vz_limit = v_mid * math.sin(params[P_MAX_FPA])
+    floor = terrain_profile_floor(terrain, params, own[X] + gx_est * dt, own[Y] + gy_est * dt,
+                                  gx_est, gy_est, min(params[P_MAX_CLIMB_RATE], vz_limit))
+    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z] + z_offset
+    vz = (z_cmd - own[Z]) / params[P_CLIMB_TAU]
+    vz = min(max(vz, -min(params[P_MAX_DESCENT_RATE], vz_limit)),
+             min(params[P_MAX_CLIMB_RATE], vz_limit))
+    horizontal = math.sqrt(max(v_mid * v_mid - vz * vz, 0.0))
+    wx2, wy2 = wind(params, own[X] + gx_est * 0.5 * dt, own[Y] + gy_est * 0.5 * dt, t + 0.5 * dt)
+    gvx = horizontal * math.cos(h_mid) + wx2
+    gvy = horizontal * math.sin(h_mid) + wy2
+    out[X] = own[X] + gvx * dt
+    out[Y] = own[Y] + gvy * dt
+    out[Z] = own[Z] + vz * dt
+    out[HEADING] = heading_new
+    out[BANK] = bank
+    out[AIRSPEED] = v_new
+    out[SPEED] = math.hypot(gvx, gvy)
+    out[VX] = gvx
+    out[VY] = gvy
+    out[VZ] = vz
+    out[CLIMB] = math.asin(min(max(vz / v_mid, -1.0), 1.0))
+
+
+@nb.njit(cache=True)
+def pass_waypoints(own, route, n_route, params, out):
+    """Waypoint passage: the UAV crossed the bisector plane of the turn at waypoint k (the
+    plane normal to the sum of its two leg directions; normal to the incoming leg at the
+    last waypoint or where the route reverses, since a UAV that cuts a sharp corner never
+    crosses a plane normal to the incoming leg alone), or came within the capture radius of
+    it beyond its lane offset (a turn sharper than the UAV can fly would otherwise leave it
+    orbiting). Updates WAYPOINT, TURNS and STATUS of `out`; returns the EVENT_* raised."""
+    events = 0
+    k = int(own[WAYPOINT])
+    nx, ny = out[X], out[Y]
+    lane = own[LANE]
     while k < n_route:
         ax, ay = route[k - 1, 0], route[k - 1, 1]
         bx, by = route[k, 0], route[k, 1]
@@ -312,7 +530,7 @@ def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
             nlen = math.hypot(cx2, cy2)
             if nlen > 1e-9:
                 sx2, sy2 = ux + cx2 / nlen, uy + cy2 / nlen
-                if math.hypot(sx2, sy2) > 0.1:
+                if math.hypot(sx2, sy2) > REVERSAL_SUM:
                     ux, uy = sx2, sy2
         near = math.hypot(nx - bx, ny - by) < params[P_CAPTURE] + abs(lane)
         if (nx - bx) * ux + (ny - by) * uy < 0.0 and not near:
@@ -328,6 +546,48 @@ def step(own, nb_pos, nb_req, n_nb, mode, route, n_route, params, terrain, out):
     elif k == n_route - 1:
         out[STATUS] = STATUS_RETURNING
     out[WAYPOINT] = k
+    return events
+
+
+@nb.njit(cache=True)
+def step(own, nb_pos, nb_req, nb_slot, n_nb, mode, route, n_route, ref, tick, params, terrain,
+         out):
+    """One simulation step of one UAV from tick `tick`: the rules (P_RULES) turn what the
+    UAV knows (its state, its route and reference, its neighbours' positions in SYNC and
+    TURN_SYNC modes) into commands, the flight model (P_FLIGHT) flies them, then waypoint
+    passage and events. nb_slot holds each neighbour's slot (fore, lane, layer) offsets, ref
+    this UAV's sub-swarm reference table (slot rules). Writes the next state into `out`
+    (which may not alias `own`)."""
+    for i in range(STATE_SIZE):
+        out[i] = own[i]
+    out[EVENTS] = 0.0
+    if own[STATUS] == STATUS_FINISHED:
+        return
+    if params[P_RULES] == RULES_THESIS:
+        hx, hy, pull_x, pull_y, climb_pull = thesis_commands(own, nb_pos, nb_req, n_nb, mode,
+                                                             route, n_route, params)
+        if params[P_FLIGHT] == FLIGHT_THESIS:
+            fly_thesis(own, hx, hy, pull_x, pull_y, climb_pull, params, terrain, out)
+        else:
+            # r1-r3 give a direction and a speed; the fixed wing flies that ground velocity
+            ch, sh = math.cos(own[HEADING]), math.sin(own[HEADING])
+            speed = params[P_SPEED] * (1.0 + params[P_SPEED_GAIN] * (pull_x * ch + pull_y * sh))
+            norm = math.hypot(hx, hy)
+            if norm > 1e-9:
+                hx, hy = hx / norm, hy / norm
+            fly_fixed_wing(own, speed * hx, speed * hy, 0.0, 0.0, tick, params, terrain, out)
+    else:
+        vx, vy, turn_ff, band = slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params)
+        if params[P_FLIGHT] == FLIGHT_THESIS:
+            fly_thesis_velocity(own, vx, vy, band, params, terrain, out)
+        else:
+            fly_fixed_wing(own, vx, vy, turn_ff, band, tick, params, terrain, out)
+    events = 0
+    if mode != MODE_WARP:
+        out[REF_HEADING] = out[HEADING]
+    elif abs(wrap_angle(out[HEADING] - own[REF_HEADING])) > params[P_SYNC_ANGLE]:
+        events |= EVENT_HEADING
+    events |= pass_waypoints(own, route, n_route, params, out)
     out[EVENTS] = events
 
 

@@ -1,7 +1,5 @@
-"""Messages <-> model arrays, and the QoS of the swarm topics (shared by agents, clock and
-recorder so that they always match)."""
+"""Messages <-> model arrays (the QoS of the swarm topics lives in sim_clock.qos)."""
 import numpy as np
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import UavState
 
 from . import model as m
@@ -12,26 +10,6 @@ from .formation import SwarmInputError
 MODE_OF_STATUS = {m.STATUS_RETURNING: UavState.MODE_RETURNING, m.STATUS_FINISHED: UavState.MODE_FINISHED}
 
 
-def state_qos(depth: int) -> QoSProfile:
-    """UAV state topics: reliable and transient local, so a new neighbour subscription gets the
-    latest states at once; deep enough that no state of an optimistic window is overwritten
-    before its readers took it."""
-    return QoSProfile(depth=depth, history=HistoryPolicy.KEEP_LAST,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-
-
-def ack_qos(num_uavs: int) -> QoSProfile:
-    """/swarm/ack: each agent's latest ack is latched (the clock may start after the agents'
-    ready acks); the reader keeps one ack of every agent of a burst."""
-    return QoSProfile(depth=max(64, 2 * num_uavs), reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def state_topic(uav: int) -> str:
@@ -40,8 +18,8 @@ def state_topic(uav: int) -> str:
 
 def state_bytes(uav, subswarm, step_s, tick, epoch, state, nb_ids, carried_pos, mode) -> bytes:
     """A UAV's state at `tick` as a serialized UavState (see state_codec)."""
-    heading, speed, vz = float(state[m.HEADING]), float(state[m.SPEED]), float(state[m.VZ])
-    vx, vy, vz = state_codec.velocity(heading, speed, vz)
+    heading, speed = float(state[m.HEADING]), float(state[m.SPEED])
+    vx, vy, vz = float(state[m.VX]), float(state[m.VY]), float(state[m.VZ])
     return state_codec.write(
         uav, tick, epoch, state_codec.stamp_ns(tick, step_s), float(state[m.X]),
         float(state[m.Y]), float(state[m.Z]), vx, vy, vz, heading, float(state[m.CLIMB]), speed,

@@ -8,7 +8,6 @@ by swarm_msgs/msg/UavState.msg with frame_id "map"; `read` refuses any other lay
 returns None and the caller falls back to rclpy's deserializer), and test_state_codec.py
 checks both directions against rclpy's own (de)serialisation.
 """
-import math
 import struct
 
 import numpy as np
@@ -61,7 +60,3 @@ def read_record(data: bytes):
 
 def stamp_ns(tick: int, step_s: float) -> int:
     return int(round(tick * step_s * 1e9))
-
-
-def velocity(heading, speed, vz):
-    return speed * math.cos(heading), speed * math.sin(heading), vz

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import model as m
 from .formation import Formation, Layout, SwarmInputError, layout
+from .reference import deconflict, end_tick, fly_reference, turn_limits
 
 
 @dataclass
@@ -25,6 +26,10 @@ class SwarmSetup:
     nb_req: np.ndarray          # (n, 13) required separations, m
     nb_count: np.ndarray        # (n,) int64
     carried_pos: np.ndarray     # (n, 13, 3) neighbour positions each initial state carries
+    refs: np.ndarray            # (sub-swarms, ticks, REF_SIZE) reference tables (slot rules)
+    ref_len: np.ndarray         # (sub-swarms,) rows of each table
+    conflicts: list             # (sub-swarm, sub-swarm, ticks) deconflicted by altitude bands
+    band_levels: list           # altitude band level of each sub-swarm (0 = set altitude)
 
     @property
     def num_uavs(self) -> int:
@@ -37,6 +42,10 @@ class SwarmSetup:
     def route_of(self, uav: int):
         s = self.layout.subswarm[uav]
         return self.routes[s], int(self.route_len[s])
+
+    def ref_of(self, uav: int) -> np.ndarray:
+        s = self.layout.subswarm[uav]
+        return self.refs[s, : self.ref_len[s]]
 
 
 def clean_route(points, where: str) -> np.ndarray:
@@ -85,27 +94,104 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None) -> Sw
     route_len = np.array([len(r) for r in routes_xy], dtype=np.int64)
 
     n = int(sum(sizes))
-    lead = routes_xy[0]
-    h0 = math.atan2(lead[1, 1] - lead[0, 1], lead[1, 0] - lead[0, 0])
-    ch, sh = math.cos(h0), math.sin(h0)
     states = np.zeros((n, m.STATE_SIZE))
-    states[:, m.X] = depot[0] + ch * lay.body[:, 0] - sh * lay.body[:, 1]
-    states[:, m.Y] = depot[1] + sh * lay.body[:, 0] + ch * lay.body[:, 1]
+    if formation.slot_rules:
+        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, lay, states)
+    else:
+        refs, ref_len, conflicts, levels = np.zeros((len(sizes), 1, m.REF_SIZE)), np.ones(
+            len(sizes), dtype=np.int64), [], [0] * len(sizes)
+        _sausage_start(formation, routes_xy, lay, states)
     for i in range(n):
-        states[i, m.Z] = (m.ground(elevation, params, states[i, m.X], states[i, m.Y])
-                          + formation.swarmAltitude + lay.layer_z[i])
-    states[:, m.HEADING] = h0
-    states[:, m.REF_HEADING] = h0
-    states[:, m.SPEED] = formation.uavSpeed
+        states[i, m.Z] += (m.ground(elevation, params, states[i, m.X], states[i, m.Y])
+                           + formation.swarmAltitude + lay.layer_z[i])
+    states[:, m.REF_HEADING] = states[:, m.HEADING]
     states[:, m.WAYPOINT] = 1
-    states[:, m.LANE] = lay.lane
     states[:, m.LAYER_Z] = lay.layer_z
     alive = np.ones(n, dtype=np.bool_)
     nb_ids, nb_req, nb_count = oracle_neighbours(states, alive, lay.subswarm,
                                                  formation.sameSubswarmNeighbours, params)
     carried = gather_positions(states, nb_ids, nb_count)
     return SwarmSetup(formation, params, lay, table, route_len, elevation, states, nb_ids,
-                      nb_req, nb_count, carried)
+                      nb_req, nb_count, carried, refs, ref_len, conflicts, levels)
+
+
+def _sausage_start(formation, routes_xy, lay, states):
+    """Thesis rules: the whole swarm behind the depot along the lead route's first leg, each
+    UAV on its lane (its lateral slot offset)."""
+    depot, lead = routes_xy[0][0], routes_xy[0]
+    h0 = math.atan2(lead[1, 1] - lead[0, 1], lead[1, 0] - lead[0, 0])
+    ch, sh = math.cos(h0), math.sin(h0)
+    states[:, m.X] = depot[0] + ch * lay.body[:, 0] - sh * lay.body[:, 1]
+    states[:, m.Y] = depot[1] + sh * lay.body[:, 0] + ch * lay.body[:, 1]
+    states[:, m.HEADING] = h0
+    states[:, m.SPEED] = formation.uavSpeed
+    states[:, m.AIRSPEED] = formation.uavSpeed
+    states[:, m.VX] = ch * formation.uavSpeed
+    states[:, m.VY] = sh * formation.uavSpeed
+    states[:, m.LANE] = lay.lane
+
+
+def _slot_start(formation, params, routes_xy, lay, states):
+    """Slot rules: each sub-swarm's designed slots are its sausage rows about their centre;
+    its reference starts as far behind the depot, along its own first leg, as its centre
+    lies behind the lead row, so the sub-swarms pass the depot in the sausage's order, each
+    already on its own route. Fills the initial states (the UAVs in their slots, flying the
+    slot's velocity); returns the reference tables and the deconfliction."""
+    f = formation
+    dt = f.simTimeInterval
+    low, high = f.airspeed_range()
+    wind = math.hypot(f.windEast, f.windNorth)
+    margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * wind
+    tables, slots, ends = [], [], []
+    for s, route in enumerate(routes_xy):
+        members = np.flatnonzero(lay.subswarm == s)
+        body = lay.body[members] if len(members) else np.zeros((1, 3))
+        # The formation turns about its centre row on the route: fore-aft offsets from the
+        # middle of the sub-swarm, lateral ones as the lattice has them (the sub-swarms'
+        # lattices keep meshing where they fly one after another).
+        centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+        fore, lane = body[:, 0] - centre, body[:, 1].copy()
+        kappa_max, kappa_rate = turn_limits(fore, lane, f.uavSpeed, low + margin, high - margin,
+                                            math.radians(f.maxBank), f.maxAccel)
+        first = route[1] - route[0]
+        first = first / np.hypot(*first)
+        behind = max(-centre, 0.0)
+        points = route if behind < 1.0 else np.vstack([route[0] - behind * first, route])
+        length = float(np.hypot(*np.diff(points, axis=0).T).sum())
+        beyond = float(fore.max() - fore.min()) + 2000.0
+        max_ticks = int((length + beyond) / (0.5 * f.uavSpeed) / dt) + 10
+        table, last_leg = fly_reference(np.ascontiguousarray(points), math.radians(f.flyOverAngle),
+                              kappa_max, kappa_rate, f.uavSpeed, f.windEast, f.windNorth, dt,
+                              beyond, max_ticks)
+        last = route[-1] - route[-2]
+        ends.append(end_tick(table, last_leg, route[-1], last / np.hypot(*last), fore))
+        tables.append(table)
+        slots.append((fore, lane))
+        if len(members):
+            states[members, m.FORE] = fore
+            states[members, m.LANE] = lane
+    band_height = (f.swarmHeight - 1) * f.b / 2.0 + f.b
+    conflicts, levels = deconflict(tables, slots, ends, f.b, band_height, f.bandClimbRate, dt)
+    ref_len = np.array([len(t) for t in tables], dtype=np.int64)
+    refs = np.zeros((len(tables), int(ref_len.max()), m.REF_SIZE))
+    for s, t in enumerate(tables):
+        refs[s, : len(t)] = t
+    for i in range(states.shape[0]):
+        ref = refs[lay.subswarm[i], : ref_len[lay.subswarm[i]]]
+        x0, y0, band = m.slot_position(ref, 0, dt, states[i, m.FORE], states[i, m.LANE])
+        x1, y1, _ = m.slot_position(ref, 1, dt, states[i, m.FORE], states[i, m.LANE])
+        vx, vy = (x1 - x0) / dt, (y1 - y0) / dt
+        wx, wy = m.wind(params, x0, y0, 0.0)
+        states[i, m.X], states[i, m.Y], states[i, m.Z] = x0, y0, band
+        states[i, m.VX], states[i, m.VY] = vx, vy
+        states[i, m.SPEED] = math.hypot(vx, vy)
+        if f.fixed_wing:
+            states[i, m.HEADING] = math.atan2(vy - wy, vx - wx)
+            states[i, m.AIRSPEED] = math.hypot(vx - wx, vy - wy)
+        else:
+            states[i, m.HEADING] = math.atan2(vy, vx)
+            states[i, m.AIRSPEED] = states[i, m.SPEED]
+    return refs, ref_len, conflicts, levels
 
 
 @nb.njit(cache=True)

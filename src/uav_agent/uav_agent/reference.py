@@ -1,0 +1,241 @@
+"""What the slot rules derive from the plan, once, before the flight (no ROS): every agent and
+the batch engine compute the same tables from the same routes, so this is plan knowledge,
+not global knowledge of the swarm's state.
+
+- The reference of each sub-swarm: where the centre of its rigid formation is at every tick.
+  A virtual lead vehicle flies the route with the formation's turn limits: curvature at
+  most `kappa_max` (so the outer lanes, faster in the turn, stay inside the airspeed
+  envelope and the bank limit) and curvature changing at most `kappa_rate` per metre (so
+  no lane is asked for more than half the acceleration limit). It flies round the corners
+  of gentle turns (the turn starts early enough for the widest lane) and over the waypoint
+  of sharp ones (a target at a joint is overflown, then the route is rejoined).
+- Its ground speed keeps the centre's airspeed at cruise in the steady wind.
+- Deconfliction by the plan: sub-swarms whose designed slots would come closer than
+  `CONFLICT_B` x b at the same tick (the start behind the depot, the way home, crossing
+  routes) fly those stretches in different altitude bands, entered and left at a gentle
+  climb rate; the lead sub-swarm keeps its altitude.
+"""
+import math
+
+import numba as nb
+import numpy as np
+
+from . import model as m
+
+CONFLICT_B = 0.65     # slots of two sub-swarms nearer than this (in b) at one tick conflict
+SUBSTEPS = 4          # integration steps of the lead vehicle per simulation step
+
+
+def turn_limits(fore, lane, cruise, v_low, v_high, max_bank, max_accel):
+    """(kappa_max 1/m, kappa_rate 1/m^2) for a rigid formation with these slot offsets (m):
+    at curvature kappa a slot (f, l) moves at cruise * |(1 - l kappa, f kappa)|, which must
+    stay within [v_low, v_high]; its bank for the turn rate cruise * kappa must stay within
+    70 % of max_bank; a change of curvature must not ask more than half max_accel of any slot."""
+    fore = np.asarray(fore, dtype=float)
+    lane = np.asarray(lane, dtype=float)
+
+    def fits(kappa):
+        speed = cruise * np.hypot(1.0 - lane * kappa, fore * kappa)
+        bank = np.arctan(cruise * kappa * speed / m.GRAVITY)
+        return (speed.max() <= v_high and speed.min() >= v_low
+                and bank.max() <= 0.7 * max_bank)
+
+    low, high = 0.0, 1.0 / 20.0
+    if fits(high):
+        low = high
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        if fits(mid):
+            low = mid
+        else:
+            high = mid
+    kappa_max = max(low, 1.0 / 20000.0)
+    extent = max(float(np.hypot(fore, lane).max()), 1.0)
+    kappa_rate = 0.5 * max_accel / (cruise * cruise * extent)
+    return kappa_max, kappa_rate
+
+
+def gust_modes(amplitude, length, seed, wind_xy, count=m.MAX_GUSTS):
+    """(count, 6) gust modes: wave vectors of wavelengths length/2 .. 2 length in seeded
+    directions, advected by the steady wind, amplitudes giving `amplitude` m/s RMS per axis."""
+    if amplitude <= 0.0:
+        return np.zeros((0, m.GUST_FIELDS))
+    rng = np.random.default_rng(seed)
+    modes = np.zeros((count, m.GUST_FIELDS))
+    for g in range(count):
+        wavelength = length * 2.0 ** rng.uniform(-1.0, 1.0)
+        k = 2.0 * math.pi / wavelength
+        bearing = rng.uniform(0.0, 2.0 * math.pi)
+        kx, ky = k * math.cos(bearing), k * math.sin(bearing)
+        # frozen field carried by the mean wind, plus a slow evolution of its own
+        omega = kx * wind_xy[0] + ky * wind_xy[1] + rng.uniform(0.02, 0.1)
+        direction = rng.uniform(0.0, 2.0 * math.pi)
+        a = amplitude * math.sqrt(2.0 / count) * math.sqrt(2.0)
+        modes[g] = (kx, ky, omega, rng.uniform(0.0, 2.0 * math.pi),
+                    a * math.cos(direction), a * math.sin(direction))
+    return modes
+
+
+@nb.njit(cache=True)
+def _ground_speed(heading, airspeed, wind_x, wind_y):
+    """Ground speed along `heading` at which the airspeed is `airspeed` in a steady wind."""
+    dx, dy = math.cos(heading), math.sin(heading)
+    along = wind_x * dx + wind_y * dy
+    cross = wind_x * dy - wind_y * dx
+    return along + math.sqrt(max(airspeed * airspeed - cross * cross, 1.0))
+
+
+@nb.njit(cache=True)
+def _switch_distances(points, flyby_limit, kappa_max, kappa_rate):
+    """Distance before each waypoint at which the lead vehicle turns onto the next leg:
+    round the corner (tangent length of the turn with its curvature ramps) where the route
+    turns by at most flyby_limit, over the waypoint (0) where it turns more."""
+    n = points.shape[0]
+    out = np.zeros(n)
+    radius = 1.0 / kappa_max
+    ramp = kappa_max / kappa_rate
+    for k in range(1, n - 1):
+        h0 = math.atan2(points[k, 1] - points[k - 1, 1], points[k, 0] - points[k - 1, 0])
+        h1 = math.atan2(points[k + 1, 1] - points[k, 1], points[k + 1, 0] - points[k, 0])
+        turn = abs(m.wrap_angle(h1 - h0))
+        if turn > flyby_limit:
+            continue
+        if turn * radius < ramp:          # the ramps alone make the turn
+            tangent = math.sqrt(turn / kappa_rate)
+        else:
+            tangent = radius * math.tan(0.5 * turn) + 0.5 * ramp
+        before = math.hypot(points[k, 0] - points[k - 1, 0], points[k, 1] - points[k - 1, 1])
+        after = math.hypot(points[k + 1, 0] - points[k, 0], points[k + 1, 1] - points[k, 1])
+        out[k] = min(tangent, 0.5 * before, 0.5 * after)
+    return out
+
+
+@nb.njit(cache=True)
+def fly_reference(points, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, wind_y, dt,
+                  beyond_m, max_ticks):
+    """The reference table (ticks, REF_SIZE) of a lead vehicle flying the polyline `points`
+    from its first point, with line-of-sight guidance onto each leg, curvature within
+    kappa_max and its change within kappa_rate; it ends beyond_m past the last point."""
+    n = points.shape[0]
+    switch = _switch_distances(points, flyby_limit, kappa_max, kappa_rate)
+    out = np.zeros((max_ticks, m.REF_SIZE))
+    x, y = points[0, 0], points[0, 1]
+    heading = math.atan2(points[1, 1] - y, points[1, 0] - x)
+    kappa = 0.0
+    k = 1
+    lookahead = 1.5 / kappa_max
+    gain = 4.0 / lookahead
+    h = dt / SUBSTEPS
+    last_leg = max_ticks
+    for tick in range(max_ticks):
+        v = _ground_speed(heading, airspeed, wind_x, wind_y)
+        out[tick, m.R_X] = x
+        out[tick, m.R_Y] = y
+        out[tick, m.R_HEADING] = heading
+        out[tick, m.R_SPEED] = v
+        for _ in range(SUBSTEPS):
+            ax, ay = points[k - 1, 0], points[k - 1, 1]
+            bx, by = points[k, 0], points[k, 1]
+            length = max(math.hypot(bx - ax, by - ay), 1e-9)
+            ux, uy = (bx - ax) / length, (by - ay) / length
+            while k < n - 1 and (bx - x) * ux + (by - y) * uy <= switch[k]:
+                k += 1
+                ax, ay = points[k - 1, 0], points[k - 1, 1]
+                bx, by = points[k, 0], points[k, 1]
+                length = max(math.hypot(bx - ax, by - ay), 1e-9)
+                ux, uy = (bx - ax) / length, (by - ay) / length
+            if k == n - 1:
+                last_leg = min(last_leg, tick)
+                if (x - bx) * ux + (y - by) * uy > beyond_m:
+                    return out[:tick + 1], last_leg
+            cross = -(x - ax) * uy + (y - ay) * ux          # left of the leg, m
+            wanted = math.atan2(uy, ux) - math.atan(cross / lookahead)
+            kappa_cmd = min(max(gain * m.wrap_angle(wanted - heading), -kappa_max), kappa_max)
+            dk = kappa_rate * v * h
+            kappa += min(max(kappa_cmd - kappa, -dk), dk)
+            mid = heading + 0.5 * kappa * v * h
+            x += v * math.cos(mid) * h
+            y += v * math.sin(mid) * h
+            heading = m.wrap_angle(heading + kappa * v * h)
+            v = _ground_speed(heading, airspeed, wind_x, wind_y)
+    return out, last_leg
+
+
+@nb.njit(cache=True)
+def _conflict_ticks(ref_a, fore_a, lane_a, end_a, ref_b, fore_b, lane_b, end_b, radius_a,
+                    radius_b, limit):
+    """Ticks at which a slot of sub-swarm a and one of b are nearer than `limit` (m),
+    horizontally (so that no altitude of either, bands and their ramps included, can bring
+    them nearer), while both still fly (before their end ticks)."""
+    ticks = min(end_a, end_b)
+    out = np.zeros(max(ticks, 0), dtype=np.bool_)
+    limit2 = limit * limit
+    for t in range(ticks):
+        dx = ref_a[t, m.R_X] - ref_b[t, m.R_X]
+        dy = ref_a[t, m.R_Y] - ref_b[t, m.R_Y]
+        if math.hypot(dx, dy) > radius_a + radius_b + limit:
+            continue
+        ca, sa = math.cos(ref_a[t, m.R_HEADING]), math.sin(ref_a[t, m.R_HEADING])
+        cb, sb = math.cos(ref_b[t, m.R_HEADING]), math.sin(ref_b[t, m.R_HEADING])
+        found = False
+        for i in range(fore_a.shape[0]):
+            xa = ref_a[t, m.R_X] + ca * fore_a[i] - sa * lane_a[i]
+            ya = ref_a[t, m.R_Y] + sa * fore_a[i] + ca * lane_a[i]
+            for j in range(fore_b.shape[0]):
+                xb = ref_b[t, m.R_X] + cb * fore_b[j] - sb * lane_b[j]
+                yb = ref_b[t, m.R_Y] + sb * fore_b[j] + cb * lane_b[j]
+                if (xa - xb) ** 2 + (ya - yb) ** 2 < limit2:
+                    found = True
+                    break
+            if found:
+                break
+        out[t] = found
+    return out
+
+
+def end_tick(ref, last_leg, end_xy, last_dir, fore):
+    """First tick (on the last leg) at which every slot of the sub-swarm has passed the
+    route's end plane."""
+    along = (ref[:, m.R_X] - end_xy[0]) * last_dir[0] + (ref[:, m.R_Y] - end_xy[1]) * last_dir[1]
+    past = np.flatnonzero(along[last_leg:] > -float(np.min(fore)) + 1.0)
+    return int(past[0]) + last_leg if len(past) else len(ref)
+
+
+def deconflict(refs, slots, ends, b, band_height, ramp_rate, dt):
+    """Altitude bands (written into each reference's R_BAND column) for sub-swarms whose
+    slots would meet: greedy levels over the conflict graph (sub-swarm 0 stays at level 0),
+    each band flown only around its conflicts, entered and left at ramp_rate (m/s).
+    refs: list of tables; slots: list of (fore, lane) arrays; ends: list of end ticks.
+    Returns the list of (sub-swarm a, sub-swarm b, conflicting ticks)."""
+    count = len(refs)
+    radius = [float(np.hypot(fore, lane).max()) if len(fore) else 0.0 for fore, lane in slots]
+    conflict = [np.zeros(len(r), dtype=bool) for r in refs]
+    edges = []
+    for a in range(count):
+        for c in range(a + 1, count):
+            if not len(slots[a][0]) or not len(slots[c][0]):
+                continue
+            hits = _conflict_ticks(refs[a], *slots[a], ends[a], refs[c], *slots[c], ends[c],
+                                   radius[a], radius[c], CONFLICT_B * b)
+            if hits.any():
+                edges.append((a, c, int(hits.sum())))
+                conflict[a][: len(hits)] |= hits
+                conflict[c][: len(hits)] |= hits
+    level = [0] * count
+    for s in range(count):
+        taken = {level[a] for a, c, _ in edges if c == s} | {level[c] for a, c, _ in edges if a == s and c < s}
+        level[s] = next(v for v in range(count + 1) if v not in taken) if s else 0
+    ramp_ticks = band_height / (ramp_rate * dt)
+    for s, ref in enumerate(refs):
+        if level[s] == 0 or not conflict[s].any():
+            continue
+        hit = np.flatnonzero(conflict[s])
+        t = np.arange(len(ref))
+        # ticks to the nearest conflicting tick
+        pos = np.searchsorted(hit, t)
+        before = np.abs(t - hit[np.clip(pos - 1, 0, len(hit) - 1)])
+        after = np.abs(hit[np.clip(pos, 0, len(hit) - 1)] - t)
+        distance = np.minimum(before, after)
+        shape = np.clip(1.0 - (distance - 1) / ramp_ticks, 0.0, 1.0)
+        ref[:, m.R_BAND] = level[s] * band_height * (0.5 - 0.5 * np.cos(math.pi * shape))
+    return edges, level
