@@ -19,6 +19,16 @@ import yaml
 from .bag import BagError, open_reader
 
 
+def _custom_data(bag_path) -> dict:
+    """The custom_data of the bag's metadata.yaml (mission name, formation parameters)."""
+    try:
+        with open(os.path.join(bag_path, "metadata.yaml")) as handle:
+            info = (yaml.safe_load(handle) or {}).get("rosbag2_bagfile_information") or {}
+        return dict(info.get("custom_data") or {})
+    except (OSError, yaml.YAMLError, AttributeError, TypeError, ValueError):
+        return {}
+
+
 class Recording:
     """What the report reads from a bag."""
 
@@ -30,11 +40,7 @@ class Recording:
 
         reader = open_reader(bag_path)
         self.path = bag_path
-        self.custom = {}
-        try:
-            self.custom = dict(reader.metadata.get("custom_data") or {})
-        except AttributeError:
-            pass
+        self.custom = _custom_data(bag_path)
         self.plan = None
         self.terrain_markers = None
         self.lost = []
@@ -216,6 +222,7 @@ def _plot_formation(fm, path):
     axes[0].plot(t, fm.min_separation_within_m / fm.b, label="within a sub-swarm")
     axes[0].plot(t, fm.min_separation_between_m / fm.b, label="between sub-swarms")
     axes[0].axhline(0.5, color="r", lw=0.8, ls=":")
+    axes[0].set_ylim(0.0, 3.0)                      # the region that matters: 0.5 b is a near miss
     axes[0].set_ylabel("nearest pair, b")
     axes[0].legend(fontsize=7)
     for s in range(fm.velocity_correlation.shape[1]):
@@ -237,19 +244,29 @@ def _plot_formation(fm, path):
     plt.close(fig)
 
 
-def arrivals(rec, step_s):
-    """Target id -> (sub-swarm, sim time the first UAV of its sub-swarm passed it)."""
+TARGET_RADIUS_M = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
+
+
+def arrivals(rec, step_s, radius=TARGET_RADIUS_M):
+    """Target id -> what the recorded states say of it: its sub-swarm, when the first and the
+    last of that sub-swarm's UAVs passed within `radius` (horizontally), how many did, the
+    closest pass, and whether it was reached."""
     out = {}
     if rec.plan is None or not rec.num_uavs:
         return out
-    for s, route in enumerate(rec.plan.routes):
+    for route in rec.plan.routes:
         members = np.flatnonzero(rec.subswarm == route.subswarm_id)
-        for k, w in enumerate(route.waypoints):
-            if w.target_id == w.TARGET_NONE or not len(members):
-                continue
-            passed = np.flatnonzero((rec.waypoint[:, members] > k).any(axis=1))
-            out[int(w.target_id)] = (int(route.subswarm_id),
-                                     float(rec.ticks[passed[0]] * step_s) if len(passed) else None)
+        for t in route.target_ids:
+            p = rec.plan.targets[t]
+            d = np.hypot(rec.position[:, members, 0] - p.x, rec.position[:, members, 1] - p.y)
+            d = np.where(rec.alive[:, members], d, np.inf)
+            inside = d <= radius
+            first = [int(np.argmax(inside[:, j])) for j in range(len(members)) if inside[:, j].any()]
+            out[int(t)] = dict(subswarm=int(route.subswarm_id), reached=bool(first),
+                               first_s=float(rec.ticks[min(first)] * step_s) if first else None,
+                               last_s=float(rec.ticks[max(first)] * step_s) if first else None,
+                               uavs=len(first),
+                               closest_m=float(d.min()) if np.isfinite(d).any() else None)
     return out
 
 
@@ -313,9 +330,14 @@ def write_report(bag_path) -> str:
                  ("Lowest neighbourhood retention", f"{f['neighbourhood_retention_min']:.3f}"),
                  ("Slot error p95", f"{f['slot_error_p95_b']:.3f} b"),
                  ("Lowest height above the terrain mesh", f"{f['min_agl_m']:.0f} m")]
-    target_rows = "".join(
-        f"<tr><td>{t}</td><td>{s}</td><td>{'not reached' if at is None else f'{at:.0f} s'}</td></tr>"
-        for t, (s, at) in sorted(reached.items()))
+    def cells(t, a):
+        def seconds(value):
+            return "-" if value is None else f"{value:.0f} s"
+        closest = "-" if a["closest_m"] is None else f"{a['closest_m']:.0f} m"
+        values = (t, a["subswarm"], "yes" if a["reached"] else "NOT REACHED", seconds(a["first_s"]),
+                  seconds(a["last_s"]), a["uavs"], closest)
+        return "<tr>" + "".join(f"<td>{v}</td>" for v in values) + "</tr>"
+    target_rows = "".join(cells(t, a) for t, a in sorted(reached.items()))
     page = os.path.join(out_dir, "report.html")
     with open(page, "w") as handle:
         handle.write(
@@ -328,7 +350,9 @@ def write_report(bag_path) -> str:
             f"<p>Bag: <code>{html.escape(os.path.abspath(bag_path))}</code></p>"
             "<h2>Summary</h2><table>"
             + "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
-            + "</table><h2>Targets</h2><table><tr><th>target</th><th>sub-swarm</th><th>reached at</th></tr>"
+            + f"</table><h2>Targets</h2><p>Reached: a UAV of its sub-swarm passed within {TARGET_RADIUS_M:.0f} m."
+            + "</p><table><tr><th>target</th><th>sub-swarm</th><th>reached</th><th>first UAV</th>"
+            "<th>last UAV</th><th>UAVs within</th><th>closest pass</th></tr>"
             + target_rows + "</table>"
             + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)
             + "</body></html>")

@@ -204,7 +204,9 @@ def formation_metrics(ticks, position, alive, subswarm, design, params, step_s, 
     (T, n) (flying), subswarm (n,), design (n, 3) the designed slots (forward, left, up, m,
     in any common origin: the layout's body offsets), params the model parameters (b and
     the detection range, the link of a cluster); ground(x, y) -> elevation for the height
-    above ground and the vertical slot error (None: flat ground at 0 m).
+    above ground (None: flat ground at 0 m). The slot error is the distance from the designed
+    slot after the best fit of the design (turned about the vertical, moved) onto the
+    sub-swarm: its shape in space, heights included.
     Neighbourhood retention is measured while a sub-swarm still has all its members
     (members that landed at the end leave their neighbours with fewer, rightly)."""
     ticks = np.asarray(ticks)
@@ -264,7 +266,7 @@ def formation_metrics(ticks, position, alive, subswarm, design, params, step_s, 
                 retention[t, gi] = size / first_size[gi]
             if len(members) >= 3:
                 err = _procrustes_error(pos[members, :2], design[members, :2])
-                vertical = (height[members] - height[members].mean()) - (
+                vertical = (pos[members, 2] - pos[members, 2].mean()) - (
                     design[members, 2] - design[members, 2].mean())
                 err = np.hypot(err, vertical) / b
                 errors.append(err)

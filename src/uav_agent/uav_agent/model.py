@@ -93,8 +93,10 @@ MAX_GUSTS = 8
 PARAM_SIZE = P_GUSTS + 1 + GUST_FIELDS * MAX_GUSTS
 
 # --- reference table of a sub-swarm (slot rules), one row per tick -----------------------
-R_X, R_Y, R_HEADING, R_SPEED, R_BAND = 0, 1, 2, 3, 4   # m, m, rad (ground track), m/s, m
-REF_SIZE = 5
+R_X, R_Y, R_HEADING, R_SPEED = 0, 1, 2, 3   # m, m, rad (ground track), m/s
+R_BAND = 4            # m: altitude band of the deconfliction (0 = the set altitude)
+R_FLOOR = 5           # m: the formation's terrain floor (reference.formation_floor)
+REF_SIZE = 6
 
 GRAVITY = 9.80665     # m/s^2
 # Waypoint passage: where the unit vectors of the legs before and after a waypoint sum to
@@ -295,22 +297,27 @@ def thesis_commands(own, nb_pos, nb_req, n_nb, mode, route, n_route, params):
 
 @nb.njit(cache=True)
 def ref_at(ref, tick):
-    """Row `tick` of a sub-swarm's reference table; past its end, straight on at its speed."""
+    """Row `tick` of a sub-swarm's reference table (x, y, heading, band + floor); past its
+    end, straight on at its speed."""
     last = ref.shape[0] - 1
+    k = min(tick, last)
+    base = ref[k, R_BAND] + ref[k, R_FLOOR]
     if tick <= last:
-        return ref[tick, R_X], ref[tick, R_Y], ref[tick, R_HEADING], ref[tick, R_BAND]
+        return ref[tick, R_X], ref[tick, R_Y], ref[tick, R_HEADING], base
     h = ref[last, R_HEADING]
     run = (tick - last) * ref[last, R_SPEED]
-    return ref[last, R_X] + run * math.cos(h), ref[last, R_Y] + run * math.sin(h), h, ref[last, R_BAND]
+    return ref[last, R_X] + run * math.cos(h), ref[last, R_Y] + run * math.sin(h), h, base
 
 
 @nb.njit(cache=True)
 def slot_position(ref, tick, dt, fore, lane):
-    """(x, y, band) of the slot (fore, lane) of a rigid formation whose reference point
-    flies the table `ref` (the formation turns about a common centre: outer lanes faster)."""
-    rx, ry, h, band = ref_at(ref, tick)
+    """(x, y, base altitude) of the slot (fore, lane) of a rigid formation whose reference
+    point flies the table `ref` (the formation turns about a common centre: outer lanes
+    faster); the base altitude (terrain floor + band) is the formation's, the same for every
+    slot, so the formation keeps its shape in height too."""
+    rx, ry, h, base = ref_at(ref, tick)
     ch, sh = math.cos(h), math.sin(h)
-    return rx + ch * fore - sh * lane, ry + sh * fore + ch * lane, band
+    return rx + ch * fore - sh * lane, ry + sh * fore + ch * lane, base
 
 
 @nb.njit(cache=True)
@@ -320,10 +327,11 @@ def slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params):
     states: each neighbour's position minus its own slot is the formation's displacement
     that neighbour sees; this UAV follows P_NB_WEIGHT of their mean, so the formation keeps
     its shape when a gust pushes it, and neighbours nearer than P_SEPARATION are pushed
-    away. Returns (vx, vy) commanded, the slot's turn rate (rad/s), band altitude (m)."""
+    away. Returns (vx, vy) commanded, the slot's turn rate (rad/s), its base altitude (m:
+    the formation's terrain floor and band, to which the set altitude and layer are added)."""
     dt = params[P_DT]
     sx0, sy0, _ = slot_position(ref, tick, dt, own[FORE], own[LANE])
-    sx1, sy1, band = slot_position(ref, tick + 1, dt, own[FORE], own[LANE])
+    sx1, sy1, base = slot_position(ref, tick + 1, dt, own[FORE], own[LANE])
     _, _, h0, _ = ref_at(ref, tick)
     _, _, h1, _ = ref_at(ref, tick + 1)
     ex, ey = sx0 - own[X], sy0 - own[Y]
@@ -351,7 +359,7 @@ def slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params):
     if c > params[P_SLOT_SPEED]:
         cx *= params[P_SLOT_SPEED] / c
         cy *= params[P_SLOT_SPEED] / c
-    return ((sx1 - sx0) / dt + cx, (sy1 - sy0) / dt + cy, wrap_angle(h1 - h0) / dt, band)
+    return ((sx1 - sx0) / dt + cx, (sy1 - sy0) / dt + cy, wrap_angle(h1 - h0) / dt, base)
 
 
 @nb.njit(cache=True)
@@ -377,7 +385,7 @@ def terrain_floor(terrain, params, x, y, ch, sh, speed):
 
 
 TERRAIN_SAMPLES = 16   # fixed wing: ground samples along the track ahead
-CLIMB_RESERVE = 0.85   # share of the climb limit the terrain profile plans with
+CLIMB_RESERVE = 0.5    # share of the climb limit the terrain profile plans with (the climb law lags)
 
 
 @nb.njit(cache=True)
@@ -406,10 +414,11 @@ def turn_within_limit(heading, hx, hy, params):
 
 
 @nb.njit(cache=True)
-def advance_thesis(own, heading, speed_cmd, climb_pull, z_offset, params, terrain, out):
+def advance_thesis(own, heading, speed_cmd, climb_pull, base, params, terrain, out):
     """The thesis' kinematics after the turn: speed toward speed_cmd (within the speed range)
     at most P_MAX_SPEED_CHANGE a step, straight on along the heading, climb toward the set
-    altitude over the highest ground just ahead within the climb-rate limit."""
+    altitude over the highest ground just ahead (slot rules: over the formation's base
+    altitude `base`) within the climb-rate limit."""
     dt = params[P_DT]
     speed_cmd = min(max(speed_cmd, params[P_MIN_SPEED]), params[P_MAX_SPEED])
     speed = own[SPEED]
@@ -418,8 +427,11 @@ def advance_thesis(own, heading, speed_cmd, climb_pull, z_offset, params, terrai
     ch, sh = math.cos(heading), math.sin(heading)
     nx = own[X] + ch * speed * dt
     ny = own[Y] + sh * speed * dt
-    floor = terrain_floor(terrain, params, nx, ny, ch, sh, speed)
-    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z] + z_offset
+    if params[P_RULES] == RULES_SLOT:
+        floor = base
+    else:
+        floor = terrain_floor(terrain, params, nx, ny, ch, sh, speed)
+    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z]
     vz = (z_cmd - own[Z]) / params[P_CLIMB_TAU] + climb_pull
     vz = min(max(vz, -params[P_MAX_CLIMB_RATE]), params[P_MAX_CLIMB_RATE])
     out[X] = nx
@@ -445,21 +457,22 @@ def fly_thesis(own, hx, hy, speed_pull_x, speed_pull_y, climb_pull, params, terr
 
 
 @nb.njit(cache=True)
-def fly_thesis_velocity(own, vx, vy, z_offset, params, terrain, out):
+def fly_thesis_velocity(own, vx, vy, base, params, terrain, out):
     """The thesis' kinematics flying a commanded ground velocity (slot rules without the
     fixed-wing model)."""
     heading = turn_within_limit(own[HEADING], vx, vy, params)
-    advance_thesis(own, heading, math.hypot(vx, vy), 0.0, z_offset, params, terrain, out)
+    advance_thesis(own, heading, math.hypot(vx, vy), 0.0, base, params, terrain, out)
 
 
 @nb.njit(cache=True)
-def fly_fixed_wing(own, vx_cmd, vy_cmd, turn_ff, z_offset, tick, params, terrain, out):
+def fly_fixed_wing(own, vx_cmd, vy_cmd, turn_ff, base, tick, params, terrain, out):
     """A fixed-wing point mass in coordinated turns: the commanded ground velocity less the
     wind gives the air velocity to fly; bank follows the turn-rate command within the bank
     limit and the roll-rate limit, the turn rate is g tan(bank) / airspeed; airspeed follows
     its command within the acceleration limit and the envelope; the climb holds the set
-    height over the ground profile ahead within the climb, descent and flight-path-angle
-    limits. The ground track is the air velocity plus the wind."""
+    height over the ground profile ahead (slot rules: over the formation's base altitude
+    `base`) within the climb, descent and flight-path-angle limits. The ground track is the
+    air velocity plus the wind."""
     dt = params[P_DT]
     t = tick * dt
     wx, wy = wind(params, own[X], own[Y], t)
@@ -485,9 +498,12 @@ def fly_fixed_wing(own, vx_cmd, vy_cmd, turn_ff, z_offset, tick, params, terrain
     gx_est = v_mid * math.cos(h_mid) + wx
     gy_est = v_mid * math.sin(h_mid) + wy
     vz_limit = v_mid * math.sin(params[P_MAX_FPA])
-    floor = terrain_profile_floor(terrain, params, own[X] + gx_est * dt, own[Y] + gy_est * dt,
-                                  gx_est, gy_est, min(params[P_MAX_CLIMB_RATE], vz_limit))
-    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z] + z_offset
+    if params[P_RULES] == RULES_SLOT:
+        floor = base
+    else:
+        floor = terrain_profile_floor(terrain, params, own[X] + gx_est * dt, own[Y] + gy_est * dt,
+                                      gx_est, gy_est, min(params[P_MAX_CLIMB_RATE], vz_limit))
+    z_cmd = floor + params[P_ALTITUDE] + own[LAYER_Z]
     vz = (z_cmd - own[Z]) / params[P_CLIMB_TAU]
     vz = min(max(vz, -min(params[P_MAX_DESCENT_RATE], vz_limit)),
              min(params[P_MAX_CLIMB_RATE], vz_limit))
@@ -577,11 +593,11 @@ def step(own, nb_pos, nb_req, nb_slot, n_nb, mode, route, n_route, ref, tick, pa
                 hx, hy = hx / norm, hy / norm
             fly_fixed_wing(own, speed * hx, speed * hy, 0.0, 0.0, tick, params, terrain, out)
     else:
-        vx, vy, turn_ff, band = slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params)
+        vx, vy, turn_ff, base = slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params)
         if params[P_FLIGHT] == FLIGHT_THESIS:
-            fly_thesis_velocity(own, vx, vy, band, params, terrain, out)
+            fly_thesis_velocity(own, vx, vy, base, params, terrain, out)
         else:
-            fly_fixed_wing(own, vx, vy, turn_ff, band, tick, params, terrain, out)
+            fly_fixed_wing(own, vx, vy, turn_ff, base, tick, params, terrain, out)
     events = 0
     if mode != MODE_WARP:
         out[REF_HEADING] = out[HEADING]

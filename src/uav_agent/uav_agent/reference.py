@@ -10,6 +10,10 @@ not global knowledge of the swarm's state.
   of gentle turns (the turn starts early enough for the widest lane) and over the waypoint
   of sharp ones (a target at a joint is overflown, then the route is rejoined).
 - Its ground speed keeps the centre's airspeed at cruise in the steady wind.
+- The formation's terrain floor: at every tick the highest ground under any of its slots
+  over the next terrainHorizon seconds of the reference, less what half the climb limit
+  gains by then. Every UAV holds the set altitude plus its layer over that one floor, so the
+  formation keeps its shape in height and starts a climb early enough for its widest lane.
 - Deconfliction by the plan: sub-swarms whose designed slots would come closer than
   `CONFLICT_B` x b at the same tick (the start behind the depot, the way home, crossing
   routes) fly those stretches in different altitude bands, entered and left at a gentle
@@ -191,6 +195,30 @@ def _conflict_ticks(ref_a, fore_a, lane_a, end_a, ref_b, fore_b, lane_b, end_b, 
                 break
         out[t] = found
     return out
+
+
+FLOOR_SLOTS = 400     # the floor samples at most this many slots of a sub-swarm
+
+
+@nb.njit(cache=True)
+def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
+    """Fill ref[:, R_FLOOR]: for each tick the highest ground under a slot of the formation
+    at that tick or later within `horizon` seconds, less CLIMB_RESERVE x climb (m/s) x the
+    time until then."""
+    dt = params[m.P_DT]
+    stride = max(1, fore.shape[0] // FLOOR_SLOTS)
+    for t in range(ref.shape[0]):
+        floor = -1e300
+        for k in range(m.TERRAIN_SAMPLES + 1):
+            ahead = horizon * k / m.TERRAIN_SAMPLES
+            rx, ry, h, _ = m.ref_at(ref, t + int(ahead / dt + 0.5))
+            ch, sh = math.cos(h), math.sin(h)
+            lift = m.CLIMB_RESERVE * climb * ahead
+            for i in range(0, fore.shape[0], stride):
+                g = m.ground(terrain, params, rx + ch * fore[i] - sh * lane[i],
+                             ry + sh * fore[i] + ch * lane[i])
+                floor = max(floor, g - lift)
+        ref[t, m.R_FLOOR] = floor
 
 
 def end_tick(ref, last_leg, end_xy, last_dir, fore):

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import model as m
 from .formation import Formation, Layout, SwarmInputError, layout
-from .reference import deconflict, end_tick, fly_reference, turn_limits
+from .reference import deconflict, end_tick, fly_reference, formation_floor, turn_limits
 
 
 @dataclass
@@ -96,14 +96,16 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None) -> Sw
     n = int(sum(sizes))
     states = np.zeros((n, m.STATE_SIZE))
     if formation.slot_rules:
-        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, lay, states)
+        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, lay, states,
+                                                       elevation)
     else:
         refs, ref_len, conflicts, levels = np.zeros((len(sizes), 1, m.REF_SIZE)), np.ones(
             len(sizes), dtype=np.int64), [], [0] * len(sizes)
         _sausage_start(formation, routes_xy, lay, states)
     for i in range(n):
-        states[i, m.Z] += (m.ground(elevation, params, states[i, m.X], states[i, m.Y])
-                           + formation.swarmAltitude + lay.layer_z[i])
+        floor = 0.0 if formation.slot_rules else m.ground(elevation, params, states[i, m.X],
+                                                          states[i, m.Y])
+        states[i, m.Z] += floor + formation.swarmAltitude + lay.layer_z[i]
     states[:, m.REF_HEADING] = states[:, m.HEADING]
     states[:, m.WAYPOINT] = 1
     states[:, m.LAYER_Z] = lay.layer_z
@@ -131,12 +133,13 @@ def _sausage_start(formation, routes_xy, lay, states):
     states[:, m.LANE] = lay.lane
 
 
-def _slot_start(formation, params, routes_xy, lay, states):
+def _slot_start(formation, params, routes_xy, lay, states, elevation):
     """Slot rules: each sub-swarm's designed slots are its sausage rows about their centre;
     its reference starts as far behind the depot, along its own first leg, as its centre
     lies behind the lead row, so the sub-swarms pass the depot in the sausage's order, each
     already on its own route. Fills the initial states (the UAVs in their slots, flying the
-    slot's velocity); returns the reference tables and the deconfliction."""
+    slot's velocity, at the set altitude over the formation's floor); returns the reference
+    tables and the deconfliction."""
     f = formation
     dt = f.simTimeInterval
     low, high = f.airspeed_range()
@@ -172,17 +175,21 @@ def _slot_start(formation, params, routes_xy, lay, states):
             states[members, m.LANE] = lane
     band_height = (f.swarmHeight - 1) * f.b / 2.0 + f.b
     conflicts, levels = deconflict(tables, slots, ends, f.b, band_height, f.bandClimbRate, dt)
+    climb = min(f.maxClimbRate, f.uavSpeed * math.sin(math.radians(f.maxFlightPathAngle)))
+    horizon = f.terrainHorizon if f.fixed_wing else f.terrainLookahead
+    for table, (fore, lane) in zip(tables, slots):
+        formation_floor(table, fore, lane, elevation, params, horizon, climb)
     ref_len = np.array([len(t) for t in tables], dtype=np.int64)
     refs = np.zeros((len(tables), int(ref_len.max()), m.REF_SIZE))
     for s, t in enumerate(tables):
         refs[s, : len(t)] = t
     for i in range(states.shape[0]):
         ref = refs[lay.subswarm[i], : ref_len[lay.subswarm[i]]]
-        x0, y0, band = m.slot_position(ref, 0, dt, states[i, m.FORE], states[i, m.LANE])
+        x0, y0, base = m.slot_position(ref, 0, dt, states[i, m.FORE], states[i, m.LANE])
         x1, y1, _ = m.slot_position(ref, 1, dt, states[i, m.FORE], states[i, m.LANE])
         vx, vy = (x1 - x0) / dt, (y1 - y0) / dt
         wx, wy = m.wind(params, x0, y0, 0.0)
-        states[i, m.X], states[i, m.Y], states[i, m.Z] = x0, y0, band
+        states[i, m.X], states[i, m.Y], states[i, m.Z] = x0, y0, base
         states[i, m.VX], states[i, m.VY] = vx, vy
         states[i, m.SPEED] = math.hypot(vx, vy)
         if f.fixed_wing:
