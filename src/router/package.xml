@@ -9,6 +9,8 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <test_depend>path_planner</test_depend>
+  <test_depend>terrain_server</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

@@ -1,7 +1,7 @@
 """Planner parameters: names, defaults and meaning, shared by the node and the CLI."""
 import math
 
-import yaml
+from terrain_server.params_file import ParamsFileError, read_parameters
 
 from .problem import PlannerSettings, PlanningError, VehicleModel, Weights
 
@@ -60,12 +60,9 @@ def planner_config(params: dict):
 def load_planner_yaml(path):
     """The `/**` (or first) ros__parameters section of a planner parameter file."""
     try:
-        with open(path) as handle:
-            doc = yaml.safe_load(handle) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        raise PlanningError(f"planner config {path}: {exc}") from None
-    section = doc.get("/**") or next(iter(doc.values()), {})
-    params = dict(section.get("ros__parameters", {}))
+        params = read_parameters(path)
+    except ParamsFileError as exc:
+        raise PlanningError(f"planner config: {exc}") from None
     for key in ("terrain_service", "terrain_timeout"):
         params.pop(key, None)
     return planner_config(params)

@@ -5,11 +5,29 @@ planner.py loops over generations, reports feedback, and honours cancellation.
 
 Chromosome: waypoints pts[:n] (cells, row/col), pts[0] = start, pts[mid] = mid,
 pts[n-1] = end. Objectives: cost (eq. 3.1) and risk (eq. 3.2), both minimised."""
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
 from .evaluate import cost_risk, first_violation, path_measures
 from .repair import BASE_REPAIR_ROUNDS, repair_path
+
+# The MOEA's state and inputs as a few named structures (numba passes named tuples of
+# arrays as they are): a population or the Pareto archive (waypoint cells, lengths, mid
+# indices, the five measures, cost and risk; the archive also its fill count), the triplet
+# (its three cells and its repaired base path), the layers of the search window, the
+# vehicle and weights, the operator settings, and the allocation-free work space.
+Paths = namedtuple("Paths", "cells length mid measures objectives")
+Archive = namedtuple("Archive", "cells length mid measures objectives count")
+Triplet = namedtuple("Triplet", "start mid end base base_length base_mid")
+Layers = namedtuple("Layers", "elevation detect kill terrain cell_size")
+Vehicle = namedtuple("Vehicle", "weights limit min_leg scale")
+Operators = namedtuple("Operators", "spread cells_per_point alter_cells p_ops quota explore explore_rate")
+Work = namedtuple("Work", "buf_r buf_c buf_l tmp scratch repair")
+
+# exploratory operators (PlannerSettings.EXPLORE, in that order)
+EXPLORE_NONE, EXPLORE_SEGMENT_REPLACE, EXPLORE_MIGRANTS = 0, 1, 2
 
 OP_ADD, OP_DELETE, OP_ALTER = 0, 1, 2
 
@@ -125,7 +143,7 @@ def mutate(pts, n, mid, op, spread, alter_cells, limit, min_leg, rows, cols, sca
 
 
 @njit(cache=True)
-def crossover(a, na, ma, b, nb, mb, child, limit, min_leg, rows, cols, scale, scratch, work):
+def crossover(a, ma, b, nb, mb, child, limit, min_leg, rows, cols, scale, scratch, work):
     """Midpoint crossover: a's start..mid, then b's points after its mid. Returns (n, mid)
     of the child, or (-1, -1) if it cannot be repaired."""
     n = ma + 1 + (nb - mb - 1)
@@ -222,12 +240,17 @@ def triplet_base(base, start, mid, end, limit, min_leg, rows, cols, scale, scrat
 
 
 @njit(cache=True)
-def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, base, bn, bm,
-                    seed, elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
-                    cells_per_point, buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid):
+def init_population(population, arch, tri, seed, layers, vehicle, ops, ws, guides, guide_n, guide_mid):
     """Seed the generator, build and evaluate the initial population: the first members
     are the feasible guide paths given (may be none), the rest thesis random paths grown
-    from the repaired triplet base[:bn]."""
+    from the repaired triplet base."""
+    P, N, M, MEAS, OBJ = population
+    AP, AN, AM, AMEAS, AOBJ, acount = arch
+    start, mid, end, base, bn, bm = tri
+    elev, detect, kill, terrain, cell_size = layers
+    w, limit, min_leg, scale = vehicle
+    spread, cells_per_point = ops.spread, ops.cells_per_point
+    buf_r, buf_c, buf_l, scratch, work = ws.buf_r, ws.buf_c, ws.buf_l, ws.scratch, ws.repair
     np.random.seed(seed)
     rows, cols = elev.shape
     acount[0] = 0
@@ -253,13 +276,18 @@ def init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, start, 
 
 
 @njit(cache=True)
-def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, start, mid, end, base, bn, bm,
-               elev, detect, kill, terrain, cell_size, w, limit, min_leg, scale, spread,
-               cells_per_point, alter_cells, p_ops, quota, explore, explore_rate,
-               buf_r, buf_c, buf_l, tmp, scratch, work):
+def generation(population, nxt, arch, tri, layers, vehicle, ops, ws):
     """One generation: rank, elitist quintile selection, midpoint crossover (with the
     exploratory operator for a share of the offspring), mutation of all but the best,
-    evaluation, archive update. Q/QN/QM are the next population's buffers."""
+    evaluation, archive update. `nxt` (cells, length, mid) holds the next population."""
+    P, N, M, MEAS, OBJ = population
+    Q, QN, QM = nxt
+    AP, AN, AM, AMEAS, AOBJ, acount = arch
+    start, mid, end, base, bn, bm = tri
+    elev, detect, kill, terrain, cell_size = layers
+    w, limit, min_leg, scale = vehicle
+    spread, cells_per_point, alter_cells, p_ops, quota, explore, explore_rate = ops
+    buf_r, buf_c, buf_l, tmp, scratch, work = ws
     rows, cols = elev.shape
     pop = P.shape[0]
     rank = dominance_rank(OBJ, pop)
@@ -294,7 +322,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
     k = ns
     while k < pop:
         a = selected[np.random.randint(0, ns)]
-        if explore == 2 and np.random.random() < explore_rate:   # migrants
+        if explore == EXPLORE_MIGRANTS and np.random.random() < explore_rate:
             QN[k], QM[k] = random_path(Q[k], start, mid, end, base, bn, bm, spread, cells_per_point,
                                        limit, min_leg, rows, cols)
             k += 1
@@ -302,7 +330,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
         Q[k, :N[a]] = P[a, :N[a]]
         QN[k] = N[a]
         QM[k] = M[a]
-        if explore == 1 and np.random.random() < explore_rate:   # segment replacement
+        if explore == EXPLORE_SEGMENT_REPLACE and np.random.random() < explore_rate:
             n2, m2 = segment_replace(Q[k], QN[k], QM[k], spread, limit, min_leg, rows, cols, scale, tmp, scratch, work)
             if n2 > 0:
                 QN[k] = n2
@@ -314,7 +342,7 @@ def generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s
             if k >= pop:
                 break
             x, y = (a, b) if child == 0 else (b, a)
-            n2, m2 = crossover(P[x], N[x], M[x], P[y], N[y], M[y], Q[k], limit, min_leg, rows, cols, scale, scratch, work)
+            n2, m2 = crossover(P[x], M[x], P[y], N[y], M[y], Q[k], limit, min_leg, rows, cols, scale, scratch, work)
             if n2 < 0:
                 Q[k, :N[x]] = P[x, :N[x]]
                 n2, m2 = N[x], M[x]

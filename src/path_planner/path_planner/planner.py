@@ -60,21 +60,10 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     settings.validate()
     weights.validate()
     vehicle.validate()
-    s, m, e = _cells(surface, (start, mid, end))
     t0 = time.perf_counter()
-    # Search window: the triplet's bounding box grown by half its size (at least
-    # settings.window_margin cells). Small layer windows stay in cache, which makes the
-    # evaluation several times faster than on a whole 1000 x 1000 DEM.
-    pts = np.array([s, m, e])
-    span = int(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])))
-    grow = max(settings.window_margin, span // 2)
-    r0 = max(0, int(pts[:, 0].min()) - grow)
-    c0 = max(0, int(pts[:, 1].min()) - grow)
-    r1 = min(surface.rows, int(pts[:, 0].max()) + grow + 1)
-    c1 = min(surface.cols, int(pts[:, 1].max()) + grow + 1)
-    offset = np.array([r0, c0], np.int64)
+    s, m, e = _cells(surface, (start, mid, end))
+    offset, rows, cols, layers = _search_window(surface, (s, m, e), settings.window_margin)
     s, m, e = s - offset, m - offset, e - offset
-    rows, cols = r1 - r0, c1 - c0
     w = weights.as_array()
     limit = float(vehicle.turn_limit)
     min_leg = vehicle.min_leg / surface.cell_size
@@ -98,8 +87,6 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     tmp = np.zeros((cap, 2), np.int64)
     scratch = np.zeros((cap, 2), np.int64)
     work = new_work()
-    layers = tuple(np.ascontiguousarray(a[r0:r1, c0:c1]) for a in
-                   (surface.elevation, surface.detect, surface.kill, surface.terrain)) + (surface.cell_size,)
     guides = np.zeros((1, cap, 2), np.int64)
     guide_n = np.zeros(0, np.int64)
     guide_mid = np.zeros(0, np.int64)
@@ -115,21 +102,23 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     if bn < 0:
         raise PlanningError("the turn at mid cannot be repaired within the map "
                             "(mid too close to start/end or to the map edge)")
-    moea.init_population(P, N, M, MEAS, OBJ, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e, base, bn, bm,
-                         int(seed) % (2 ** 32), *layers, w, limit, min_leg, scale,
-                         settings.init_spread, settings.cells_per_init_point,
-                         buf_r, buf_c, buf_l, scratch, work, guides, guide_n, guide_mid)
-    p_ops = np.array([settings.p_add, settings.p_delete, settings.p_alter])
-    quota = np.array(settings.selection_quota, np.int64)
-    explore = PlannerSettings.EXPLORE.index(settings.explore)
+    population = moea.Paths(P, N, M, MEAS, OBJ)
+    archive = moea.Archive(AP, AN, AM, AMEAS, AOBJ, acount)
+    triplet = moea.Triplet(s, m, e, base, bn, bm)
+    window = moea.Layers(*layers)
+    model = moea.Vehicle(w, limit, min_leg, scale)
+    ops = moea.Operators(settings.init_spread, settings.cells_per_init_point, settings.alter_cells,
+                         np.array([settings.p_add, settings.p_delete, settings.p_alter]),
+                         np.array(settings.selection_quota, np.int64),
+                         PlannerSettings.EXPLORE.index(settings.explore), settings.explore_rate)
+    ws = moea.Work(buf_r, buf_c, buf_l, tmp, scratch, work)
+    moea.init_population(population, archive, triplet, int(seed) % (2 ** 32), window, model, ops, ws,
+                         guides, guide_n, guide_mid)
     history = []
     for g in range(1, settings.generations + 1):
         if cancelled is not None and cancelled():
             raise PlanningError(f"cancelled after {g - 1} generations")
-        moea.generation(P, N, M, MEAS, OBJ, Q, QN, QM, AP, AN, AM, AMEAS, AOBJ, acount, s, m, e, base, bn, bm,
-                        *layers, w, limit, min_leg, scale, settings.init_spread,
-                        settings.cells_per_init_point, settings.alter_cells, p_ops, quota,
-                        explore, settings.explore_rate, buf_r, buf_c, buf_l, tmp, scratch, work)
+        moea.generation(population, (Q, QN, QM), archive, triplet, window, model, ops, ws)
         count = int(acount[0])
         best = (float(AOBJ[:count, 0].min()), float(AOBJ[:count, 1].min()), count)
         history.append((g,) + best)
@@ -137,26 +126,8 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
             feedback(g, *best)
 
     if settings.polish_passes > 0:
-        # polish the archive's best weighted paths and offer the results to the archive
-        count = int(acount[0])
-        ranked = np.argsort(AOBJ[:count, 0] + AOBJ[:count, 1])[:settings.polish_paths]
-        candidates = [(AP[a].copy(), AN[a], AM[a]) for a in ranked]
-        for pts, n, mid_at in candidates:
-            n, mid_at = moea.polish(pts, n, mid_at, *layers, w, limit, min_leg, settings.polish_passes,
-                                    settings.polish_reach, buf_r, buf_c, buf_l, tmp)
-            meas = np.zeros(5)
-            path_measures(pts, 0, n - 1, *layers, buf_r, buf_c, buf_l, meas)
-            moea.archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid_at, meas, np.array(cost_risk(meas, w)))
-    count = int(acount[0])
-    pareto = []
-    for a in range(count):
-        bad = first_violation(AP[a], AN[a], limit, min_leg, rows, cols)
-        cells = AP[a, :AN[a]] + offset
-        if bad >= 0:   # never returned: a rule-breaking path is a planner bug
-            raise PlanningError(f"internal error: archived path {a} breaks the rules at waypoint {bad}")
-        xy = np.array([surface.centre_of(r, c) for r, c in cells])
-        pareto.append(ParetoPath(float(AOBJ[a, 0]), float(AOBJ[a, 1]), AMEAS[a].copy(), cells, xy, int(AM[a])))
-    pareto.sort(key=lambda p: p.cost)
+        _polish(archive, window, model, ws, settings)
+    pareto = _pareto(surface, archive, offset, model, rows, cols)
     chosen = choose(pareto, settings.selection_rule)
     half = np.zeros(5)
     path_measures(chosen.cells - offset, chosen.mid_index, len(chosen.cells) - 1, *layers,
@@ -164,6 +135,54 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     hc, hr = cost_risk(half, w)
     return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, pareto,
                          settings.generations, time.perf_counter() - t0, history)
+
+
+def _search_window(surface, cells, margin):
+    """The triplet's bounding box grown by half its size (at least `margin` cells): small
+    layer windows stay in cache, which makes the evaluation several times faster than on a
+    whole 1000 x 1000 DEM. Returns (offset, rows, cols, the window's layers + cell size)."""
+    pts = np.array(cells)
+    span = int(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])))
+    grow = max(margin, span // 2)
+    r0 = max(0, int(pts[:, 0].min()) - grow)
+    c0 = max(0, int(pts[:, 1].min()) - grow)
+    r1 = min(surface.rows, int(pts[:, 0].max()) + grow + 1)
+    c1 = min(surface.cols, int(pts[:, 1].max()) + grow + 1)
+    layers = tuple(np.ascontiguousarray(a[r0:r1, c0:c1]) for a in
+                   (surface.elevation, surface.detect, surface.kill, surface.terrain)) + (surface.cell_size,)
+    return np.array([r0, c0], np.int64), r1 - r0, c1 - c0, layers
+
+
+def _polish(archive, window, model, ws, settings):
+    """Polish the archive's best weighted paths and offer the results to the archive."""
+    AP, AN, AM, AMEAS, AOBJ, acount = archive
+    count = int(acount[0])
+    ranked = np.argsort(AOBJ[:count, 0] + AOBJ[:count, 1])[:settings.polish_paths]
+    candidates = [(AP[a].copy(), AN[a], AM[a]) for a in ranked]
+    for pts, n, mid_at in candidates:
+        n, mid_at = moea.polish(pts, n, mid_at, *window, model.weights, model.limit, model.min_leg,
+                                settings.polish_passes, settings.polish_reach, ws.buf_r, ws.buf_c,
+                                ws.buf_l, ws.tmp)
+        meas = np.zeros(5)
+        path_measures(pts, 0, n - 1, *window, ws.buf_r, ws.buf_c, ws.buf_l, meas)
+        moea.archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid_at, meas,
+                         np.array(cost_risk(meas, model.weights)))
+
+
+def _pareto(surface, archive, offset, model, rows, cols):
+    """The archive as ParetoPaths in map cells and metres, cheapest first; every path
+    checked against the turn limit, the shortest leg and the map."""
+    AP, AN, AM, AMEAS, AOBJ, acount = archive
+    pareto = []
+    for a in range(int(acount[0])):
+        bad = first_violation(AP[a], AN[a], model.limit, model.min_leg, rows, cols)
+        cells = AP[a, :AN[a]] + offset
+        if bad >= 0:   # never returned: a rule-breaking path is a planner bug
+            raise PlanningError(f"internal error: archived path {a} breaks the rules at waypoint {bad}")
+        xy = np.array([surface.centre_of(r, c) for r, c in cells])
+        pareto.append(ParetoPath(float(AOBJ[a, 0]), float(AOBJ[a, 1]), AMEAS[a].copy(), cells, xy, int(AM[a])))
+    pareto.sort(key=lambda p: p.cost)
+    return pareto
 
 
 def choose(pareto, rule):

@@ -103,6 +103,7 @@ class PlannerNode(Node):
         result = PlanTriplet.Result(job_id=goal.job_id, planner_name=self.planner_name)
         if not self.busy.acquire(blocking=False):
             goal_handle.abort()
+            result.code = PlanTriplet.Result.CODE_BUSY
             result.message = "planner busy"
             return result
         self.announce(PlannerAnnounce.STATE_BUSY)
@@ -133,8 +134,10 @@ class PlannerNode(Node):
             result.success = False
             result.message = str(exc)
             if goal_handle.is_cancel_requested:
+                result.code = PlanTriplet.Result.CODE_CANCELED
                 goal_handle.canceled()
             else:
+                result.code = PlanTriplet.Result.CODE_BAD_GOAL
                 goal_handle.abort()
                 self.get_logger().warn(f"job {goal.job_id or '-'} aborted: {exc}")
         finally:

@@ -5,7 +5,7 @@ one goal in flight per planner and hands the next job to whichever planner finis
 first (thesis figure 3.18). A goal that is rejected, aborted for being busy, times out,
 or whose planner announces shutdown or vanishes from the graph goes back to the queue,
 so no job is lost while at least one planner lives."""
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import time
 
 import rclpy
@@ -14,32 +14,35 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import PlannerAnnounce
 
+from .dispatch import Dispatcher, Outcome, Slot, Stats
+
 ANNOUNCE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 @dataclass
 class Planner:
+    """A planner's ROS side: its action client and the futures of its goal in flight."""
     name: str
     action_name: str
     client: ActionClient
-    job: object = None              # key of the job in flight
-    sent_at: float = 0.0
     terrain_hash: str = ""
     handle: object = None           # future of the goal handle
     result: object = None           # future of the result
-    alive: bool = True
-    done: int = 0
 
 
-@dataclass
-class PoolStats:
-    dispatched: int = 0
-    solved: int = 0
-    redispatched: int = 0
-    failed: int = 0
-    prefetched: int = 0
-    per_planner: dict = field(default_factory=dict)
+OUTCOME_OF_CODE = {PlanTriplet.Result.CODE_SOLVED: Outcome.SOLVED,
+                   PlanTriplet.Result.CODE_BUSY: Outcome.BUSY,
+                   PlanTriplet.Result.CODE_BAD_GOAL: Outcome.BAD_GOAL,
+                   PlanTriplet.Result.CODE_CANCELED: Outcome.LOST}
+
+
+def outcome_of(result) -> Outcome:
+    if result is None:
+        return Outcome.LOST
+    if result.success:
+        return Outcome.SOLVED
+    return OUTCOME_OF_CODE.get(result.code, Outcome.LOST)
 
 
 class PlannerPool:
@@ -51,28 +54,35 @@ class PlannerPool:
             lambda timeout_sec: rclpy.spin_once(node, timeout_sec=timeout_sec))
         self.goal_timeout = goal_timeout
         self.planners = {}
-        self.stats = PoolStats()
+        self.slots = {}                 # name -> dispatch.Slot, the policy's view
+        self.stats = Stats()
         node.create_subscription(PlannerAnnounce, "/planner_pool/announce", self._on_announce, ANNOUNCE_QOS)
 
     def _on_announce(self, msg):
-        planner = self.planners.get(msg.name)
+        slot = self.slots.get(msg.name)
         if msg.state == PlannerAnnounce.STATE_SHUTDOWN:
-            if planner:
-                planner.alive = False
+            if slot:
+                slot.alive = False
             return
-        if planner is None or not planner.alive:
+        if slot is None or not slot.alive:
             client = ActionClient(self.node, PlanTriplet, msg.action_name)
             self.planners[msg.name] = Planner(msg.name, msg.action_name, client, terrain_hash=msg.terrain_hash)
+            self.slots[msg.name] = Slot(msg.name)
             self.node.get_logger().info(f"pool: found {msg.name} ({msg.action_name}) on {msg.host}")
+
+    def _ready(self, name) -> bool:
+        return self.planners[name].client.server_is_ready()
+
+    def ready_count(self) -> int:
+        return len([n for n, s in self.slots.items() if s.alive and self._ready(n)])
 
     def wait_for_planners(self, count, timeout):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            ready = [p for p in self.planners.values() if p.alive and p.client.server_is_ready()]
-            if len(ready) >= count:
-                return len(ready)
+            if self.ready_count() >= count:
+                return self.ready_count()
             self.spin_once(timeout_sec=0.1)
-        return len([p for p in self.planners.values() if p.alive and p.client.server_is_ready()])
+        return self.ready_count()
 
     def solve(self, jobs, progress=None, deadline_s=None, prefetch=None):
         """Solve every job: a dict key -> PlanTriplet.Goal. Returns key -> Result for the
@@ -81,96 +91,55 @@ class PlannerPool:
         job at once, without waiting for a polling round. `prefetch()` may return a
         speculative (key, goal) for a planner that would otherwise idle while the last
         jobs finish (thesis figure 3.17); its result is returned too."""
-        self._jobs = dict(jobs)
-        self._requested = set(jobs)
-        self._prefetch = prefetch
-        self._queue = list(jobs)
-        self._results, self._errors = {}, {}
+        self._goals = dict(jobs)
+
+        def next_prefetch():
+            extra = prefetch() if prefetch is not None else None
+            if extra is None:
+                return None
+            self._goals[extra[0]] = extra[1]
+            return extra[0]
+        self._policy = Dispatcher(jobs, self.goal_timeout, next_prefetch if prefetch else None, self.stats)
+        self._policy.bind(self.slots)
         start = time.monotonic()
         last_report = start
         self._dispatch()
-        while self._queue or any(p.job is not None for p in self.planners.values()):
+        while not self._policy.done:
             now = time.monotonic()
             if deadline_s is not None and now - start > deadline_s:
-                raise TimeoutError(f"pool: {len(self._queue)} jobs still queued after {deadline_s:.0f} s")
-            self._reap(self._queue, now)
+                raise TimeoutError(f"pool: {len(self._policy.queue)} jobs still queued after {deadline_s:.0f} s")
+            for name, key, why in self._policy.reap(self._ready, now):
+                self.node.get_logger().warn(f"pool: {name} {why}; re-dispatching job {key}")
             self._dispatch()
             self.spin_once(timeout_sec=0.05)
             if progress and now - last_report > 1.0:
-                progress(len(self._results), len(self._queue), sum(p.job is not None for p in self.planners.values()))
+                progress(len(self._policy.results), len(self._policy.queue), self._policy.in_flight())
                 last_report = now
-        return self._results, self._errors
+        return self._policy.results, self._policy.errors
 
     def _dispatch(self):
-        for planner in self.planners.values():
-            if not (planner.alive and planner.job is None and planner.client.server_is_ready()):
-                continue
-            if self._queue:
-                self._send(planner, self._queue.pop(0))
-            elif self._prefetch is not None and any(p.job in self._requested for p in self.planners.values()):
-                # only while requested jobs are still being solved: prefetch never delays the result
-                extra = self._prefetch()
-                if extra is not None:
-                    key, goal = extra
-                    self._jobs[key] = goal
-                    self.stats.prefetched += 1
-                    self._send(planner, key)
+        for name, key in self._policy.assignments(self._ready, time.monotonic()):
+            planner = self.planners[name]
+            planner.result = None
+            planner.handle = planner.client.send_goal_async(self._goals[key])
+            planner.handle.add_done_callback(lambda future, n=name, k=key: self._on_goal_response(n, k, future))
 
-    def _send(self, planner, key):
-        planner.job = key
-        planner.sent_at = time.monotonic()
-        planner.result = None
-        planner.handle = planner.client.send_goal_async(self._jobs[key])
-        planner.handle.add_done_callback(lambda future, p=planner, k=key: self._on_goal_response(p, k, future))
-        self.stats.dispatched += 1
-
-    def _on_goal_response(self, planner, key, future):
-        if planner.job != key:
+    def _on_goal_response(self, name, key, future):
+        if not self._policy.current(name, key):
             return                                  # re-dispatched meanwhile
         goal_handle = future.result()
         if goal_handle is None or not goal_handle.accepted:
-            self._requeue(planner, self._queue)
+            self._policy.rejected(name, key)
             self._dispatch()
             return
+        self._policy.accepted(name, key)
+        planner = self.planners[name]
         planner.result = goal_handle.get_result_async()
-        planner.result.add_done_callback(lambda f, p=planner, k=key: self._on_result(p, k, f))
+        planner.result.add_done_callback(lambda f, n=name, k=key: self._on_result(n, k, f))
 
-    def _on_result(self, planner, key, future):
-        if planner.job != key:
-            return
+    def _on_result(self, name, key, future):
         response = future.result()
         result = response.result if response else None
-        planner.job = None
-        planner.handle = None
-        if result is not None and result.success:
-            self._results[key] = result
-            planner.done += 1
-            self.stats.solved += 1
-            self.stats.per_planner[planner.name] = planner.done
-        elif result is not None and result.message and result.message != "planner busy":
-            self._errors[key] = result.message     # the goal itself is bad: re-sending cannot help
-            self.stats.failed += 1
-        else:
-            self._queue.insert(0, key)
-            self.stats.redispatched += 1
+        outcome = outcome_of(result)
+        self._policy.finished(name, key, outcome, result.message if outcome is Outcome.BAD_GOAL else result)
         self._dispatch()
-
-    def _reap(self, queue, now):
-        """Re-queue jobs of planners that died, left the graph, or timed out."""
-        for planner in self.planners.values():
-            if planner.job is None:
-                continue
-            gone = not planner.alive or not planner.client.server_is_ready()
-            late = now - planner.sent_at > self.goal_timeout
-            if gone or late:
-                self.node.get_logger().warn(f"pool: {planner.name} {'left' if gone else 'timed out'}; "
-                                            f"re-dispatching job {planner.job}")
-                if late and not gone and planner.result is not None:
-                    planner.alive = False      # a hung planner gets no more work
-                self._requeue(planner, queue)
-
-    def _requeue(self, planner, queue):
-        queue.insert(0, planner.job)
-        planner.job = None
-        planner.handle = None
-        self.stats.redispatched += 1

@@ -24,10 +24,10 @@ from .gvr import Gvr, GvrSettings
 from .mission import MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
-from .triplets import TripletCache, route_triplets, route_waypoints, routes_cost
+from .plan import assemble_plan, goal_seed, prefetch_key, unplannable_entry
+from .triplets import TripletCache
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-UNPLANNABLE = 1e12   # cost of a triplet every planner refused (it is never chosen)
 
 PARAMETERS = {
     "mission_file": ("config/missions/default.yaml", "mission YAML"),
@@ -96,22 +96,16 @@ class RouterNode(Node):
             start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
             alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
             lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0),
-            seed=int(self.seed * 1000003 + key[0] * 10007 + key[1] * 101 + key[2]),
+            seed=goal_seed(self.seed, key),
             job_id=str(key), feedback_period=10, omit_pareto=True)
 
     def _next_prefetch(self):
-        """A triplet likely needed soon: a target, one of its nearest targets, and one of
-        that one's nearest (or the depot), not yet cached or asked for."""
-        nearest = self.nearest
-        for _ in range(50):
-            a = int(self.prefetch_rng.integers(0, len(nearest)))
-            b = int(nearest[a][self.prefetch_rng.integers(0, nearest.shape[1])])
-            c = int(nearest[b][self.prefetch_rng.integers(0, nearest.shape[1])])
-            key = (a, b, c)
-            if len({a, b, c}) == 3 and b != 0 and key not in self.cache and key not in self.asked:
-                self.asked.add(key)
-                return key, self._goal(key)
-        return None
+        """A prefetch job for an idle planner (plan.prefetch_key), or None."""
+        key = prefetch_key(self.nearest, self.prefetch_rng, _Either(self.cache, self.asked))
+        if key is None:
+            return None
+        self.asked.add(key)
+        return key, self._goal(key)
 
     def buy(self, keys):
         if not keys:
@@ -126,47 +120,42 @@ class RouterNode(Node):
                            r.mid_index, r.cost, r.risk)
         for key, message in errors.items():
             self.get_logger().warn(f"triplet {key} cannot be planned ({message}); it is never chosen")
-            straight = [tuple(self.mission.points[i]) + (0.0,) for i in key]
-            self.cache.put(key, UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0)
+            self.cache.put(key, *unplannable_entry(self.mission.points, key))
         self.cache.save()
 
     def plan_message(self, best, terrain_hash):
         m = self.mission
+        assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs)
+        for warning in assembled.warnings:
+            self.get_logger().warn(warning)
         plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash,
                            depot=Point(x=m.depot[0], y=m.depot[1]),
                            targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],
-                           generations=self.generations, cache_hit_rate=self.cache.hit_rate)
+                           generations=self.generations, cache_hit_rate=self.cache.hit_rate,
+                           total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
         plan.header.stamp = self.get_clock().now().to_msg()
-        routes = sorted(best.routes, key=len, reverse=True)
-        if len(routes) > len(m.subswarm_uavs):
-            self.get_logger().warn(f"{len(routes)} routes but {len(m.subswarm_uavs)} sub-swarms in subswarm_uavs; "
-                                   "the extra routes get no UAVs")
-        index = {}
-        for i, r in enumerate(routes):
-            keys = route_triplets(r)
-            for key in keys:
-                if key not in index:
-                    entry = self.cache.entries[key]
-                    index[key] = len(plan.triplets)
-                    plan.triplets.append(ParetoPoint(cost=entry["cost"], risk=entry["risk"],
-                                                     waypoints=[Point(x=p[0], y=p[1], z=p[2]) for p in entry["waypoints"]]))
-            cost = routes_cost([r], self.cache)
-            points, where = route_waypoints(r, self.cache, m.points)
-            target_at = {k: int(t - 1) for t, k in zip(r, where)}      # node id 1.. = target 0..
+        plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
+            Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]
+        for r in assembled.routes:
             wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]),
-                            target_id=target_at.get(k, Waypoint.TARGET_NONE))
-                   for k, p in enumerate(points)]
-            xy = np.array([[w.position.x, w.position.y] for w in wps])
-            route = Route(subswarm_id=i, num_uavs=m.subswarm_uavs[i] if i < len(m.subswarm_uavs) else 0,
-                          target_ids=[int(t - 1) for t in r], waypoints=wps, cost=cost,
-                          risk=sum(self.cache.entries[k]["risk"] for k in keys),
-                          length_m=float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0,
-                          triplet_index=[index[k] for k in keys])
-            plan.routes.append(route)
-        plan.total_cost = sum(r.cost for r in plan.routes)
-        plan.total_risk = sum(r.risk for r in plan.routes)
+                            target_id=r.target_at.get(k, Waypoint.TARGET_NONE))
+                   for k, p in enumerate(r.waypoints)]
+            plan.routes.append(Route(subswarm_id=r.subswarm_id, num_uavs=r.num_uavs,
+                                     target_ids=r.target_ids, waypoints=wps, cost=r.cost,
+                                     risk=r.risk, length_m=r.length_m,
+                                     triplet_index=r.triplet_index))
         return plan
+
+
+class _Either:
+    """`key in` either of two containers (the cache, the keys asked for)."""
+
+    def __init__(self, first, second):
+        self.first, self.second = first, second
+
+    def __contains__(self, key):
+        return key in self.first or key in self.second
 
 
 def main(args=None):

@@ -16,7 +16,7 @@ from rosbags.rosbag2.storage_mcap import McapReader
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
-OP_CHUNK, OP_MESSAGE_INDEX, OP_DATA_END, OP_FOOTER = 0x06, 0x07, 0x0F, 0x02
+OP_CHUNK, OP_DATA_END, OP_FOOTER = 0x06, 0x0F, 0x02
 
 
 class BagError(RuntimeError):

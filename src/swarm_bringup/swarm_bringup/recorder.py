@@ -74,7 +74,6 @@ class Recorder(Node):
         self.ended_at = None
         self.last_message = time.monotonic()
         self.closed = False
-        self.last_flush = time.monotonic()
         self.create_timer(0.5, self.discover)
         self.create_timer(p["marker_period_s"], self.write_uav_markers)
         self.create_timer(self.flush_period, self.flush)

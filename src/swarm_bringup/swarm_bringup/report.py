@@ -108,13 +108,12 @@ class Recording:
 
 
 def _formation(recording):
+    from terrain_server.params_file import parse_parameters
     from uav_agent.formation import Formation, formation_from_dict
     text = recording.custom.get("formation_yaml")
     if not text:
         return Formation()
-    doc = yaml.safe_load(text) or {}
-    section = doc.get("/**") or next(iter(doc.values()), {})
-    return formation_from_dict(dict(section.get("ros__parameters", {})), where="bag formation")
+    return formation_from_dict(parse_parameters(text, "bag formation"), where="bag formation")
 
 
 def _plot_map(rec, path):

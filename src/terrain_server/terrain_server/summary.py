@@ -10,14 +10,16 @@ import yaml
 
 from .errors import TerrainInputError
 from .layers import load_or_compute
+from .params_file import ParamsFileError, read_parameters
 from .scenario import TerrainSettings, build_terrain, load_threats
 
 
 def settings_from_yaml(path, node_name="terrain_server"):
     """Read the terrain_server section of a ROS 2 parameter file into TerrainSettings."""
-    with open(path) as handle:
-        doc = yaml.safe_load(handle) or {}
-    params = doc.get(node_name, {}).get("ros__parameters", {})
+    try:
+        params = read_parameters(path, node_name)
+    except ParamsFileError as exc:
+        raise TerrainInputError(str(exc)) from None
     keys = {"terrain_source": "source"}
     settings = TerrainSettings()
     for name, value in params.items():

@@ -20,6 +20,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sim_clock.qos import LATCHED_QOS, TICK_QOS, ack_qos, state_qos
@@ -48,6 +49,9 @@ HOST_PARAMETERS = {
     "history_depth": (128, "state topic history: at least the longest optimistic window"),
     "exit_at_end": (True, "exit when the clock ends the simulation"),
 }
+
+
+DELIVERY_WAIT_S = 10.0   # at the end, at most this long for readers to acknowledge every state
 
 
 class AgentNode(Node):
@@ -221,6 +225,12 @@ def run(single: bool, args=None):
     try:
         while rclpy.ok() and not host.finished:
             executor.spin_once(timeout_sec=0.5)
+        # Deliver before leaving: a reader that lags (the recorder, an observer) would lose
+        # the last states still unacknowledged when this process's writers go away.
+        deadline = time.monotonic() + DELIVERY_WAIT_S
+        for agent in host.agents:
+            left = max(0.0, deadline - time.monotonic())
+            agent.state_pub.wait_for_all_acked(Duration(seconds=left))
         most = max(a.max_subscriptions for a in host.agents)
         made = sum(a.subscriptions_made for a in host.agents)
         host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "

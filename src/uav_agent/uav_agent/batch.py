@@ -50,6 +50,16 @@ class BatchResult:
 
 
 @nb.njit(cache=True)
+def neighbour_positions(states, ids, count, out):
+    """out[:count] = the positions in `states` of the UAVs ids[:count]."""
+    for j in range(count):
+        u = ids[j]
+        out[j, 0] = states[u, m.X]
+        out[j, 1] = states[u, m.Y]
+        out[j, 2] = states[u, m.Z]
+
+
+@nb.njit(cache=True)
 def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, subswarm,
                  same_subswarm, params, active, out_ids, out_req, out_count):
     """model.neighbourhood for every active UAV, each fed its neighbours' states at this tick."""
@@ -63,11 +73,9 @@ def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, s
         if not active[i]:
             out_count[i] = 0
             continue
+        neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
         for j in range(nb_count[i]):
             u = nb_ids[i, j]
-            nb_pos[j, 0] = states[u, m.X]
-            nb_pos[j, 1] = states[u, m.Y]
-            nb_pos[j, 2] = states[u, m.Z]
             c_count[j] = nb_count[u]
             for q in range(nb_count[u]):
                 c_ids[j, q] = nb_ids[u, q]
@@ -93,11 +101,9 @@ def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, 
                 out[i, q] = states[i, q]
             out[i, m.EVENTS] = 0.0
             continue
+        neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
         for j in range(nb_count[i]):
             u = nb_ids[i, j]
-            nb_pos[j, 0] = states[u, m.X]
-            nb_pos[j, 1] = states[u, m.Y]
-            nb_pos[j, 2] = states[u, m.Z]
             nb_slot[j, 0] = states[u, m.FORE]
             nb_slot[j, 1] = states[u, m.LANE]
             nb_slot[j, 2] = states[u, m.LAYER_Z]

@@ -5,7 +5,7 @@ from dataclasses import dataclass, fields
 import math
 
 import numpy as np
-import yaml
+from terrain_server.params_file import ParamsFileError, read_parameters
 
 from . import model as m
 from .reference import gust_modes
@@ -228,13 +228,9 @@ def load_formation(path: str, overrides: dict = None) -> Formation:
     """The `/**` ros__parameters section of config/formation.yaml (a ROS parameter file, so
     the agent and clock nodes take it with --params-file), with optional overrides."""
     try:
-        with open(path) as handle:
-            doc = yaml.safe_load(handle) or {}
-        section = doc.get("/**") or next(iter(doc.values()))
-        values = dict(section["ros__parameters"])
-    except (OSError, yaml.YAMLError, KeyError, StopIteration, AttributeError, TypeError) as exc:
-        raise SwarmInputError(f"formation file {path}: cannot read a ros__parameters section "
-                              f"({exc})") from None
+        values = read_parameters(path)
+    except ParamsFileError as exc:
+        raise SwarmInputError(f"formation file: {exc}") from None
     values.update(overrides or {})
     return formation_from_dict(values, where=f"formation file {path}")
 

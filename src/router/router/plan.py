@@ -1,0 +1,91 @@
+"""The router's rules beyond the GA, without ROS: the seed of each triplet goal, the prefetch
+choice for an idle planner (figure 3.17), what the cache holds for a triplet no planner could
+plan, and the plan's assembly from the best individual (the node only turns it into a
+MissionPlan message)."""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .triplets import route_triplets, route_waypoints, routes_cost
+
+UNPLANNABLE = 1e12   # cost of a triplet every planner refused (it is never chosen)
+
+
+def goal_seed(router_seed: int, key) -> int:
+    """The planner seed of triplet `key` (node ids): the same triplet always gets the same
+    seed in one mission, whichever planner solves it and whenever."""
+    return int(router_seed * 1000003 + key[0] * 10007 + key[1] * 101 + key[2])
+
+
+def prefetch_key(nearest, rng, taken, tries=50):
+    """A triplet likely needed soon: a target, one of its nearest targets and one of that
+    one's nearest (or the depot), three different nodes with a target in the middle, not in
+    `taken` (cached or asked for); None after `tries` draws. nearest: (nodes, k) node ids."""
+    for _ in range(tries):
+        a = int(rng.integers(0, len(nearest)))
+        b = int(nearest[a][rng.integers(0, nearest.shape[1])])
+        c = int(nearest[b][rng.integers(0, nearest.shape[1])])
+        key = (a, b, c)
+        if len({a, b, c}) == 3 and b != 0 and key not in taken:
+            return key
+    return None
+
+
+def unplannable_entry(points, key):
+    """TripletCache.put's (full, half, waypoints, mid, cost, risk) for a triplet every planner
+    refused: cost UNPLANNABLE (the GA never keeps a route through it), the straight legs as
+    its path, for the record only."""
+    straight = [tuple(float(v) for v in points[i]) + (0.0,) for i in key]
+    return UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0
+
+
+@dataclass
+class RoutePlan:
+    subswarm_id: int
+    num_uavs: int
+    target_ids: list            # mission target ids (0-based) in visiting order
+    waypoints: list             # (x, y, z) concatenated, each target's waypoint on the target
+    target_at: dict             # waypoint index -> target id, by construction
+    cost: float                 # first triplet full, later ones half (4.2.5)
+    risk: float
+    length_m: float
+    triplet_index: list         # index into Plan.triplets of each triplet used
+
+
+@dataclass
+class Plan:
+    routes: list = field(default_factory=list)
+    triplets: list = field(default_factory=list)    # cache entries of every triplet used
+    total_cost: float = 0.0
+    total_risk: float = 0.0
+    warnings: list = field(default_factory=list)
+
+
+def assemble_plan(routes, cache, points, subswarm_uavs) -> Plan:
+    """The plan of the GA's routes (lists of node ids): longest route first, sub-swarm i
+    flies route i with subswarm_uavs[i] UAVs."""
+    plan = Plan()
+    routes = sorted(routes, key=len, reverse=True)
+    if len(routes) > len(subswarm_uavs):
+        plan.warnings.append(f"{len(routes)} routes but {len(subswarm_uavs)} sub-swarms in "
+                             "subswarm_uavs; the extra routes get no UAVs")
+    index = {}
+    for i, r in enumerate(routes):
+        keys = route_triplets(r)
+        for key in keys:
+            if key not in index:
+                index[key] = len(plan.triplets)
+                plan.triplets.append(cache.entries[key])
+        waypoints, where = route_waypoints(r, cache, points)
+        xy = np.array([p[:2] for p in waypoints], dtype=float)
+        plan.routes.append(RoutePlan(
+            subswarm_id=i, num_uavs=int(subswarm_uavs[i]) if i < len(subswarm_uavs) else 0,
+            target_ids=[int(t - 1) for t in r], waypoints=[tuple(p) for p in waypoints],
+            target_at={k: int(t - 1) for t, k in zip(r, where)},
+            cost=routes_cost([r], cache),
+            risk=sum(cache.entries[k]["risk"] for k in keys),
+            length_m=float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0,
+            triplet_index=[index[k] for k in keys]))
+    plan.total_cost = sum(r.cost for r in plan.routes)
+    plan.total_risk = sum(r.risk for r in plan.routes)
+    return plan
