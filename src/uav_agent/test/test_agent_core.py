@@ -13,9 +13,13 @@ from uav_agent.swarm import build_swarm
 DURATION_S = 90.0
 
 
-@pytest.fixture(scope="module")
-def setup():
-    return build_swarm(Formation(NumInitUavs=40, swarmHeight=3),
+@pytest.fixture(scope="module", params=["slot", "slot_mixed", "thesis"])
+def setup(request):
+    """Slot rules (the default), slot rules with neighbours from every sub-swarm, and the
+    thesis' rules on its kinematics."""
+    kw = {"slot": {}, "slot_mixed": dict(sameSubswarmNeighbours=False),
+          "thesis": dict(rules="thesis", flight_model="thesis")}[request.param]
+    return build_swarm(Formation(NumInitUavs=40, swarmHeight=3, **kw),
                        thesis_routes(trunk_m=500.0, leg_m=700.0, legs=5))
 
 

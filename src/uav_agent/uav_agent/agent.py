@@ -211,6 +211,8 @@ class AgentCore:
         for j, entry in enumerate(got):
             positions[j] = entry.position
             slots[j] = self.setup.states[ids[j], [m.FORE, m.LANE, m.LAYER_Z]]   # from the plan
+            if self._subswarm_all[ids[j]] != self.subswarm:
+                slots[j, 0] = np.nan          # another sub-swarm's slot: another frame
         out = np.empty(m.STATE_SIZE)
         m.step(self.state, positions, req, slots, count, g.mode, self.route, self.n_route,
                self.ref, tick, self.setup.params, self.setup.terrain, out)

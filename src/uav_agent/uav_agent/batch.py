@@ -102,12 +102,13 @@ def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, 
             out[i, m.EVENTS] = 0.0
             continue
         neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
+        s = subswarm[i]
         for j in range(nb_count[i]):
             u = nb_ids[i, j]
-            nb_slot[j, 0] = states[u, m.FORE]
+            # a slot is only meaningful in its own sub-swarm's frame
+            nb_slot[j, 0] = states[u, m.FORE] if subswarm[u] == s else np.nan
             nb_slot[j, 1] = states[u, m.LANE]
             nb_slot[j, 2] = states[u, m.LAYER_Z]
-        s = subswarm[i]
         m.step(states[i], nb_pos, nb_req[i], nb_slot, nb_count[i], mode, routes[s], route_len[s],
                refs[s, : ref_len[s]], tick, params, terrain, out[i])
 

@@ -310,7 +310,7 @@ def ref_at(ref, tick):
 
 
 @nb.njit(cache=True)
-def slot_position(ref, tick, dt, fore, lane):
+def slot_position(ref, tick, fore, lane):
     """(x, y, base altitude) of the slot (fore, lane) of a rigid formation whose reference
     point flies the table `ref` (the formation turns about a common centre: outer lanes
     faster); the base altitude (terrain floor + band) is the formation's, the same for every
@@ -330,18 +330,21 @@ def slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params):
     away. Returns (vx, vy) commanded, the slot's turn rate (rad/s), its base altitude (m:
     the formation's terrain floor and band, to which the set altitude and layer are added)."""
     dt = params[P_DT]
-    sx0, sy0, _ = slot_position(ref, tick, dt, own[FORE], own[LANE])
-    sx1, sy1, base = slot_position(ref, tick + 1, dt, own[FORE], own[LANE])
+    sx0, sy0, _ = slot_position(ref, tick, own[FORE], own[LANE])
+    sx1, sy1, base = slot_position(ref, tick + 1, own[FORE], own[LANE])
     _, _, h0, _ = ref_at(ref, tick)
     _, _, h1, _ = ref_at(ref, tick + 1)
     ex, ey = sx0 - own[X], sy0 - own[Y]
     rx = ry = 0.0
     if mode != MODE_WARP and n_nb > 0:
         mx = my = 0.0
+        same = 0
         for j in range(n_nb):
-            nx, ny, _ = slot_position(ref, tick, dt, nb_slot[j, 0], nb_slot[j, 1])
-            mx += nb_pos[j, 0] - nx
-            my += nb_pos[j, 1] - ny
+            if not math.isnan(nb_slot[j, 0]):     # NaN: another sub-swarm's, another frame
+                nx, ny, _ = slot_position(ref, tick, nb_slot[j, 0], nb_slot[j, 1])
+                mx += nb_pos[j, 0] - nx
+                my += nb_pos[j, 1] - ny
+                same += 1
             dx = own[X] - nb_pos[j, 0]
             dy = own[Y] - nb_pos[j, 1]
             dz = own[Z] - nb_pos[j, 2]
@@ -350,9 +353,10 @@ def slot_commands(own, nb_pos, nb_slot, n_nb, mode, ref, tick, params):
                 push = (params[P_SEPARATION] - d) / d
                 rx += push * dx
                 ry += push * dy
-        w = params[P_NB_WEIGHT] / n_nb
-        ex += w * mx
-        ey += w * my
+        if same > 0:
+            w = params[P_NB_WEIGHT] / same
+            ex += w * mx
+            ey += w * my
     gain = params[P_SLOT_GAIN]
     cx, cy = gain * ex + rx, gain * ey + ry
     c = math.hypot(cx, cy)

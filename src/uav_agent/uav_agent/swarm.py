@@ -185,8 +185,8 @@ def _slot_start(formation, params, routes_xy, lay, states, elevation):
         refs[s, : len(t)] = t
     for i in range(states.shape[0]):
         ref = refs[lay.subswarm[i], : ref_len[lay.subswarm[i]]]
-        x0, y0, base = m.slot_position(ref, 0, dt, states[i, m.FORE], states[i, m.LANE])
-        x1, y1, _ = m.slot_position(ref, 1, dt, states[i, m.FORE], states[i, m.LANE])
+        x0, y0, base = m.slot_position(ref, 0, states[i, m.FORE], states[i, m.LANE])
+        x1, y1, _ = m.slot_position(ref, 1, states[i, m.FORE], states[i, m.LANE])
         vx, vy = (x1 - x0) / dt, (y1 - y0) / dt
         wx, wy = m.wind(params, x0, y0, 0.0)
         states[i, m.X], states[i, m.Y], states[i, m.Z] = x0, y0, base
