@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_processes import NodeProcess, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 MISSION = {

@@ -11,6 +11,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>path_planner</test_depend>
   <test_depend>terrain_server</test_depend>
+  <test_depend>swarm_processes</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

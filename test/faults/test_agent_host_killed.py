@@ -9,7 +9,7 @@ import time
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_bringup.processes import NodeProcess, isolated_ros_env
+from swarm_processes import NodeProcess, isolated_ros_env
 from uav_agent.scenarios import thesis_routes
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

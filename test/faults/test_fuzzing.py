@@ -18,7 +18,7 @@ from swarm_msgs.srv import QueryVisibility
 
 from router.mission import MissionError, load_mission
 from swarm_bringup.mission import MissionFailed, read_mission
-from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # `make test-faults` runs the full counts; `make test` sets SWARM_FUZZ_SCALE=0.2 to fit its time

@@ -11,7 +11,7 @@ import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import MissionPlan
 
-from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TERRAIN = """

@@ -10,7 +10,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import Tick
 
 from swarm_bringup.bag import needs_reindex, open_reader
-from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 
 def test_killed_recorder_leaves_a_readable_bag(tmp_path):

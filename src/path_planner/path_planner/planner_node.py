@@ -21,7 +21,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import PlannerAnnounce
-from swarm_msgs.srv import GetTerrain
+from terrain_server.client import fetch_terrain
+from terrain_server.errors import TerrainInputError
 
 from .config import PARAMETERS, planner_config
 from .planner import plan_triplet
@@ -55,18 +56,10 @@ class PlannerNode(Node):
                                f"{math.degrees(self.vehicle.turn_limit):.0f} deg, min leg {self.vehicle.min_leg:.0f} m)")
 
     def _fetch_terrain(self, service, timeout):
-        client = self.create_client(GetTerrain, service)
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise PlanningError(f"terrain_service: {service} not available after {timeout:.0f} s; "
-                                "is the terrain server running on this ROS domain?")
-        future = client.call_async(GetTerrain.Request(include_layers=True))
-        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout)
-        response = future.result()
-        if response is None or not response.success:
-            raise PlanningError(f"terrain_service: {service} gave no layers "
-                                f"({getattr(response, 'message', 'no answer')})")
-        surface = surface_from_response(response)
-        self.destroy_client(client)
+        try:
+            surface = surface_from_response(fetch_terrain(self, service, timeout))
+        except TerrainInputError as exc:
+            raise PlanningError(str(exc)) from None
         self.get_logger().info(f"layers {surface.rows} x {surface.cols} at {surface.cell_size:g} m, "
                                f"hash {surface.content_hash[:12]}")
         return surface

@@ -35,9 +35,11 @@ class Weights:
 class VehicleModel:
     """Fixed-wing turn model (thesis 7.2): a heading change of at most `turn_limit` per
     waypoint, flown as a coordinated turn at `max_bank`; a leg must be long enough to hold
-    the turn arcs at both of its ends."""
-    speed: float = 40.0                     # m/s
-    max_bank: float = math.radians(30.0)    # rad
+    the turn arcs at both of its ends. The one set of vehicle defaults: config.py's
+    parameters (and so the node, the CLI and config/planner.yaml's documented values) take
+    theirs from here."""
+    speed: float = 25.0                     # m/s
+    max_bank: float = math.radians(40.0)    # rad
     turn_limit: float = math.radians(45.0)  # rad, largest heading change at a waypoint
 
     @property

@@ -8,7 +8,7 @@ import rclpy
 from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import PlannerAnnounce
 
@@ -65,6 +65,13 @@ def send(node, goal, timeout=120.0, cancel_after=None):
         rclpy.spin_until_future_complete(node, handle.cancel_goal_async(), timeout_sec=timeout)
     result_future = handle.get_result_async()
     rclpy.spin_until_future_complete(node, result_future, timeout_sec=timeout)
+    # feedback and result travel on different topics: the result may overtake the last
+    # feedback messages, so take what is still on its way before leaving
+    last = goal.generations or 50
+    deadline = time.monotonic() + 5.0
+    while (not feedback or feedback[-1].generation < last) and time.monotonic() < deadline \
+            and cancel_after is None and result_future.result().result.success:
+        rclpy.spin_once(node, timeout_sec=0.05)
     client.destroy()
     return result_future.result(), feedback
 

@@ -45,7 +45,7 @@ def test_unreadable_mission_files(tmp_path):
 
 
 def test_the_router_node_stops_with_status_2_on_a_bad_mission(tmp_path):
-    from swarm_bringup.processes import NodeProcess, isolated_ros_env
+    from swarm_processes import NodeProcess, isolated_ros_env
     path = tmp_path / "m.yaml"
     path.write_text(GOOD.replace("vehicles: {capacity: 2}", "vehicles: {capacity: -1}"))
     router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={path}"],

@@ -5,7 +5,7 @@ import textwrap
 
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_bringup.processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 from swarm_msgs.msg import MissionPlan
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))

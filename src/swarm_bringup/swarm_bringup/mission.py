@@ -17,7 +17,7 @@ import time
 
 import yaml
 
-from .processes import NodeProcess, isolated_ros_env
+from swarm_processes import NodeProcess, isolated_ros_env
 
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 

@@ -190,13 +190,7 @@ def _plot_metrics(metrics, path):
         axes[3].plot(t, metrics.fan_out[:, s], label=f"sub-swarm {s}")
     axes[3].set_ylabel("fan-out, m")
     axes[3].legend(fontsize=7)
-    axes[3].set_xlabel("simulated time, s")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    axes[0].set_title("Swarm metrics (5.3.1) over time")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _finish_time_plot(fig, axes, "Swarm metrics (5.3.1) over time", path)
 
 
 def _terrain_ground(rec):
@@ -234,10 +228,16 @@ def _plot_formation(fm, path):
     axes[3].set_ylabel("slot error p95, b")
     axes[4].plot(t, fm.min_agl_m)
     axes[4].set_ylabel("lowest AGL, m")
-    axes[4].set_xlabel("simulated time, s")
+    _finish_time_plot(fig, axes, "Formation measures (Vasarhelyi et al. 2018) per sub-swarm", path)
+
+
+def _finish_time_plot(fig, axes, title, path):
+    """Grid, time axis and title of a stack of time series; written to `path`."""
+    import matplotlib.pyplot as plt
+    axes[-1].set_xlabel("simulated time, s")
     for ax in axes:
         ax.grid(alpha=0.3)
-    axes[0].set_title("Formation measures (Vasarhelyi et al. 2018) per sub-swarm")
+    axes[0].set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
 STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
@@ -29,6 +29,9 @@ class GraphRun:
 def _hosts_args(num_uavs, hosts):
     per = -(-num_uavs // hosts)
     return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
+
+
+RECORD_STEPS_MARGIN = 64    # history beyond one state per 0.1 s of the run (steps >= 0.1 s)
 
 
 def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockstep", hosts=2,
@@ -53,9 +56,12 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     terrain_arg = "terrain_service:=/terrain_server/get_terrain" if terrain_params_file else "terrain_service:=''"
     clock_args = common + ["-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
                            "-p", f"schedule:={schedule}"]
+    # A recorded run keeps every state of the run in each writer's history: a reliable
+    # KEEP_LAST writer overwrites what a lagging reader (this observer) has not taken yet.
+    depth = ["-p", f"history_depth:={RECORD_STEPS_MARGIN + int(duration_s / 0.1)}"] if record else []
     agent_hosts = []
     for k, (first, count) in enumerate(_hosts_args(num_uavs, hosts)):
-        agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + [
+        agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + depth + [
             "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={routes_file}", "-p", terrain_arg,
             "-p", f"first_uav:={first}", "-p", f"num_agents:={count}"], env=env,
             log_path=os.path.join(log_dir, f"agent_host_{k}.log")))
@@ -67,7 +73,8 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
             rclpy.init()
             try:
                 node = Node("swarm_observer")
-                qos = QoSProfile(depth=4096, reliability=ReliabilityPolicy.RELIABLE,
+                qos = QoSProfile(depth=max(4096, RECORD_STEPS_MARGIN + int(duration_s / 0.1)),
+                                 reliability=ReliabilityPolicy.RELIABLE,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
                 from swarm_msgs.msg import UavState
                 subs = []

@@ -1,6 +1,6 @@
 import pytest
 
-from swarm_bringup.processes import NodeProcess, executable, isolated_ros_env
+from swarm_processes import NodeProcess, executable, isolated_ros_env
 
 
 def test_isolated_env_has_its_own_domain_and_loopback_discovery():

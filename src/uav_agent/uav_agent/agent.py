@@ -190,10 +190,8 @@ class AgentCore:
                     if entry is None:
                         continue                 # removed: collect_candidates skips it
                     nb_pos[j] = entry.position
-                    n_c = len(entry.carried_ids)
-                    c_count[j] = n_c
-                    c_ids[j, :n_c] = entry.carried_ids
-                    c_pos[j, :n_c] = entry.carried_pos
+                    m.carry(j, entry.carried_ids, np.ascontiguousarray(entry.carried_pos, dtype=np.float64),
+                            len(entry.carried_ids), c_ids, c_count, c_pos)
             else:                                # TURN_SYNC: the neighbourhood stays fixed
                 nb_pos, c_ids, c_count, c_pos = EMPTY_POS, EMPTY_IDS, EMPTY_COUNT, EMPTY_CARRIED
             ids = np.full(m.MAX_NEIGHBOURS, -1, dtype=np.int64)
@@ -239,6 +237,8 @@ def warm_up(setup: SwarmSetup) -> None:
         m.neighbourhood(0, core.state, mode, core.nb_ids, core.nb_req, core.nb_count, EMPTY_POS,
                         EMPTY_IDS, EMPTY_COUNT, EMPTY_CARRIED, core.removed, core._subswarm_all,
                         core._same, setup.params, ids, req)
+    m.carry(0, np.zeros(1, dtype=np.int64), np.zeros((1, 3)), 1, EMPTY_IDS.copy(), EMPTY_COUNT.copy(),
+            EMPTY_CARRIED.copy())
     out = np.empty(m.STATE_SIZE)
     for mode in (m.MODE_WARP, m.MODE_SYNC):
         m.step(core.state, EMPTY_POS, core.nb_req, EMPTY_POS, core.nb_count, mode, core.route,

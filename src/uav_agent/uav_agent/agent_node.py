@@ -26,7 +26,8 @@ from rclpy.serialization import deserialize_message
 from sim_clock.qos import LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
-from swarm_msgs.srv import GetTerrain
+from terrain_server.client import fetch_terrain
+from terrain_server.errors import TerrainInputError
 
 from . import model as m
 from .agent import AgentCore, warm_up
@@ -192,17 +193,10 @@ class AgentHost(Node):
     def _terrain(self, service, timeout):
         if not service:
             return None
-        client = self.create_client(GetTerrain, service)
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise SwarmInputError(f"terrain_service: {service} not available after {timeout:.0f} s")
-        future = client.call_async(GetTerrain.Request(include_layers=True))
-        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout)
-        response = future.result()
-        if response is None or not response.success:
-            raise SwarmInputError(f"terrain_service {service}: "
-                                  f"{'no answer' if response is None else response.message}")
-        self.destroy_client(client)
-        return elevation_from_response(response)
+        try:
+            return elevation_from_response(fetch_terrain(self, service, timeout))
+        except TerrainInputError as exc:
+            raise SwarmInputError(str(exc)) from None
 
     @property
     def finished(self) -> bool:

@@ -76,12 +76,7 @@ def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, s
         neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
         for j in range(nb_count[i]):
             u = nb_ids[i, j]
-            c_count[j] = nb_count[u]
-            for q in range(nb_count[u]):
-                c_ids[j, q] = nb_ids[u, q]
-                c_pos[j, q, 0] = carried_pos[u, q, 0]
-                c_pos[j, q, 1] = carried_pos[u, q, 1]
-                c_pos[j, q, 2] = carried_pos[u, q, 2]
+            m.carry(j, nb_ids[u], carried_pos[u], nb_count[u], c_ids, c_count, c_pos)
         out_count[i] = m.neighbourhood(i, states[i], mode, nb_ids[i], nb_req[i], nb_count[i],
                                        nb_pos, c_ids, c_count, c_pos, removed, subswarm,
                                        same_subswarm, params, out_ids[i], out_req[i])

@@ -669,6 +669,18 @@ CANDIDATES = MAX_NEIGHBOURS * (MAX_NEIGHBOURS + 1)
 
 
 @nb.njit(cache=True)
+def carry(j, ids, pos, count, carried_ids, carried_count, carried_pos):
+    """Put what neighbour j's state carries (its own neighbours' ids[:count] at pos[:count])
+    into row j of the 2-hop tables collect_candidates reads."""
+    carried_count[j] = count
+    for q in range(count):
+        carried_ids[j, q] = ids[q]
+        carried_pos[j, q, 0] = pos[q, 0]
+        carried_pos[j, q, 1] = pos[q, 1]
+        carried_pos[j, q, 2] = pos[q, 2]
+
+
+@nb.njit(cache=True)
 def neighbourhood(own_id, own, mode, nb_ids, nb_req, nb_count, nb_pos, carried_ids, carried_count,
                   carried_pos, removed, subswarm, same_subswarm, params, out_ids, out_req):
     """The neighbourhood a UAV steps with in a non-warp step. SYNC: determined afresh from the
