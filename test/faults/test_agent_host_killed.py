@@ -9,11 +9,34 @@ import time
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_processes import NodeProcess, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 from uav_agent.scenarios import thesis_routes
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 FORMATION = os.path.join(ROOT, "config", "formation.yaml")
+
+
+KILL_AT_TICK = 40            # 20 s of sim time: after the split, long before the end (800)
+
+
+def wait_for_tick(env, tick, timeout):
+    """Whether /swarm/tick reached `tick` within `timeout` wall seconds."""
+    import rclpy
+    from sim_clock.qos import TICK_QOS
+    from swarm_msgs.msg import Tick
+    seen = []
+    with in_ros_env(env):
+        rclpy.init()
+        try:
+            node = rclpy.create_node("fault_injector")
+            node.create_subscription(Tick, "/swarm/tick", lambda m: seen.append(m.tick), TICK_QOS)
+            deadline = time.monotonic() + timeout
+            while not (seen and seen[-1] >= tick) and time.monotonic() < deadline:
+                rclpy.spin_once(node, timeout_sec=0.01)
+            node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
+    return bool(seen) and seen[-1] >= tick
 
 
 def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
@@ -35,7 +58,8 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
         env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
     try:
         assert clock.wait_for_log("simulation starts", 120.0), clock.log_text()
-        time.sleep(1.5)
+        # inject on the simulation's own progress (a tick), never after a wall-clock sleep
+        assert wait_for_tick(env, KILL_AT_TICK, 120.0), clock.log_text()[-2000:]
         assert clock.alive() and "simulation ended" not in clock.log_text()
         killed_at = time.monotonic()
         hosts[1].kill()
