@@ -54,8 +54,17 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   set -e
   if [[ $rc -ne 0 ]]; then echo "setup: colcon build failed (exit $rc), see log/latest_build" >&2; exit 1; fi
   # numba's on-disk cache is keyed by each function's own file only: a kernel that calls a
-  # changed kernel of another module would keep stale machine code. Drop it on every build.
-  find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
+  # changed kernel (or constant) of another module would keep stale machine code. So every
+  # cache goes when any module of the packages with kernels changed (the hash below: their
+  # code, not their tests); a build that touched none (the launcher, recorder, report,
+  # tests) keeps them, and the first run after it does not compile again.
+  kernel_hash=$(find src/terrain_server src/path_planner src/router src/uav_agent src/sim_clock \
+    -name '*.py' -not -path '*/test/*' -not -name setup.py -print0 | sort -z | xargs -0 sha256sum \
+    | sha256sum | cut -c1-16)
+  if [[ "$(cat "$STAMPS/kernels" 2>/dev/null)" != "$kernel_hash" ]]; then
+    find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
+    echo "$kernel_hash" > "$STAMPS/kernels"
+  fi
   echo "$src_hash" > "$STAMPS/build"
 fi
 echo "setup: ready"
