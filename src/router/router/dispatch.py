@@ -36,9 +36,11 @@ class Stats:
 
 
 class Dispatcher:
-    """jobs: keys to solve; prefetch(taken) -> a key or None."""
+    """One solve: `jobs` (keys) over the pool's planners `slots` (name -> Slot, kept by the
+    pool across solves); prefetch() -> a speculative key or None."""
 
-    def __init__(self, jobs, goal_timeout, prefetch=None, stats=None):
+    def __init__(self, jobs, slots, goal_timeout, prefetch=None, stats=None):
+        self.slots = slots
         self.requested = set(jobs)
         self.queue = list(jobs)
         self.goal_timeout = goal_timeout
@@ -49,29 +51,22 @@ class Dispatcher:
 
     @property
     def done(self) -> bool:
-        return not self.queue and not any(s.job is not None for s in self._slots())
-
-    def bind(self, slots: dict):
-        """The pool's planners (name -> Slot), shared with the pool across solves."""
-        self.slots = slots
-
-    def _slots(self):
-        return self.slots.values()
+        return not self.queue and not self.in_flight()
 
     def in_flight(self) -> int:
-        return sum(s.job is not None for s in self._slots())
+        return sum(s.job is not None for s in self.slots.values())
 
     def assignments(self, ready, now):
         """(planner name, key) pairs to send now; `ready(name)` says whether its action server
         is up. Queued jobs first; prefetch only while requested jobs are still being solved,
         so prefetch never delays the result."""
         out = []
-        for slot in self._slots():
+        for slot in self.slots.values():
             if not (slot.alive and slot.job is None and ready(slot.name)):
                 continue
             if self.queue:
                 key = self.queue.pop(0)
-            elif self.prefetch is not None and any(s.job in self.requested for s in self._slots()):
+            elif self.prefetch is not None and any(s.job in self.requested for s in self.slots.values()):
                 key = self.prefetch()
                 if key is None:
                     continue
@@ -120,7 +115,7 @@ class Dispatcher:
         timed out; a planner that timed out on an accepted goal is hung and gets no more work.
         Returns (name, key, 'left' | 'timed out') for each."""
         out = []
-        for slot in self._slots():
+        for slot in self.slots.values():
             if slot.job is None:
                 continue
             gone = not slot.alive or not ready(slot.name)

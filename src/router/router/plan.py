@@ -19,14 +19,14 @@ def goal_seed(router_seed: int, key) -> int:
 
 def prefetch_key(nearest, rng, taken, tries=50):
     """A triplet likely needed soon: a target, one of its nearest targets and one of that
-    one's nearest (or the depot), three different nodes with a target in the middle, not in
-    `taken` (cached or asked for); None after `tries` draws. nearest: (nodes, k) node ids."""
+    one's nearest (or the depot), three different nodes with a target in the middle, not
+    `taken(key)` (cached or asked for); None after `tries` draws. nearest: (nodes, k) ids."""
     for _ in range(tries):
         a = int(rng.integers(0, len(nearest)))
         b = int(nearest[a][rng.integers(0, nearest.shape[1])])
         c = int(nearest[b][rng.integers(0, nearest.shape[1])])
         key = (a, b, c)
-        if len({a, b, c}) == 3 and b != 0 and key not in taken:
+        if len({a, b, c}) == 3 and b != 0 and not taken(key):
             return key
     return None
 

@@ -22,13 +22,11 @@ ANNOUNCE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
 
 @dataclass
 class Planner:
-    """A planner's ROS side: its action client and the futures of its goal in flight."""
+    """A planner's ROS side (its state for the dispatch policy is a dispatch.Slot)."""
     name: str
     action_name: str
     client: ActionClient
     terrain_hash: str = ""
-    handle: object = None           # future of the goal handle
-    result: object = None           # future of the result
 
 
 OUTCOME_OF_CODE = {PlanTriplet.Result.CODE_SOLVED: Outcome.SOLVED,
@@ -79,8 +77,9 @@ class PlannerPool:
     def wait_for_planners(self, count, timeout):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if self.ready_count() >= count:
-                return self.ready_count()
+            ready = self.ready_count()
+            if ready >= count:
+                return ready
             self.spin_once(timeout_sec=0.1)
         return self.ready_count()
 
@@ -99,8 +98,8 @@ class PlannerPool:
                 return None
             self._goals[extra[0]] = extra[1]
             return extra[0]
-        self._policy = Dispatcher(jobs, self.goal_timeout, next_prefetch if prefetch else None, self.stats)
-        self._policy.bind(self.slots)
+        self._policy = Dispatcher(jobs, self.slots, self.goal_timeout,
+                                  next_prefetch if prefetch else None, self.stats)
         start = time.monotonic()
         last_report = start
         self._dispatch()
@@ -119,10 +118,8 @@ class PlannerPool:
 
     def _dispatch(self):
         for name, key in self._policy.assignments(self._ready, time.monotonic()):
-            planner = self.planners[name]
-            planner.result = None
-            planner.handle = planner.client.send_goal_async(self._goals[key])
-            planner.handle.add_done_callback(lambda future, n=name, k=key: self._on_goal_response(n, k, future))
+            sent = self.planners[name].client.send_goal_async(self._goals[key])
+            sent.add_done_callback(lambda future, n=name, k=key: self._on_goal_response(n, k, future))
 
     def _on_goal_response(self, name, key, future):
         if not self._policy.current(name, key):
@@ -133,9 +130,7 @@ class PlannerPool:
             self._dispatch()
             return
         self._policy.accepted(name, key)
-        planner = self.planners[name]
-        planner.result = goal_handle.get_result_async()
-        planner.result.add_done_callback(lambda f, n=name, k=key: self._on_result(n, k, f))
+        goal_handle.get_result_async().add_done_callback(lambda f, n=name, k=key: self._on_result(n, k, f))
 
     def _on_result(self, name, key, future):
         response = future.result()

@@ -101,7 +101,8 @@ class RouterNode(Node):
 
     def _next_prefetch(self):
         """A prefetch job for an idle planner (plan.prefetch_key), or None."""
-        key = prefetch_key(self.nearest, self.prefetch_rng, _Either(self.cache, self.asked))
+        key = prefetch_key(self.nearest, self.prefetch_rng,
+                           lambda k: k in self.cache or k in self.asked)
         if key is None:
             return None
         self.asked.add(key)
@@ -146,16 +147,6 @@ class RouterNode(Node):
                                      risk=r.risk, length_m=r.length_m,
                                      triplet_index=r.triplet_index))
         return plan
-
-
-class _Either:
-    """`key in` either of two containers (the cache, the keys asked for)."""
-
-    def __init__(self, first, second):
-        self.first, self.second = first, second
-
-    def __contains__(self, key):
-        return key in self.first or key in self.second
 
 
 def main(args=None):

@@ -14,8 +14,7 @@ def up(name):
 
 def test_one_goal_per_planner_and_the_next_job_to_whoever_finishes_first():
     slots = pool("a", "b")
-    d = Dispatcher(["j1", "j2", "j3"], goal_timeout=10.0)
-    d.bind(slots)
+    d = Dispatcher(["j1", "j2", "j3"], slots, goal_timeout=10.0)
     assert d.assignments(up, 0.0) == [("a", "j1"), ("b", "j2")]
     assert d.assignments(up, 0.1) == []                     # nobody is free
     d.accepted("b", "j2")
@@ -29,8 +28,7 @@ def test_one_goal_per_planner_and_the_next_job_to_whoever_finishes_first():
 
 def test_rejected_busy_and_lost_goals_go_back_to_the_front_bad_goals_do_not():
     slots = pool("a")
-    d = Dispatcher(["j1", "j2"], goal_timeout=10.0)
-    d.bind(slots)
+    d = Dispatcher(["j1", "j2"], slots, goal_timeout=10.0)
     assert d.assignments(up, 0.0) == [("a", "j1")]
     d.rejected("a", "j1")
     assert d.assignments(up, 0.1) == [("a", "j1")]          # first again
@@ -47,8 +45,7 @@ def test_rejected_busy_and_lost_goals_go_back_to_the_front_bad_goals_do_not():
 
 def test_a_planner_that_leaves_or_hangs_loses_its_job_to_the_others():
     slots = pool("a", "b")
-    d = Dispatcher(["j1", "j2", "j3"], goal_timeout=5.0)
-    d.bind(slots)
+    d = Dispatcher(["j1", "j2", "j3"], slots, goal_timeout=5.0)
     d.assignments(up, 0.0)
     d.accepted("a", "j1")
     d.accepted("b", "j2")
@@ -71,8 +68,7 @@ def test_a_planner_that_leaves_or_hangs_loses_its_job_to_the_others():
 def test_prefetch_only_while_requested_jobs_are_in_flight():
     slots = pool("a", "b")
     offered = iter(["p1", "p2", None])
-    d = Dispatcher(["j1"], goal_timeout=10.0, prefetch=lambda: next(offered))
-    d.bind(slots)
+    d = Dispatcher(["j1"], slots, goal_timeout=10.0, prefetch=lambda: next(offered))
     assert d.assignments(up, 0.0) == [("a", "j1"), ("b", "p1")]
     d.finished("b", "p1", Outcome.SOLVED, "rp1")
     assert d.assignments(up, 0.1) == [("b", "p2")]

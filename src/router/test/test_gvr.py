@@ -109,7 +109,7 @@ def test_goal_seed_prefetch_and_unplannable_rules():
     rng = np.random.default_rng(0)
     taken = set()
     keys = []
-    while (key := prefetch_key(nearest, rng, taken)) is not None:
+    while (key := prefetch_key(nearest, rng, taken.__contains__)) is not None:
         a, b, c = key
         assert len(set(key)) == 3 and b != 0 and b in nearest[a] and c in nearest[b]
         taken.add(key)

@@ -205,12 +205,10 @@ class AgentCore:
         if got is None:
             return None
         positions = np.zeros((m.MAX_NEIGHBOURS, 3))
-        slots = np.zeros((m.MAX_NEIGHBOURS, 3))
         for j, entry in enumerate(got):
             positions[j] = entry.position
-            slots[j] = self.setup.states[ids[j], [m.FORE, m.LANE, m.LAYER_Z]]   # from the plan
-            if self._subswarm_all[ids[j]] != self.subswarm:
-                slots[j, 0] = np.nan          # another sub-swarm's slot: another frame
+        slots = np.zeros((m.MAX_NEIGHBOURS, 3))
+        m.neighbour_slots(self.setup.states, ids, count, self._subswarm_all, self.subswarm, slots)
         out = np.empty(m.STATE_SIZE)
         m.step(self.state, positions, req, slots, count, g.mode, self.route, self.n_route,
                self.ref, tick, self.setup.params, self.setup.terrain, out)
@@ -239,6 +237,8 @@ def warm_up(setup: SwarmSetup) -> None:
                         core._same, setup.params, ids, req)
     m.carry(0, np.zeros(1, dtype=np.int64), np.zeros((1, 3)), 1, EMPTY_IDS.copy(), EMPTY_COUNT.copy(),
             EMPTY_CARRIED.copy())
+    m.neighbour_slots(setup.states, core.nb_ids, core.nb_count, core._subswarm_all, core.subswarm,
+                      np.zeros((m.MAX_NEIGHBOURS, 3)))
     out = np.empty(m.STATE_SIZE)
     for mode in (m.MODE_WARP, m.MODE_SYNC):
         m.step(core.state, EMPTY_POS, core.nb_req, EMPTY_POS, core.nb_count, mode, core.route,

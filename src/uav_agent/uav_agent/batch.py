@@ -86,7 +86,7 @@ def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, s
 def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, route_len, refs,
              ref_len, subswarm, params, terrain):
     """model.step for every active UAV with its neighbours' positions in `states` (and their
-    slots, which their states carry as the plan gave them)."""
+    slots, which the plan gave them: every state keeps its own)."""
     n = states.shape[0]
     nb_pos = np.empty((m.MAX_NEIGHBOURS, 3))
     nb_slot = np.empty((m.MAX_NEIGHBOURS, 3))
@@ -98,12 +98,7 @@ def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, 
             continue
         neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
         s = subswarm[i]
-        for j in range(nb_count[i]):
-            u = nb_ids[i, j]
-            # a slot is only meaningful in its own sub-swarm's frame
-            nb_slot[j, 0] = states[u, m.FORE] if subswarm[u] == s else np.nan
-            nb_slot[j, 1] = states[u, m.LANE]
-            nb_slot[j, 2] = states[u, m.LAYER_Z]
+        m.neighbour_slots(states, nb_ids[i], nb_count[i], subswarm, s, nb_slot)
         m.step(states[i], nb_pos, nb_req[i], nb_slot, nb_count[i], mode, routes[s], route_len[s],
                refs[s, : ref_len[s]], tick, params, terrain, out[i])
 

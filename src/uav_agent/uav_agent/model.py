@@ -310,14 +310,33 @@ def ref_at(ref, tick):
 
 
 @nb.njit(cache=True)
+def slot_xy(rx, ry, ch, sh, fore, lane):
+    """Map (x, y) of the slot (fore, lane) of a formation whose reference point is at (rx, ry)
+    heading (cos, sin) = (ch, sh)."""
+    return rx + ch * fore - sh * lane, ry + sh * fore + ch * lane
+
+
+@nb.njit(cache=True)
+def neighbour_slots(plan_states, ids, count, subswarm, own_subswarm, out):
+    """out[:count] = the slot offsets (fore, lane, layer) the plan gives the UAVs ids[:count];
+    a slot is only meaningful in its own sub-swarm's frame: another sub-swarm's fore is NaN
+    (slot_commands then only keeps clear of it)."""
+    for j in range(count):
+        u = ids[j]
+        out[j, 0] = plan_states[u, FORE] if subswarm[u] == own_subswarm else np.nan
+        out[j, 1] = plan_states[u, LANE]
+        out[j, 2] = plan_states[u, LAYER_Z]
+
+
+@nb.njit(cache=True)
 def slot_position(ref, tick, fore, lane):
     """(x, y, base altitude) of the slot (fore, lane) of a rigid formation whose reference
     point flies the table `ref` (the formation turns about a common centre: outer lanes
     faster); the base altitude (terrain floor + band) is the formation's, the same for every
     slot, so the formation keeps its shape in height too."""
     rx, ry, h, base = ref_at(ref, tick)
-    ch, sh = math.cos(h), math.sin(h)
-    return rx + ch * fore - sh * lane, ry + sh * fore + ch * lane, base
+    x, y = slot_xy(rx, ry, math.cos(h), math.sin(h), fore, lane)
+    return x, y, base
 
 
 @nb.njit(cache=True)
@@ -380,6 +399,15 @@ def wind(params, x, y, t):
 
 
 @nb.njit(cache=True)
+def ground_many(terrain, params, xs, ys):
+    """ground() at every (xs[i], ys[i])."""
+    out = np.empty(xs.shape[0])
+    for i in range(xs.shape[0]):
+        out[i] = ground(terrain, params, xs[i], ys[i])
+    return out
+
+
+@nb.njit(cache=True)
 def terrain_floor(terrain, params, x, y, ch, sh, speed):
     """Thesis: the highest ground under the next position and just ahead of it."""
     ahead = speed * params[P_TERRAIN_AHEAD]
@@ -388,7 +416,7 @@ def terrain_floor(terrain, params, x, y, ch, sh, speed):
                ground(terrain, params, x + 0.5 * ch * ahead, y + 0.5 * sh * ahead))
 
 
-TERRAIN_SAMPLES = 16   # fixed wing: ground samples along the track ahead
+TERRAIN_SAMPLES = 16   # ground samples over the terrain horizon (fixed wing, formation floor)
 CLIMB_RESERVE = 0.5    # share of the climb limit the terrain profile plans with (the climb law lags)
 
 

@@ -115,6 +115,15 @@ def _switch_distances(points, flyby_limit, kappa_max, kappa_rate):
 
 
 @nb.njit(cache=True)
+def _leg(points, k):
+    """Leg k-1 -> k of the polyline: its start, end and unit direction."""
+    ax, ay = points[k - 1, 0], points[k - 1, 1]
+    bx, by = points[k, 0], points[k, 1]
+    length = max(math.hypot(bx - ax, by - ay), 1e-9)
+    return ax, ay, bx, by, (bx - ax) / length, (by - ay) / length
+
+
+@nb.njit(cache=True)
 def fly_reference(points, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, wind_y, dt,
                   beyond_m, max_ticks):
     """The reference table (ticks, REF_SIZE) of a lead vehicle flying the polyline `points`
@@ -138,16 +147,10 @@ def fly_reference(points, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, 
         out[tick, m.R_HEADING] = heading
         out[tick, m.R_SPEED] = v
         for _ in range(SUBSTEPS):
-            ax, ay = points[k - 1, 0], points[k - 1, 1]
-            bx, by = points[k, 0], points[k, 1]
-            length = max(math.hypot(bx - ax, by - ay), 1e-9)
-            ux, uy = (bx - ax) / length, (by - ay) / length
+            ax, ay, bx, by, ux, uy = _leg(points, k)
             while k < n - 1 and (bx - x) * ux + (by - y) * uy <= switch[k]:
                 k += 1
-                ax, ay = points[k - 1, 0], points[k - 1, 1]
-                bx, by = points[k, 0], points[k, 1]
-                length = max(math.hypot(bx - ax, by - ay), 1e-9)
-                ux, uy = (bx - ax) / length, (by - ay) / length
+                ax, ay, bx, by, ux, uy = _leg(points, k)
             if k == n - 1:
                 last_leg = min(last_leg, tick)
                 if (x - bx) * ux + (y - by) * uy > beyond_m:
@@ -183,11 +186,9 @@ def _conflict_ticks(ref_a, fore_a, lane_a, end_a, ref_b, fore_b, lane_b, end_b, 
         cb, sb = math.cos(ref_b[t, m.R_HEADING]), math.sin(ref_b[t, m.R_HEADING])
         found = False
         for i in range(fore_a.shape[0]):
-            xa = ref_a[t, m.R_X] + ca * fore_a[i] - sa * lane_a[i]
-            ya = ref_a[t, m.R_Y] + sa * fore_a[i] + ca * lane_a[i]
+            xa, ya = m.slot_xy(ref_a[t, m.R_X], ref_a[t, m.R_Y], ca, sa, fore_a[i], lane_a[i])
             for j in range(fore_b.shape[0]):
-                xb = ref_b[t, m.R_X] + cb * fore_b[j] - sb * lane_b[j]
-                yb = ref_b[t, m.R_Y] + sb * fore_b[j] + cb * lane_b[j]
+                xb, yb = m.slot_xy(ref_b[t, m.R_X], ref_b[t, m.R_Y], cb, sb, fore_b[j], lane_b[j])
                 if (xa - xb) ** 2 + (ya - yb) ** 2 < limit2:
                     found = True
                     break
@@ -215,9 +216,8 @@ def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
             ch, sh = math.cos(h), math.sin(h)
             lift = m.CLIMB_RESERVE * climb * ahead
             for i in range(0, fore.shape[0], stride):
-                g = m.ground(terrain, params, rx + ch * fore[i] - sh * lane[i],
-                             ry + sh * fore[i] + ch * lane[i])
-                floor = max(floor, g - lift)
+                x, y = m.slot_xy(rx, ry, ch, sh, fore[i], lane[i])
+                floor = max(floor, m.ground(terrain, params, x, y) - lift)
         ref[t, m.R_FLOOR] = floor
 
 
@@ -234,7 +234,7 @@ def deconflict(refs, slots, ends, b, band_height, ramp_rate, dt):
     slots would meet: greedy levels over the conflict graph (sub-swarm 0 stays at level 0),
     each band flown only around its conflicts, entered and left at ramp_rate (m/s).
     refs: list of tables; slots: list of (fore, lane) arrays; ends: list of end ticks.
-    Returns the list of (sub-swarm a, sub-swarm b, conflicting ticks)."""
+    Returns ([(sub-swarm a, sub-swarm b, conflicting ticks)], level of each sub-swarm)."""
     count = len(refs)
     radius = [float(np.hypot(fore, lane).max()) if len(fore) else 0.0 for fore, lane in slots]
     conflict = [np.zeros(len(r), dtype=bool) for r in refs]
@@ -250,9 +250,9 @@ def deconflict(refs, slots, ends, b, band_height, ramp_rate, dt):
                 conflict[a][: len(hits)] |= hits
                 conflict[c][: len(hits)] |= hits
     level = [0] * count
-    for s in range(count):
-        taken = {level[a] for a, c, _ in edges if c == s} | {level[c] for a, c, _ in edges if a == s and c < s}
-        level[s] = next(v for v in range(count + 1) if v not in taken) if s else 0
+    for s in range(1, count):          # edges have a < c: the levels of s's earlier partners
+        taken = {level[a] for a, c, _ in edges if c == s}
+        level[s] = next(v for v in range(count + 1) if v not in taken)
     ramp_ticks = band_height / (ramp_rate * dt)
     for s, ref in enumerate(refs):
         if level[s] == 0 or not conflict[s].any():

@@ -10,8 +10,6 @@ from .formation import SwarmInputError
 MODE_OF_STATUS = {m.STATUS_RETURNING: UavState.MODE_RETURNING, m.STATUS_FINISHED: UavState.MODE_FINISHED}
 
 
-
-
 def state_topic(uav: int) -> str:
     return f"/swarm/uav_{uav}/state"
 
