@@ -187,3 +187,17 @@ def test_formation_metrics_of_a_perfect_and_a_sheared_formation():
     assert s["largest_cluster_fraction_min"] < 1.0
     assert s["near_miss_pairs"] >= 1 and s["min_separation_b"] < 0.5
     assert s["velocity_correlation_min"] < 0.99
+
+
+def test_a_bad_formation_file_is_named_in_the_error(tmp_path):
+    from uav_agent.formation import load_formation
+    with pytest.raises(SwarmInputError, match="no_such.yaml"):
+        load_formation(str(tmp_path / "no_such.yaml"))
+    flat = tmp_path / "flat.yaml"
+    flat.write_text("NumInitUavs: 10\n")
+    with pytest.raises(SwarmInputError, match="flat.yaml.*ros__parameters"):
+        load_formation(str(flat))
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("/**: {ros__parameters: [\n")
+    with pytest.raises(SwarmInputError, match="broken.yaml.*not valid YAML"):
+        load_formation(str(broken))

@@ -234,11 +234,13 @@ def deconflict(refs, slots, ends, b, band_height, ramp_rate, dt):
     slots would meet: greedy levels over the conflict graph (sub-swarm 0 stays at level 0),
     each band flown only around its conflicts, entered and left at ramp_rate (m/s).
     refs: list of tables; slots: list of (fore, lane) arrays; ends: list of end ticks.
-    Returns ([(sub-swarm a, sub-swarm b, conflicting ticks)], level of each sub-swarm)."""
+    Returns ([(sub-swarm a, sub-swarm b, conflicting ticks)], level of each sub-swarm,
+    [(a, b, ticks the pair must share one terrain floor: its conflicts and their ramps)])."""
     count = len(refs)
     radius = [float(np.hypot(fore, lane).max()) if len(fore) else 0.0 for fore, lane in slots]
     conflict = [np.zeros(len(r), dtype=bool) for r in refs]
-    edges = []
+    ramp_ticks = band_height / (ramp_rate * dt)
+    edges, windows = [], []
     for a in range(count):
         for c in range(a + 1, count):
             if not len(slots[a][0]) or not len(slots[c][0]):
@@ -247,23 +249,36 @@ def deconflict(refs, slots, ends, b, band_height, ramp_rate, dt):
                                    radius[a], radius[c], CONFLICT_B * b)
             if hits.any():
                 edges.append((a, c, int(hits.sum())))
+                windows.append((a, c, _ticks_to(hits) <= ramp_ticks + 1))
                 conflict[a][: len(hits)] |= hits
                 conflict[c][: len(hits)] |= hits
     level = [0] * count
     for s in range(1, count):          # edges have a < c: the levels of s's earlier partners
         taken = {level[a] for a, c, _ in edges if c == s}
         level[s] = next(v for v in range(count + 1) if v not in taken)
-    ramp_ticks = band_height / (ramp_rate * dt)
     for s, ref in enumerate(refs):
         if level[s] == 0 or not conflict[s].any():
             continue
-        hit = np.flatnonzero(conflict[s])
-        t = np.arange(len(ref))
-        # ticks to the nearest conflicting tick
-        pos = np.searchsorted(hit, t)
-        before = np.abs(t - hit[np.clip(pos - 1, 0, len(hit) - 1)])
-        after = np.abs(hit[np.clip(pos, 0, len(hit) - 1)] - t)
-        distance = np.minimum(before, after)
-        shape = np.clip(1.0 - (distance - 1) / ramp_ticks, 0.0, 1.0)
+        shape = np.clip(1.0 - (_ticks_to(conflict[s]) - 1) / ramp_ticks, 0.0, 1.0)
         ref[:, m.R_BAND] = level[s] * band_height * (0.5 - 0.5 * np.cos(math.pi * shape))
-    return edges, level
+    return edges, level, windows
+
+
+def _ticks_to(mask):
+    """For every tick of `mask`, the number of ticks to the nearest True one."""
+    hit = np.flatnonzero(mask)
+    t = np.arange(len(mask))
+    pos = np.searchsorted(hit, t)
+    before = np.abs(t - hit[np.clip(pos - 1, 0, len(hit) - 1)])
+    after = np.abs(hit[np.clip(pos, 0, len(hit) - 1)] - t)
+    return np.minimum(before, after)
+
+
+def share_floors(refs, windows):
+    """Two sub-swarms in different bands are only apart in height if they fly over the same
+    floor: over each conflict and its ramps, both take the higher of their two floors."""
+    for a, c, window in windows:
+        n = len(window)
+        common = np.maximum(refs[a][:n, m.R_FLOOR], refs[c][:n, m.R_FLOOR])
+        refs[a][:n, m.R_FLOOR] = np.where(window, common, refs[a][:n, m.R_FLOOR])
+        refs[c][:n, m.R_FLOOR] = np.where(window, common, refs[c][:n, m.R_FLOOR])

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import model as m
 from .formation import Formation, Layout, SwarmInputError, layout
-from .reference import deconflict, end_tick, fly_reference, formation_floor, turn_limits
+from .reference import deconflict, end_tick, fly_reference, formation_floor, share_floors, turn_limits
 
 
 @dataclass
@@ -174,11 +174,12 @@ def _slot_start(formation, params, routes_xy, lay, states, elevation):
             states[members, m.FORE] = fore
             states[members, m.LANE] = lane
     band_height = (f.swarmHeight - 1) * f.b / 2.0 + f.b
-    conflicts, levels = deconflict(tables, slots, ends, f.b, band_height, f.bandClimbRate, dt)
+    conflicts, levels, windows = deconflict(tables, slots, ends, f.b, band_height, f.bandClimbRate, dt)
     climb = min(f.maxClimbRate, f.uavSpeed * math.sin(math.radians(f.maxFlightPathAngle)))
     horizon = f.terrainHorizon if f.fixed_wing else f.terrainLookahead
     for table, (fore, lane) in zip(tables, slots):
         formation_floor(table, fore, lane, elevation, params, horizon, climb)
+    share_floors(tables, windows)
     ref_len = np.array([len(t) for t in tables], dtype=np.int64)
     refs = np.zeros((len(tables), int(ref_len.max()), m.REF_SIZE))
     for s, t in enumerate(tables):
