@@ -16,6 +16,7 @@ import sys
 import time
 
 import rclpy
+from rclpy.experimental import EventsExecutor
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -212,9 +213,13 @@ def main(args=None):
         print(f"recorder: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         sys.exit(2)
+    # a mission's state topics deliver thousands of messages per warp window: spin_once's
+    # per-call wait set falls behind where the events executor keeps up
+    executor = EventsExecutor()
+    executor.add_node(node)
     try:
         while rclpy.ok() and not node.closed:
-            rclpy.spin_once(node, timeout_sec=0.2)
+            executor.spin_once(timeout_sec=0.2)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -32,6 +32,8 @@ def _hosts_args(num_uavs, hosts):
 
 
 RECORD_STEPS_MARGIN = 64    # history beyond one state per 0.1 s of the run (steps >= 0.1 s)
+DRAIN_IDLE_S = 1.0          # after the run, the observer stops once this long passes with no state
+DRAIN_MAX_S = 60.0          # and at most this long after the clock ended (hosts wait <= 10 s for acks)
 
 
 def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockstep", hosts=2,
@@ -67,12 +69,23 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
             log_path=os.path.join(log_dir, f"agent_host_{k}.log")))
     procs += agent_hosts
     raw = {}
+    last_taken = [time.monotonic()]         # when the observer last took a state
     max_subs = 0
+
+    def take(data, uav):
+        raw.setdefault(uav, []).append(data)
+        last_taken[0] = time.monotonic()
+
     try:
         with in_ros_env(env):
             rclpy.init()
             try:
+                from rclpy.experimental import EventsExecutor
                 node = Node("swarm_observer")
+                # the observer takes every state of the swarm (tens of thousands in a warp
+                # window's burst): spin_once's per-call wait set would fall seconds behind
+                executor = EventsExecutor()
+                executor.add_node(node)
                 qos = QoSProfile(depth=max(4096, RECORD_STEPS_MARGIN + int(duration_s / 0.1)),
                                  reliability=ReliabilityPolicy.RELIABLE,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -82,12 +95,12 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                     for uav in range(num_uavs):
                         subs.append(node.create_subscription(
                             UavState, f"/swarm/uav_{uav}/state",
-                            lambda data, u=uav: raw.setdefault(u, []).append(data), qos, raw=True))
+                            lambda data, u=uav: take(data, u), qos, raw=True))
                 deadline = time.monotonic() + timeout_s
                 # the clock starts only once the observer hears every agent: a state published
                 # before its reader matched could be overwritten in the writer's history
                 while not all(s.get_publisher_count() > 0 for s in subs):
-                    rclpy.spin_once(node, timeout_sec=0.05)
+                    executor.spin_once(timeout_sec=0.05)
                     dead = [p for p in procs if not p.alive()]
                     if dead or time.monotonic() > deadline:
                         what = f"{dead[0].label} exited:\n{dead[0].log_text()[-3000:]}" if dead else "timeout"
@@ -97,7 +110,7 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                 procs.append(clock)
                 last_poll = 0.0
                 while clock.alive():
-                    rclpy.spin_once(node, timeout_sec=0.05)
+                    executor.spin_once(timeout_sec=0.05)
                     now = time.monotonic()
                     if monitor and now - last_poll > 0.5:
                         last_poll = now
@@ -108,9 +121,13 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                     if dead:
                         raise RuntimeError(f"{dead[0].label} exited with {dead[0].proc.returncode}:\n"
                                            + dead[0].log_text()[-3000:])
-                end = time.monotonic() + 2.0
-                while time.monotonic() < end:
-                    rclpy.spin_once(node, timeout_sec=0.05)
+                # drain: the hosts leave once this reader has acknowledged all their states,
+                # then what is still queued is taken until a second passes with nothing new
+                drain_end = min(deadline, time.monotonic() + DRAIN_MAX_S)
+                while time.monotonic() < drain_end and (
+                        any(p.alive() for p in agent_hosts) or time.monotonic() - last_taken[0] < DRAIN_IDLE_S):
+                    executor.spin_once(timeout_sec=0.05)
+                executor.remove_node(node)
                 node.destroy_node()
             finally:
                 rclpy.try_shutdown()
