@@ -57,6 +57,20 @@ def test_short_mission_end_to_end(mission_run):
     assert os.path.exists(os.path.join(mission_run["bag"], "report", "report.html"))
 
 
+def test_every_target_is_reached_and_the_result_is_recorded_and_printed_last(mission_run):
+    from swarm_bringup.report import read_result
+    result = read_result(mission_run["bag"])
+    assert result is not None, "no /mission/result in the bag"
+    missed = [t for t in result["targets"] if not t["reached"]]
+    assert not missed, missed
+    assert result["targets_total"] == len(MISSION["targets"]) and result["all_targets_reached"]
+    assert result["uavs_total"] == sum(MISSION["subswarm_uavs"]) == result["uavs_home"] and result["uavs_lost"] == 0
+    for t in result["targets"]:
+        assert 0 < t["first_s"] <= t["last_s"] and t["uavs"] >= 1 and t["closest_m"] <= result["target_radius_m"]
+    last = mission_run["proc"].stdout.strip().splitlines()[-1]
+    assert last.startswith("mission: result: SUCCESS: 4/4 targets reached, 14/14 UAVs home, 0 lost"), last
+
+
 def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
     from mcap.reader import make_reader
     bag = mission_run["bag"]

@@ -16,6 +16,7 @@ targets:
   - {x: 31000.0, y: 33000.0, demand: 1}
   - {x: 37000.0, y: 26000.0, demand: 1}
   - {x: 24000.0, y: 24000.0, demand: 1}
+target_radius_m: 150.0   # a target is reached when a UAV of its sub-swarm passes this near (horizontal)
 vehicles:
   capacity: 3            # targets a sub-swarm can serve
 subswarm_uavs: [24, 20, 20, 16]   # UAVs of each sub-swarm, largest route first

@@ -22,6 +22,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Threat.msg"
   "msg/GridInfo.msg"
   "msg/PlannerAnnounce.msg"
+  "msg/TargetOutcome.msg"
+  "msg/MissionResult.msg"
   "srv/GetTerrain.srv"
   "srv/QueryVisibility.srv"
   "action/PlanTriplet.action"

@@ -1,4 +1,7 @@
 """Planner parameters: names, defaults and meaning, shared by the node and the CLI."""
+import dataclasses
+import hashlib
+import json
 import math
 
 from terrain_server.params_file import ParamsFileError, read_parameters
@@ -56,6 +59,20 @@ def planner_config(params: dict):
     vehicle.validate()
     weights.validate()
     return settings, vehicle, weights
+
+
+# Bump when a change of the planner alters its result for the same settings, goal and seed:
+# routers key their persisted triplet costs by settings_hash.
+ALGORITHM_VERSION = 2
+
+
+def settings_hash(settings, vehicle) -> str:
+    """Hash of everything besides the goal that decides a planner's result: the MOEA settings,
+    the vehicle model and the algorithm version. Planners announce it; a router keys its
+    triplet cache by it and refuses a pool whose planners disagree."""
+    material = dict(settings=dataclasses.asdict(settings), vehicle=dataclasses.asdict(vehicle),
+                    algorithm=ALGORITHM_VERSION)
+    return hashlib.sha256(json.dumps(material, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def load_planner_yaml(path):

@@ -28,6 +28,7 @@ class TripletResult:
     half_measures: np.ndarray
     full_cost: float           # weighted cost + risk of the whole chosen path
     half_cost: float           # weighted cost + risk from mid to end (thesis 4.2.5)
+    half_risk: float           # risk objective from mid to end (the router's route risk)
     pareto: list
     generations: int
     solve_time_s: float
@@ -43,13 +44,12 @@ class TripletResult:
 
 
 def _cells(surface, points):
+    """The triplet's cells. start == end is an out-and-back (a one-target route: depot,
+    target, depot): the repair turns the path round within the turn limit."""
     cells = [surface.cell_of(float(x), float(y)) for x, y in points]
-    names = ("start", "mid", "end")
-    for i in range(3):
-        for j in range(i + 1, 3):
-            if cells[i] == cells[j]:
-                raise PlanningError(f"{names[i]} and {names[j]} fall in the same cell {cells[i]}; "
-                                    "they must be distinct")
+    for name, cell in (("start", cells[0]), ("end", cells[2])):
+        if cell == cells[1]:
+            raise PlanningError(f"{name} and mid fall in the same cell {cell}; they must be distinct")
     return [np.array(c, dtype=np.int64) for c in cells]
 
 
@@ -133,7 +133,7 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     path_measures(chosen.cells - offset, chosen.mid_index, len(chosen.cells) - 1, *layers,
                   buf_r, buf_c, buf_l, half)
     hc, hr = cost_risk(half, w)
-    return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, pareto,
+    return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, hr, pareto,
                          settings.generations, time.perf_counter() - t0, history)
 
 

@@ -24,7 +24,7 @@ from swarm_msgs.msg import PlannerAnnounce
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 
-from .config import PARAMETERS, planner_config
+from .config import PARAMETERS, planner_config, settings_hash
 from .planner import plan_triplet
 from .problem import PlanningError
 from .ros_convert import fill_result, goal_problem, surface_from_response
@@ -41,6 +41,7 @@ class PlannerNode(Node):
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
         self.planner_name = self.get_name()
         self.settings, self.vehicle, self.weights = planner_config(p)
+        self.settings_hash = settings_hash(self.settings, self.vehicle)
         self.surface = self._fetch_terrain(p["terrain_service"], p["terrain_timeout"])
         self._warm_up()
         self.busy = threading.Lock()
@@ -79,7 +80,8 @@ class PlannerNode(Node):
 
     def announce(self, state):
         msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name, state=state,
-                              terrain_hash=self.surface.content_hash, host=socket.gethostname(),
+                              terrain_hash=self.surface.content_hash, settings_hash=self.settings_hash,
+                              host=socket.gethostname(),
                               goals_done=self.goals_done)
         msg.stamp = self.get_clock().now().to_msg()
         self.announce_pub.publish(msg)

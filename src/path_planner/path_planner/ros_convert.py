@@ -62,6 +62,7 @@ def fill_result(result, surface, triplet, name, with_pareto=True):
     result.mid_index = chosen.mid_index
     result.full_cost = triplet.full_cost
     result.half_cost = triplet.half_cost
+    result.half_risk = triplet.half_risk
     result.cost = chosen.cost
     result.risk = chosen.risk
     result.measures = measures_msg(chosen.measures)

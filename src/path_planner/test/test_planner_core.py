@@ -111,13 +111,26 @@ def test_lattice_on_flat_ground_is_the_straight_line():
 
 
 @pytest.mark.parametrize("points, message", [
-    (((1000.0, 1000.0), (20000.0, 20000.0), (1000.0, 1000.0)), "start and end fall in the same cell"),
+    (((1000.0, 1000.0), (1100.0, 1100.0), (30000.0, 1000.0)), "start and mid fall in the same cell"),
     (((1000.0, 1000.0), (20000.0, 20000.0), (-5.0, 1000.0)), "off the map"),
     (((float("nan"), 1000.0), (20000.0, 20000.0), (30000.0, 1000.0)), "must be finite"),
 ])
 def test_bad_points_are_named(rough, points, message):
     with pytest.raises(PlanningError, match=message):
         plan_triplet(rough, *points)
+
+
+def test_out_and_back_turns_round_within_the_turn_limit(rough):
+    # a one-target route (depot, target, depot): start == end, planned, not refused
+    depot, target = (6000.0, 6000.0), (30000.0, 20000.0)
+    result = plan_triplet(rough, depot, target, depot, seed=2)
+    for path in [result.chosen] + result.pareto:
+        cells = path.cells
+        assert (cells[0] == cells[-1]).all() and (cells[path.mid_index] == rough.cell_of(*target)).all()
+        assert max(turns(cells)) <= 45 + 1e-9
+        assert first_violation(cells, len(cells), LIMIT, VehicleModel().min_leg / rough.cell_size,
+                               rough.rows, rough.cols) < 0
+    assert 0 < result.half_cost < result.full_cost and 0 <= result.half_risk <= result.risk
 
 
 def test_bad_settings_are_named(rough):

@@ -99,12 +99,12 @@ def test_a_goal_is_solved_with_feedback_and_the_planner_announces_itself(graph):
     assert result.job_id == "t1" and result.planner_name == "planner_7"
     assert len(result.waypoints) >= 3 and 0 < result.mid_index < len(result.waypoints) - 1
     assert abs(result.waypoints[result.mid_index].x - 25000.0) < 750 and len(result.pareto) >= 1
-    assert 0 < result.half_cost < result.full_cost
+    assert 0 < result.half_cost < result.full_cost and 0 <= result.half_risk <= result.risk
     assert [f.generation for f in feedback][-1] == 50        # feedback every generation
 
 
 @pytest.mark.parametrize("bad, message", [
-    (dict(end=(3000.0, 4000.0)), "same cell"),
+    (dict(mid=(3000.0, 4000.0)), "same cell"),
     (dict(mid=(1e9, 5.0)), "off the map"),
     (dict(start=(float("nan"), 0.0)), "finite"),
     (dict(population=100000), "population"),

@@ -1,6 +1,8 @@
 """Genetic Vehicle Representation router (thesis 2.2.2), memetic: every child is improved
 by local search. Routes are lists of targets with the depot implicit; the number of routes
-is free; capacity is restored by a repair operator. Costs come from an oracle (a symmetric
+is free up to `max_routes` (the fleet: a mission's sub-swarms, CVRPLIB's k); capacity and
+the fleet are restored by a repair operator, and a fleet the repair could not meet is paid
+for in the fitness. Costs come from an oracle (a symmetric
 matrix for the Euclidean case). Seeded and reproducible for a given number of generations;
 with a time limit, the generation count depends on the machine."""
 from dataclasses import dataclass, field
@@ -9,6 +11,8 @@ import time
 import numpy as np
 
 from .local_search import improve, nearest_neighbours
+
+FLEET_PENALTY = 1e9     # fitness added per route beyond max_routes (only when repair failed)
 
 
 @dataclass
@@ -40,10 +44,14 @@ class RouterResult:
 
 
 class Gvr:
-    def __init__(self, D, demand, capacity, settings=GvrSettings(), seed=1):
+    def __init__(self, D, demand, capacity, settings=GvrSettings(), seed=1, max_routes=None):
         self.D = np.ascontiguousarray(D, dtype=np.float64)
         self.demand = np.asarray(demand, dtype=np.int64)
         self.capacity = int(capacity)
+        self.max_routes = max_routes
+        if max_routes is not None and int(self.demand.sum()) > self.capacity * max_routes:
+            raise ValueError(f"total demand {int(self.demand.sum())} exceeds {max_routes} vehicles x "
+                             f"capacity {self.capacity}")
         self.n = len(demand) - 1
         self.s = settings
         self.rng = np.random.default_rng(seed)
@@ -52,11 +60,15 @@ class Gvr:
     # --- evaluation ----------------------------------------------------------------
     def cost(self, routes):
         D = self.D
-        total = 0.0
+        total = self.fleet_penalty(routes)
         for r in routes:
             if r:
                 total += D[0, r[0]] + D[r[-1], 0] + sum(D[a, b] for a, b in zip(r, r[1:]))
         return total
+
+    def fleet_penalty(self, routes):
+        extra = len([r for r in routes if r]) - self.max_routes if self.max_routes is not None else 0
+        return FLEET_PENALTY * max(0, extra)
 
     def load(self, route):
         return int(self.demand[route].sum()) if route else 0
@@ -79,7 +91,54 @@ class Gvr:
                 else:
                     routes.append([u])
                     loads.append(int(self.demand[u]))
+        if self.max_routes is not None:
+            self._fleet_repair(routes, loads)
         return routes
+
+    def _fleet_repair(self, routes, loads):
+        """While there are more routes than vehicles, the least loaded route is dissolved, each
+        of its targets going where it adds least length in a route with room. When a target
+        finds no room, every target is packed afresh, largest demand first, into the
+        vehicles (first fit decreasing; each keeps the targets in their old order); if even
+        that fails they stay in one extra route, which fleet_penalty pays for. In place."""
+        D, demand = self.D, self.demand
+        while len(routes) > self.max_routes:
+            a = min(range(len(routes)), key=lambda k: loads[k])
+            dissolved = routes.pop(a)
+            loads.pop(a)
+            for i, u in enumerate(dissolved):
+                best = None
+                for b, r in enumerate(routes):
+                    if loads[b] + demand[u] > self.capacity:
+                        continue
+                    for pos in range(len(r) + 1):
+                        before, after = (r[pos - 1] if pos else 0), (r[pos] if pos < len(r) else 0)
+                        added = D[before, u] + D[u, after] - D[before, after]
+                        if best is None or added < best[0]:
+                            best = (added, b, pos)
+                if best is None:
+                    routes.append(dissolved[i:])
+                    loads.append(int(demand[dissolved[i:]].sum()))
+                    packed = self._first_fit_decreasing(routes)
+                    if packed is not None:
+                        routes[:] = packed
+                    return
+                _, b, pos = best
+                routes[b].insert(pos, u)
+                loads[b] += int(demand[u])
+
+    def _first_fit_decreasing(self, routes):
+        """The routes' targets packed into max_routes vehicles, or None if they do not fit."""
+        order = [u for r in routes for u in r]
+        rank = {u: i for i, u in enumerate(order)}
+        bins, room = [[] for _ in range(self.max_routes)], [self.capacity] * self.max_routes
+        for u in sorted(order, key=lambda u: (-self.demand[u], rank[u])):
+            b = next((b for b in range(self.max_routes) if room[b] >= self.demand[u]), None)
+            if b is None:
+                return None
+            bins[b].append(u)
+            room[b] -= int(self.demand[u])
+        return [sorted(b, key=rank.get) for b in bins if b]
 
     def crossover(self, a, b):
         """GVR insertion crossover: a sub-route of b goes into a copy of a, right after the
@@ -195,7 +254,8 @@ class Gvr:
         return RouterResult(pop[0].copy(), g, time.perf_counter() - t0, history)
 
 
-def feasible(routes, demand, capacity, n):
-    """Every target exactly once, and no route over capacity."""
+def feasible(routes, demand, capacity, n, max_routes=None):
+    """Every target exactly once, no route over capacity, and at most max_routes routes."""
     seen = sorted(c for r in routes for c in r)
-    return seen == list(range(1, n + 1)) and all(sum(demand[c] for c in r) <= capacity for r in routes)
+    fleet = max_routes is None or len([r for r in routes if r]) <= max_routes
+    return fleet and seen == list(range(1, n + 1)) and all(sum(demand[c] for c in r) <= capacity for r in routes)

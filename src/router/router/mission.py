@@ -76,6 +76,9 @@ def load_mission(path) -> Mission:
     uavs = doc["subswarm_uavs"]
     if not isinstance(uavs, list) or not uavs or any(isinstance(u, bool) or not isinstance(u, int) or u < 1 for u in uavs):
         raise MissionError(f"{where}: subswarm_uavs: expected a list of integers >= 1, got {uavs!r}")
+    if sum(demand) > capacity * len(uavs):
+        raise MissionError(f"{where}: the targets' demand {sum(demand)} exceeds what {len(uavs)} sub-swarms "
+                           f"(subswarm_uavs) x vehicles.capacity {capacity} can serve ({capacity * len(uavs)})")
     weights = doc.get("weights", {})
     if not isinstance(weights, dict):
         raise MissionError(f"{where}: weights: expected a mapping")

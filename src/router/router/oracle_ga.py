@@ -15,7 +15,7 @@ def evolve_with_triplets(gvr, cache, buy, generations, progress=None):
     pop = [gvr.make(gvr.random_solution()) for _ in range(gvr.s.population)]
     buy(missing([p.routes for p in pop], cache))
     for p in pop:
-        p.cost = routes_cost(p.routes, cache)
+        p.cost = routes_cost(p.routes, cache) + gvr.fleet_penalty(p.routes)
     pop.sort(key=lambda s: s.cost)
     history = [(0, pop[0].cost)]
     for g in range(1, generations + 1):
@@ -27,7 +27,7 @@ def evolve_with_triplets(gvr, cache, buy, generations, progress=None):
         need = missing([c.routes for c in children], cache)
         buy(need)
         for c in children:
-            c.cost = routes_cost(c.routes, cache)
+            c.cost = routes_cost(c.routes, cache) + gvr.fleet_penalty(c.routes)
         merged = {tuple(tuple(r) for r in sorted(s.routes)): s for s in pop + children}
         pop = sorted(merged.values(), key=lambda s: s.cost)[:gvr.s.population]
         history.append((g, pop[0].cost))

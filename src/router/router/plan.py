@@ -6,9 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .triplets import route_triplets, route_waypoints, routes_cost
+from .mission import MissionError
+from .triplets import route_triplets, route_waypoints, routes_cost, routes_risk
 
-UNPLANNABLE = 1e12   # cost of a triplet every planner refused (it is never chosen)
+UNPLANNABLE = 1e12   # cost of a triplet every planner refused (a plan through it is an error)
+SEED_RULE = "goal_seed/1"   # names goal_seed's formula in the triplet cache key
 
 
 def goal_seed(router_seed: int, key) -> int:
@@ -31,12 +33,34 @@ def prefetch_key(nearest, rng, taken, tries=50):
     return None
 
 
+def pool_identity(planners) -> tuple:
+    """(terrain hash, settings hash) shared by every planner of the pool (name -> object with
+    `.identity`); a MissionError naming them when they disagree: their triplet costs would
+    not be comparable, nor the cache keyed by them."""
+    seen = {}
+    for name, planner in sorted(planners.items()):
+        seen.setdefault(planner.identity, []).append(name)
+    if len(seen) > 1:
+        groups = "; ".join(f"{', '.join(names)}: terrain {t[:12]}, settings {h}" for (t, h), names in seen.items())
+        raise MissionError(f"the planners disagree on terrain or settings ({groups}); "
+                           "start every planner with the same terrain server and config/planner.yaml")
+    return next(iter(seen)) if seen else ("", "")
+
+
+def cache_key_material(identity, weights, points, router_seed) -> dict:
+    """Everything that decides a triplet's cost in this mission: the terrain layers and planner
+    settings (the pool's identity), the weights, the node coordinates and the seed rule."""
+    terrain_hash, settings_hash = identity
+    return dict(terrain=terrain_hash, planner_settings=settings_hash, weights=weights,
+                points=[list(map(float, p)) for p in points], seed_rule=SEED_RULE, router_seed=int(router_seed))
+
+
 def unplannable_entry(points, key):
-    """TripletCache.put's (full, half, waypoints, mid, cost, risk) for a triplet every planner
-    refused: cost UNPLANNABLE (the GA never keeps a route through it), the straight legs as
-    its path, for the record only."""
+    """TripletCache.put's (full, half, waypoints, mid, cost, risk, half_risk) for a triplet
+    every planner refused: cost UNPLANNABLE (the GA drops routes through it; a plan that still
+    needs it is a mission error), the straight legs, for the record only, never flown."""
     straight = [tuple(float(v) for v in points[i]) + (0.0,) for i in key]
-    return UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0
+    return UNPLANNABLE, UNPLANNABLE, straight, 1, UNPLANNABLE, 0.0, 0.0
 
 
 @dataclass
@@ -47,7 +71,7 @@ class RoutePlan:
     waypoints: list             # (x, y, z) concatenated, each target's waypoint on the target
     target_at: dict             # waypoint index -> target id, by construction
     cost: float                 # first triplet full, later ones half (4.2.5)
-    risk: float
+    risk: float                 # by the same rule
     length_m: float
     triplet_index: list         # index into Plan.triplets of each triplet used
 
@@ -58,17 +82,21 @@ class Plan:
     triplets: list = field(default_factory=list)    # cache entries of every triplet used
     total_cost: float = 0.0
     total_risk: float = 0.0
-    warnings: list = field(default_factory=list)
 
 
 def assemble_plan(routes, cache, points, subswarm_uavs) -> Plan:
     """The plan of the GA's routes (lists of node ids): longest route first, sub-swarm i
-    flies route i with subswarm_uavs[i] UAVs."""
+    flies route i with subswarm_uavs[i] UAVs. A MissionError, before anything flies, when
+    there are more routes than sub-swarms or a route needs a triplet no planner could plan."""
     plan = Plan()
     routes = sorted(routes, key=len, reverse=True)
     if len(routes) > len(subswarm_uavs):
-        plan.warnings.append(f"{len(routes)} routes but {len(subswarm_uavs)} sub-swarms in "
-                             "subswarm_uavs; the extra routes get no UAVs")
+        raise MissionError(f"the router found {len(routes)} routes but the mission has {len(subswarm_uavs)} "
+                           "sub-swarms (subswarm_uavs): raise vehicles.capacity or add sub-swarms")
+    unplanned = [key for r in routes for key in route_triplets(r) if cache.entries[key]["full"] >= UNPLANNABLE]
+    if unplanned:
+        raise MissionError(f"no planner could plan triplet(s) {', '.join(map(str, unplanned))} (node ids, "
+                           "0 = depot) and no route avoids them; see the planners' logs")
     index = {}
     for i, r in enumerate(routes):
         keys = route_triplets(r)
@@ -83,7 +111,7 @@ def assemble_plan(routes, cache, points, subswarm_uavs) -> Plan:
             target_ids=[int(t - 1) for t in r], waypoints=[tuple(p) for p in waypoints],
             target_at={k: int(t - 1) for t, k in zip(r, where)},
             cost=routes_cost([r], cache),
-            risk=sum(cache.entries[k]["risk"] for k in keys),
+            risk=routes_risk([r], cache),
             length_m=float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0,
             triplet_index=[index[k] for k in keys]))
     plan.total_cost = sum(r.cost for r in plan.routes)

@@ -27,6 +27,12 @@ class Planner:
     action_name: str
     client: ActionClient
     terrain_hash: str = ""
+    settings_hash: str = ""
+
+    @property
+    def identity(self):
+        """What decides this planner's results besides the goal (plan.pool_identity)."""
+        return self.terrain_hash, self.settings_hash
 
 
 OUTCOME_OF_CODE = {PlanTriplet.Result.CODE_SOLVED: Outcome.SOLVED,
@@ -54,6 +60,7 @@ class PlannerPool:
         self.planners = {}
         self.slots = {}                 # name -> dispatch.Slot, the policy's view
         self.stats = Stats()
+        self.identity = None            # once set, planners announcing another one are not used
         node.create_subscription(PlannerAnnounce, "/planner_pool/announce", self._on_announce, ANNOUNCE_QOS)
 
     def _on_announce(self, msg):
@@ -63,8 +70,14 @@ class PlannerPool:
                 slot.alive = False
             return
         if slot is None or not slot.alive:
+            if self.identity is not None and (msg.terrain_hash, msg.settings_hash) != self.identity:
+                self.node.get_logger().error(
+                    f"pool: not using {msg.name}: its terrain/settings hashes {msg.terrain_hash[:12]}/"
+                    f"{msg.settings_hash} differ from the pool's {self.identity[0][:12]}/{self.identity[1]}")
+                return
             client = ActionClient(self.node, PlanTriplet, msg.action_name)
-            self.planners[msg.name] = Planner(msg.name, msg.action_name, client, terrain_hash=msg.terrain_hash)
+            self.planners[msg.name] = Planner(msg.name, msg.action_name, client, terrain_hash=msg.terrain_hash,
+                                              settings_hash=msg.settings_hash)
             self.slots[msg.name] = Slot(msg.name)
             self.node.get_logger().info(f"pool: found {msg.name} ({msg.action_name}) on {msg.host}")
 

@@ -24,7 +24,7 @@ from .gvr import Gvr, GvrSettings
 from .mission import MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
-from .plan import assemble_plan, goal_seed, prefetch_key, unplannable_entry
+from .plan import assemble_plan, cache_key_material, goal_seed, pool_identity, prefetch_key, unplannable_entry
 from .triplets import TripletCache
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -63,9 +63,10 @@ class RouterNode(Node):
         if found < self.p["min_planners"]:
             raise MissionError(f"min_planners: only {found} planner(s) on /planner_pool/announce after "
                                f"{self.p['planner_wait']:.0f} s")
-        terrain_hash = next(iter(self.pool.planners.values())).terrain_hash if self.pool.planners else ""
-        self.cache = TripletCache(self.p["cache_dir"], dict(terrain=terrain_hash, weights=m.weights,
-                                                              points=m.points.tolist()))
+        identity = pool_identity(self.pool.planners)
+        self.pool.identity = identity
+        terrain_hash = identity[0]
+        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, m.weights, m.points, self.seed))
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
                  f"{len(self.cache.entries)} triplets cached")
         points = m.points
@@ -74,7 +75,7 @@ class RouterNode(Node):
         self.prefetch_rng = np.random.default_rng(self.seed)
         self.asked = set()
         gvr = Gvr(D, m.demand, m.capacity, GvrSettings(population=self.population),
-                  seed=self.seed)
+                  seed=self.seed, max_routes=len(m.subswarm_uavs))
         t0 = time.monotonic()
 
         def report(g, best, bought, hit_rate, elapsed):
@@ -118,17 +119,15 @@ class RouterNode(Node):
         results, errors = self.pool.solve(jobs, progress=progress, prefetch=self._next_prefetch)
         for key, r in results.items():
             self.cache.put(key, r.full_cost, r.half_cost, [(p.x, p.y, p.z) for p in r.waypoints],
-                           r.mid_index, r.cost, r.risk)
+                           r.mid_index, r.cost, r.risk, r.half_risk)
         for key, message in errors.items():
-            self.get_logger().warn(f"triplet {key} cannot be planned ({message}); it is never chosen")
+            self.get_logger().warn(f"triplet {key} cannot be planned ({message}); routes avoid it")
             self.cache.put(key, *unplannable_entry(self.mission.points, key))
         self.cache.save()
 
     def plan_message(self, best, terrain_hash):
         m = self.mission
         assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs)
-        for warning in assembled.warnings:
-            self.get_logger().warn(warning)
         plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash,
                            depot=Point(x=m.depot[0], y=m.depot[1]),
                            targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],

@@ -36,9 +36,9 @@ class TripletCache:
     def get(self, key):
         return self.entries.get(key)
 
-    def put(self, key, full_cost, half_cost, waypoints, mid_index, cost, risk):
+    def put(self, key, full_cost, half_cost, waypoints, mid_index, cost, risk, half_risk):
         self.entries[key] = dict(full=full_cost, half=half_cost, waypoints=waypoints, mid=mid_index,
-                                 cost=cost, risk=risk)
+                                 cost=cost, risk=risk, half_risk=half_risk)
 
     def save(self):
         if not self.path:
@@ -71,15 +71,26 @@ def missing(routes_list, cache):
     return out
 
 
-def routes_cost(routes, cache):
-    """Full cost of each route's first triplet plus the half costs of the rest."""
+def _overlap_sum(routes, cache, whole, half):
+    """The 4.2.5 rule: each route's first triplet counted whole, every later one from its mid."""
     total = 0.0
     for r in routes:
         keys = route_triplets(r)
-        total += cache.get(keys[0])["full"]
+        total += cache.get(keys[0])[whole]
         for key in keys[1:]:
-            total += cache.get(key)["half"]
+            total += cache.get(key)[half]
     return total
+
+
+def routes_cost(routes, cache):
+    """Weighted cost + risk (the router's objective): full first triplet, then half costs."""
+    return _overlap_sum(routes, cache, "full", "half")
+
+
+def routes_risk(routes, cache):
+    """Risk objective (eq. 3.2) by the same rule: the first triplet's risk, then each later
+    triplet's risk from its mid on."""
+    return _overlap_sum(routes, cache, "risk", "half_risk")
 
 
 def route_waypoints(route, cache, points=None):

@@ -7,6 +7,7 @@ import pytest
 
 from router.cvrplib import InstanceError, read_sol, read_vrp, rounded_distances
 from router.gvr import Gvr, GvrSettings, feasible
+from router.mission import MissionError
 
 SHARED = pathlib.Path(os.environ.get("SWARM_SHARED", pathlib.Path(__file__).resolve().parents[3].parent / "shared"))
 CVRP = SHARED / "benchmarks" / "cvrp"
@@ -36,6 +37,35 @@ def test_operators_keep_every_target_exactly_once_and_repair_restores_capacity(a
         assert sorted(c for r in child for c in r) == list(range(1, inst.customers + 1))
         repaired = router.repair(child)
         assert feasible(repaired, inst.demand, inst.capacity, inst.customers)
+
+
+def test_the_fleet_is_a_hard_constraint_when_demand_allows_it():
+    # the default mission's shape: 12 unit targets, capacity 3, 4 sub-swarms: every route full
+    rng = np.random.default_rng(7)
+    points = rng.uniform(0, 40000, size=(13, 2))
+    D = np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1))
+    demand = np.array([0] + [1] * 12)
+    router = Gvr(D, demand, 3, GvrSettings(population=8), seed=2, max_routes=4)
+    a, b = router.make(router.random_solution()), router.make(router.random_solution())
+    for _ in range(300):
+        child = router.make(router.mutate(router.crossover(a, b)))
+        assert feasible(child.routes, demand, 3, 12, max_routes=4), child.routes
+        assert router.fleet_penalty(child.routes) == 0
+        a, b = b, child
+    best = router.run(generations=200).best
+    assert feasible(best.routes, demand, 3, 12, max_routes=4) and len(best.routes) == 4
+
+
+def test_a_fleet_too_small_for_the_demand_is_refused():
+    with pytest.raises(ValueError, match="total demand 12 exceeds 3 vehicles x capacity 3"):
+        Gvr(np.ones((13, 13)), np.array([0] + [1] * 12), 3, max_routes=3)
+
+
+def test_fixed_fleet_on_cvrplib(a32):
+    inst, D = a32
+    best = Gvr(D, inst.demand, inst.capacity, GvrSettings(population=10), seed=5, max_routes=5).run(generations=300).best
+    assert feasible(best.routes, inst.demand, inst.capacity, inst.customers, max_routes=5)
+    assert best.cost <= 784 * 1.05
 
 
 def test_local_search_never_worsens_and_stays_feasible(a32):
@@ -75,7 +105,7 @@ def test_routes_decode_into_overlapping_triplets_charged_full_then_half():
     assert route_triplets([1, 2, 3]) == [(0, 1, 2), (1, 2, 3), (2, 3, 0)]
     cache = TripletCache("", {})
     for key, full, half in (((0, 1, 2), 10.0, 4.0), ((1, 2, 3), 12.0, 5.0), ((2, 3, 0), 9.0, 3.0), ((0, 5, 0), 7.0, 3.5)):
-        cache.put(key, full, half, [], 1, full, 0.0)
+        cache.put(key, full, half, [], 1, full, 0.0, 0.0)
     assert routes_cost([[1, 2, 3]], cache) == 10.0 + 5.0 + 3.0
     assert routes_cost([[1, 2, 3], [5]], cache) == 18.0 + 7.0
     from router.triplets import missing
@@ -88,16 +118,16 @@ def test_route_waypoints_mark_every_target_by_construction_and_fly_over_it():
     points = np.array([[0.0, 0.0], [1010.0, 20.0], [2030.0, 980.0], [990.0, 2010.0]])
     cache = TripletCache("", {})
     # cell-centre paths of the triplets of route 1, 2, 3 (depot 0 at both ends)
-    cache.put((0, 1, 2), 1.0, 0.5, [(0, 0, 0), (500, 0, 0), (1000, 0, 0), (2000, 1000, 0)], 2, 1.0, 0.0)
-    cache.put((1, 2, 3), 1.0, 0.5, [(1000, 0, 0), (2000, 1000, 0), (1500, 1500, 0), (1000, 2000, 0)], 1, 1.0, 0.0)
-    cache.put((2, 3, 0), 1.0, 0.5, [(2000, 1000, 0), (1000, 2000, 0), (0, 1000, 0), (0, 0, 0)], 1, 1.0, 0.0)
+    cache.put((0, 1, 2), 1.0, 0.5, [(0, 0, 0), (500, 0, 0), (1000, 0, 0), (2000, 1000, 0)], 2, 1.0, 0.0, 0.0)
+    cache.put((1, 2, 3), 1.0, 0.5, [(1000, 0, 0), (2000, 1000, 0), (1500, 1500, 0), (1000, 2000, 0)], 1, 1.0, 0.0, 0.0)
+    cache.put((2, 3, 0), 1.0, 0.5, [(2000, 1000, 0), (1000, 2000, 0), (0, 1000, 0), (0, 0, 0)], 1, 1.0, 0.0, 0.0)
     waypoints, where = route_waypoints([1, 2, 3], cache, points)
     assert where == [2, 3, 5]
     for target, k in zip([1, 2, 3], where):
         assert waypoints[k][:2] == tuple(points[target])
     assert waypoints[-1] == (0, 0, 0) and len(waypoints) == 8
     single = TripletCache("", {})
-    single.put((0, 2, 0), 1.0, 0.5, [(0, 0, 0), (2000, 1000, 0), (0, 0, 0)], 1, 1.0, 0.0)
+    single.put((0, 2, 0), 1.0, 0.5, [(0, 0, 0), (2000, 1000, 0), (0, 0, 0)], 1, 1.0, 0.0, 0.0)
     assert route_waypoints([2], single)[1] == [1]
 
 
@@ -115,7 +145,7 @@ def test_goal_seed_prefetch_and_unplannable_rules():
         taken.add(key)
         keys.append(key)
     assert keys and len(keys) == len(set(keys))          # each once, then nothing left
-    full, half, path, mid, cost, risk = unplannable_entry(np.array([[0, 0], [5, 5], [9, 0]]), (0, 1, 2))
+    full, half, path, mid, cost, risk, half_risk = unplannable_entry(np.array([[0, 0], [5, 5], [9, 0]]), (0, 1, 2))
     assert full == half == cost == UNPLANNABLE and mid == 1 and path[1] == (5.0, 5.0, 0.0)
 
 
@@ -124,18 +154,42 @@ def test_plan_assembly_orders_routes_marks_targets_and_sums_costs():
     from router.triplets import TripletCache
     points = np.array([[0.0, 0.0], [1000.0, 0.0], [2000.0, 1000.0], [-1000.0, 0.0]])
     cache = TripletCache("", {})
-    cache.put((0, 1, 2), 10.0, 4.0, [(0, 0, 0), (1000, 0, 0), (2000, 1000, 0)], 1, 8.0, 2.0)
-    cache.put((1, 2, 0), 9.0, 3.0, [(1000, 0, 0), (2000, 1000, 0), (0, 0, 0)], 1, 7.0, 2.0)
-    cache.put((0, 3, 0), 6.0, 3.0, [(0, 0, 0), (-1000, 0, 0), (0, 0, 0)], 1, 5.0, 1.0)
+    cache.put((0, 1, 2), 10.0, 4.0, [(0, 0, 0), (1000, 0, 0), (2000, 1000, 0)], 1, 8.0, 2.0, 1.0)
+    cache.put((1, 2, 0), 9.0, 3.0, [(1000, 0, 0), (2000, 1000, 0), (0, 0, 0)], 1, 7.0, 2.0, 0.5)
+    cache.put((0, 3, 0), 6.0, 3.0, [(0, 0, 0), (-1000, 0, 0), (0, 0, 0)], 1, 5.0, 1.0, 0.5)
     plan = assemble_plan([[3], [1, 2]], cache, points, [12, 8])
     assert [r.target_ids for r in plan.routes] == [[0, 1], [2]]      # longest route first
-    assert [r.num_uavs for r in plan.routes] == [12, 8] and not plan.warnings
+    assert [r.num_uavs for r in plan.routes] == [12, 8]
     first = plan.routes[0]
     assert first.target_at == {1: 0, 2: 1}
-    assert first.cost == 10.0 + 3.0 and first.risk == 4.0
+    assert first.cost == 10.0 + 3.0 and first.risk == 2.0 + 0.5     # full, then from the mid
+    assert plan.routes[1].risk == 1.0 and plan.total_risk == 3.5
     assert first.triplet_index == [0, 1] and plan.routes[1].triplet_index == [2]
     assert plan.total_cost == 13.0 + 6.0
-    assert assemble_plan([[1], [2], [3]], cache_with_singles(points), points, [5, 5]).warnings
+    with pytest.raises(MissionError, match="3 routes but the mission has 2 sub-swarms"):
+        assemble_plan([[1], [2], [3]], cache_with_singles(points), points, [5, 5])
+
+
+def test_a_plan_through_an_unplannable_triplet_is_a_mission_error():
+    from router.plan import assemble_plan, unplannable_entry
+    points = np.array([[0.0, 0.0], [1000.0, 0.0], [2000.0, 1000.0], [-1000.0, 0.0]])
+    cache = cache_with_singles(points)
+    cache.put((0, 2, 0), *unplannable_entry(points, (0, 2, 0)))
+    with pytest.raises(MissionError, match=r"no planner could plan triplet\(s\) \(0, 2, 0\)"):
+        assemble_plan([[1], [2], [3]], cache, points, [5, 5, 5])
+
+
+def test_pool_identity_refuses_planners_that_disagree():
+    from types import SimpleNamespace
+    from router.plan import cache_key_material, pool_identity
+    same = {n: SimpleNamespace(identity=("t" * 20, "s1")) for n in ("planner_0", "planner_1")}
+    assert pool_identity(same) == ("t" * 20, "s1")
+    mixed = dict(same, planner_2=SimpleNamespace(identity=("t" * 20, "s2")))
+    with pytest.raises(MissionError, match="planner_2: terrain tttttttttttt, settings s2"):
+        pool_identity(mixed)
+    a = cache_key_material(("t", "s1"), {"alpha": 1.0}, np.zeros((2, 2)), 1)
+    assert a != cache_key_material(("t", "s2"), {"alpha": 1.0}, np.zeros((2, 2)), 1)
+    assert a != cache_key_material(("t", "s1"), {"alpha": 1.0}, np.zeros((2, 2)), 2)
 
 
 def cache_with_singles(points):
@@ -143,5 +197,5 @@ def cache_with_singles(points):
     cache = TripletCache("", {})
     for t in (1, 2, 3):
         x, y = points[t]
-        cache.put((0, t, 0), 1.0, 0.5, [(0, 0, 0), (x, y, 0), (0, 0, 0)], 1, 1.0, 0.0)
+        cache.put((0, t, 0), 1.0, 0.5, [(0, 0, 0), (x, y, 0), (0, 0, 0)], 1, 1.0, 0.0, 0.0)
     return cache

@@ -75,7 +75,7 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
             plan = plans[0]
             served = sorted(t for r in plan.routes for t in r.target_ids)
             assert served == list(range(6))
-            assert all(len(r.target_ids) <= 3 for r in plan.routes)
+            assert all(len(r.target_ids) <= 3 for r in plan.routes) and len(plan.routes) <= 3   # the fleet
             assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in plan.routes)
             assert abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
             assert router.wait_for_log("plan published", 30.0)      # logged just after publishing
@@ -90,3 +90,29 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
                 router.stop()
             for p in procs:
                 p.stop()
+
+
+def test_the_router_refuses_a_pool_whose_planners_disagree(tmp_path):
+    env = isolated_ros_env()
+    (tmp_path / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp_path / "cache")))
+    (tmp_path / "mission.yaml").write_text(textwrap.dedent(MISSION))
+    procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp_path / "terrain.yaml")],
+                         env=env, log_path=str(tmp_path / "terrain.log"))]
+    for k, extra in enumerate(([], ["-p", "population:=40"])):
+        procs.append(NodeProcess("path_planner", "planner", [
+            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"] + extra,
+            env=env, log_path=str(tmp_path / f"planner_{k}.log")))
+    try:
+        for p in procs[1:]:
+            assert p.wait_for_log("ready:", timeout=300), p.log_text()
+        router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
+                                                  "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
+                             env=env, log_path=str(tmp_path / "router.log"))
+        procs.append(router)
+        assert router.proc.wait(timeout=120) == 2
+        log = router.log_text()
+        assert "the planners disagree on terrain or settings" in log and "planner_1" in log, log
+        assert "Traceback" not in log
+    finally:
+        for p in procs:
+            p.stop()

@@ -20,3 +20,14 @@ def test_solve_prints_one_json_object_with_a_feasible_solution():
 def test_solve_on_a_missing_file_says_so(tmp_path):
     out = subprocess.run([SOLVE, "--instance", str(tmp_path / "x.vrp")], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and "No such file" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_solve_with_a_fixed_fleet_counts_vehicles():
+    out = subprocess.run([SOLVE, "--instance", str(CVRP / "A-n32-k5.vrp"), "--time-limit", "2", "--vehicles", "5"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout.strip().splitlines()[-1])
+    assert doc["feasible"] and doc["vehicles"] <= 5
+    refused = subprocess.run([SOLVE, "--instance", str(CVRP / "A-n32-k5.vrp"), "--vehicles", "4"],
+                             capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2 and "exceeds 4 vehicles" in refused.stderr and "Traceback" not in refused.stderr

@@ -19,6 +19,8 @@ import yaml
 
 from swarm_processes import NodeProcess, isolated_ros_env
 
+from .outcome import TARGET_RADIUS_M, result_line
+
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 
 
@@ -70,6 +72,10 @@ def read_mission(path):
         formation_from_dict(formation, where="values")
     except SwarmInputError as exc:
         raise MissionFailed(f"{where}.formation: {exc}") from None
+    radius = doc.get("target_radius_m", TARGET_RADIUS_M)
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
+        raise MissionFailed(f"mission {path}: target_radius_m: expected metres > 0, got {radius!r}")
+    sim["target_radius_m"] = float(radius)
     return mission, doc, sim
 
 
@@ -164,6 +170,10 @@ def run_mission(args):
         page = write_report(bag_path)
         print(f"mission: report {page} ({time.monotonic() - t:.1f} s)", flush=True)
     print(f"mission: done in {time.monotonic() - t0:.1f} s: " + json.dumps(stages), flush=True)
+    from .report import read_result
+    result = read_result(bag_path)
+    print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),
+          flush=True)
     return 0
 
 
@@ -180,7 +190,8 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
                                            os.path.join(graph.log_dir, "formation.yaml"))
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
-        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}"])
+        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}",
+        "-p", f"target_radius_m:={sim['target_radius_m']}"])
     if not recorder.wait_for_log("recording to", 60.0):
         graph.check()
         raise MissionFailed(f"recorder did not start; its log:\n{recorder.log_text()}")

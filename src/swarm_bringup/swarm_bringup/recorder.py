@@ -23,11 +23,14 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import ColorRGBA
-from swarm_msgs.msg import MissionPlan, Tick, UavState
+from swarm_msgs.msg import MissionPlan, MissionResult, TargetOutcome, Tick, UavLost, UavState
+from sim_clock.qos import LATCHED_QOS
+from uav_agent import state_codec
 from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
+from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
 PARAMETERS = {
@@ -39,6 +42,7 @@ PARAMETERS = {
     "marker_period_s": (1.0, "publish UAV markers into the bag this often, seconds"),
     "formation_file": ("", "formation parameter file to embed in the bag's metadata"),
     "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
+    "target_radius_m": (TARGET_RADIUS_M, "a target is reached when a UAV of its sub-swarm passes this near, metres"),
 }
 PALETTE = [(0.12, 0.47, 0.71), (1.0, 0.5, 0.05), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16),
            (0.58, 0.4, 0.74), (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.5, 0.5, 0.5)]
@@ -62,6 +66,7 @@ class Recorder(Node):
         self.store = swarm_typestore()
         self.writer = open_writer(self.path)
         self.writer.set_custom_data("mission_name", p["mission_name"])
+        self.writer.set_custom_data("target_radius_m", repr(float(p["target_radius_m"])))
         if p["formation_file"]:
             with open(p["formation_file"]) as handle:
                 self.writer.set_custom_data("formation_yaml", handle.read())
@@ -75,6 +80,14 @@ class Recorder(Node):
         self.ended_at = None
         self.last_message = time.monotonic()
         self.closed = False
+        self.target_radius = p["target_radius_m"]
+        self.mission_name = p["mission_name"]
+        self.accounting = None          # from the plan on: the mission's outcome, state by state
+        self.step_s = None
+        self.last_tick = 0
+        # /mission/result is this node's own: written into the bag directly, not recorded back
+        self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
+        self.subscriptions_by_topic["/mission/result"] = None
         self.create_timer(0.5, self.discover)
         self.create_timer(p["marker_period_s"], self.write_uav_markers)
         self.create_timer(self.flush_period, self.flush)
@@ -115,22 +128,55 @@ class Recorder(Node):
         self._write(topic, data)
         if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
             self.latest_state[topic] = data
+            self._account(data)
         elif topic == "/mission/plan":
-            self._write_synthetic("/mission/markers", route_markers(deserialize_message(data, MissionPlan)),
-                                  latched=True)
-        elif topic == "/swarm/tick" and deserialize_message(data, Tick).window == 0:
-            self.ended_at = time.monotonic()
+            plan = deserialize_message(data, MissionPlan)
+            self.accounting = Accounting(plan_routes(plan), self.target_radius)
+            self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
+        elif topic == "/swarm/lost" and self.accounting is not None:
+            self.accounting.declare_lost(deserialize_message(data, UavLost).uav_id)
+        elif topic == "/swarm/tick":
+            tick = deserialize_message(data, Tick)
+            self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
+            if tick.window == 0:
+                self.ended_at = time.monotonic()
+
+    def _account(self, data):
+        if self.accounting is None:
+            return
+        rec = state_codec.read_record(data)
+        if rec is None:
+            m = deserialize_message(data, UavState)
+            rec = (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z,
+                   m.heading, m.subswarm_id, m.waypoint_index, m.mode)
+        uav, tick, epoch, x, y, _, _, subswarm, _, mode = rec
+        self.accounting.observe(uav, subswarm, tick, epoch, x, y, mode)
+
+    def publish_result(self):
+        """Latch the mission's outcome on /mission/result and write it into the bag."""
+        if self.accounting is None or self.step_s is None:
+            return
+        result = self.accounting.result(self.step_s)
+        fields = {k: v for k, v in result.items() if k != "targets"}
+        msg = MissionResult(mission_name=self.mission_name, targets=[TargetOutcome(**t) for t in result["targets"]],
+                            **fields)
+        msg.header.frame_id = "map"
+        stamp = state_codec.stamp_ns(self.last_tick, self.step_s)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10 ** 9)
+        self.result_pub.publish(msg)
+        self._write_synthetic("/mission/result", msg, latched=True, msgtype="swarm_msgs/msg/MissionResult")
+        self.get_logger().info(f"mission result: {result_line(result)}")
 
     def _write(self, topic, data, stamp=None):
         write_fast(self.writer, self.connections[topic], stamp or time.time_ns(), data)
         self.counts[topic] = self.counts.get(topic, 0) + 1
 
-    def _write_synthetic(self, topic, msg, latched=False):
+    def _write_synthetic(self, topic, msg, latched=False, msgtype="visualization_msgs/msg/MarkerArray"):
         if topic not in self.connections:
             qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.connections[topic] = self.writer.add_connection(
-                topic, "visualization_msgs/msg/MarkerArray", typestore=self.store,
+                topic, msgtype, typestore=self.store,
                 offered_qos_profiles=[bag_qos(qos)])
         self._write(topic, serialize_message(msg))
 
@@ -152,6 +198,7 @@ class Recorder(Node):
         if self.closed:
             return
         self.write_uav_markers()
+        self.publish_result()
         self.closed = True
         self.writer.close()
         total = sum(self.counts.values())

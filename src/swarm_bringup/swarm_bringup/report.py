@@ -10,6 +10,7 @@ and risk, simulated time, wall time per stage (stages.json, written by the launc
 import argparse
 import html
 import json
+import math
 import os
 import sys
 
@@ -17,6 +18,7 @@ import numpy as np
 import yaml
 
 from .bag import BagError, open_reader
+from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
 
 
 def _custom_data(bag_path) -> dict:
@@ -34,7 +36,7 @@ class Recording:
 
     def __init__(self, bag_path):
         from rclpy.serialization import deserialize_message
-        from swarm_msgs.msg import MissionPlan, UavLost, UavState
+        from swarm_msgs.msg import MissionPlan, MissionResult, UavLost, UavState
         from uav_agent import state_codec
         from visualization_msgs.msg import MarkerArray
 
@@ -44,6 +46,7 @@ class Recording:
         self.plan = None
         self.terrain_markers = None
         self.lost = []
+        self.result = None              # the recorder's /mission/result, as a dict
         states = {}
         self.topics = {c.topic: c.msgtype for c in reader.connections}
         for conn, stamp, data in reader.messages():
@@ -63,13 +66,26 @@ class Recording:
                 self.terrain_markers = deserialize_message(data, MarkerArray)
             elif topic == "/swarm/lost":
                 self.lost.append(deserialize_message(data, UavLost))
+            elif topic == "/mission/result":
+                self.result = result_dict(deserialize_message(data, MissionResult))
         reader.close()
         self.stages = {}
         stages_path = os.path.join(bag_path, "stages.json")
         if os.path.exists(stages_path):
             with open(stages_path) as handle:
                 self.stages = json.load(handle)
+        if self.result is None and self.plan is not None and states:
+            self.result = self._account(states)
         self._arrays(states)
+
+    def _account(self, states):
+        """A bag recorded without /mission/result: the recorder's rule, run on its states."""
+        accounting = Accounting(plan_routes(self.plan), float(self.custom.get("target_radius_m", TARGET_RADIUS_M)))
+        for (uav, tick), rec in sorted(states.items()):
+            accounting.observe(uav, rec[7], tick, rec[2], rec[3], rec[4], rec[9])
+        for lost in self.lost:
+            accounting.declare_lost(lost.uav_id)
+        return accounting.result(_formation(self).simTimeInterval)
 
     def _arrays(self, states):
         from swarm_msgs.msg import UavState
@@ -243,30 +259,39 @@ def _finish_time_plot(fig, axes, title, path):
     plt.close(fig)
 
 
-TARGET_RADIUS_M = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
-
-
-def arrivals(rec, step_s, radius=TARGET_RADIUS_M):
-    """Target id -> what the recorded states say of it: its sub-swarm, when the first and the
-    last of that sub-swarm's UAVs passed within `radius` (horizontally), how many did, the
-    closest pass, and whether it was reached."""
-    out = {}
-    if rec.plan is None or not rec.num_uavs:
-        return out
-    for route in rec.plan.routes:
-        members = np.flatnonzero(rec.subswarm == route.subswarm_id)
-        for t in route.target_ids:
-            p = rec.plan.targets[t]
-            d = np.hypot(rec.position[:, members, 0] - p.x, rec.position[:, members, 1] - p.y)
-            d = np.where(rec.alive[:, members], d, np.inf)
-            inside = d <= radius
-            first = [int(np.argmax(inside[:, j])) for j in range(len(members)) if inside[:, j].any()]
-            out[int(t)] = dict(subswarm=int(route.subswarm_id), reached=bool(first),
-                               first_s=float(rec.ticks[min(first)] * step_s) if first else None,
-                               last_s=float(rec.ticks[max(first)] * step_s) if first else None,
-                               uavs=len(first),
-                               closest_m=float(d.min()) if np.isfinite(d).any() else None)
+def result_dict(msg) -> dict:
+    """A MissionResult message as outcome.Accounting.result() gives it."""
+    fields = ("target_radius_m", "all_targets_reached", "targets_total", "targets_reached", "uavs_total",
+              "uavs_home", "uavs_lost")
+    out = {k: getattr(msg, k) for k in fields}
+    out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",
+                                                  "uavs", "closest_m")} for t in msg.targets]
     return out
+
+
+def _json_safe(value):
+    """NaN and infinity (no pass, none seen) as JSON null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def read_result(bag_path):
+    """The /mission/result recorded in a bag, as a dict, or None."""
+    from rclpy.serialization import deserialize_message
+    from swarm_msgs.msg import MissionResult
+    reader = open_reader(bag_path)
+    try:
+        wanted = [c for c in reader.connections if c.topic == "/mission/result"]
+        for _, _, data in reader.messages(connections=wanted) if wanted else ():
+            return result_dict(deserialize_message(data, MissionResult))
+    finally:
+        reader.close()
+    return None
 
 
 def write_report(bag_path) -> str:
@@ -303,7 +328,8 @@ def write_report(bag_path) -> str:
         _plot_formation(fm, os.path.join(out_dir, "formation.png"))
         images.append(("formation.png", "Formation measures"))
         summary["formation"] = fm.summary()
-    reached = arrivals(rec, step_s)
+    result = rec.result or {}
+    reached = {t["target_id"]: t for t in result.get("targets", [])}
     rows = [("Mission", rec.custom.get("mission_name", rec.plan.mission_name if rec.plan else "?")),
             ("UAVs", rec.num_uavs),
             ("Simulated time", f"{rec.ticks[-1] * step_s:.0f} s" if len(rec.ticks) else "none"),
@@ -329,11 +355,14 @@ def write_report(bag_path) -> str:
                  ("Lowest neighbourhood retention", f"{f['neighbourhood_retention_min']:.3f}"),
                  ("Slot error p95", f"{f['slot_error_p95_b']:.3f} b"),
                  ("Lowest height above the terrain mesh", f"{f['min_agl_m']:.0f} m")]
+    if result:
+        rows.insert(1, ("Result", result_line(result)))
+
     def cells(t, a):
         def seconds(value):
-            return "-" if value is None else f"{value:.0f} s"
-        closest = "-" if a["closest_m"] is None else f"{a['closest_m']:.0f} m"
-        values = (t, a["subswarm"], "yes" if a["reached"] else "NOT REACHED", seconds(a["first_s"]),
+            return "-" if not math.isfinite(value) else f"{value:.0f} s"
+        closest = "-" if not math.isfinite(a["closest_m"]) else f"{a['closest_m']:.0f} m"
+        values = (t, a["subswarm_id"], "yes" if a["reached"] else "NOT REACHED", seconds(a["first_s"]),
                   seconds(a["last_s"]), a["uavs"], closest)
         return "<tr>" + "".join(f"<td>{v}</td>" for v in values) + "</tr>"
     target_rows = "".join(cells(t, a) for t, a in sorted(reached.items()))
@@ -349,14 +378,16 @@ def write_report(bag_path) -> str:
             f"<p>Bag: <code>{html.escape(os.path.abspath(bag_path))}</code></p>"
             "<h2>Summary</h2><table>"
             + "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
-            + f"</table><h2>Targets</h2><p>Reached: a UAV of its sub-swarm passed within {TARGET_RADIUS_M:.0f} m."
+            + "</table><h2>Targets</h2><p>Reached: a UAV of its sub-swarm passed within "
+            + f"{result.get('target_radius_m', TARGET_RADIUS_M):.0f} m (horizontally)."
             + "</p><table><tr><th>target</th><th>sub-swarm</th><th>reached</th><th>first UAV</th>"
             "<th>last UAV</th><th>UAVs within</th><th>closest pass</th></tr>"
             + target_rows + "</table>"
             + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)
             + "</body></html>")
     with open(os.path.join(out_dir, "summary.json"), "w") as handle:
-        json.dump(dict(rows=[list(map(str, r)) for r in rows], targets=reached, metrics=summary), handle, indent=1)
+        json.dump(dict(rows=[list(map(str, r)) for r in rows], result=_json_safe(result), metrics=summary), handle,
+                  indent=1)
     return page
 
 

@@ -9,5 +9,6 @@ string name                         # planner name, e.g. "planner_3"
 string action_name                  # fully qualified action, e.g. /planner_pool/planner_3/plan_triplet
 uint8 state                         # one of STATE_*
 string terrain_hash                 # content hash of the layers this planner uses
+string settings_hash                # hash of the planner settings, vehicle and algorithm version
 string host                         # host name the planner runs on
 uint32 goals_done                   # number of goals completed so far

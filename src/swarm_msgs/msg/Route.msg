@@ -3,7 +3,9 @@ uint32 subswarm_id                  # id of the sub-swarm that flies this route
 uint32 num_uavs                     # number of UAVs assigned to the sub-swarm
 uint32[] target_ids                 # order in which targets are visited (depot implicit at both ends)
 Waypoint[] waypoints                # concatenated waypoints: first triplet's path, then each later mid-to-end part
-float64 cost                        # summed cost objective (eq. 3.1) of the route's triplets
-float64 risk                        # summed risk objective (eq. 3.2) of the route's triplets
+# cost and risk count the first triplet's whole path, then each later triplet from its mid on
+# (consecutive triplets overlap from the first's mid, 4.2.5)
+float64 cost                        # weighted cost + risk, the router's objective
+float64 risk                        # risk objective (eq. 3.2)
 float64 length_m                    # flown length of the waypoint polyline, metres
 uint32[] triplet_index              # for each triplet used: index into MissionPlan.triplets

@@ -163,6 +163,21 @@ def test_head_on_sub_swarms_are_put_in_different_altitude_bands():
     assert band[len(band) // 2] == 0.0                 # back at the set height away from the depot
 
 
+def test_the_formation_centre_flies_over_a_target_waypoint_it_would_otherwise_round():
+    f = Formation(NumInitUavs=40, percentPath=(100.0,))
+    route = [(0.0, 0.0), (6000.0, 0.0), (9000.0, 2500.0), (14000.0, 2500.0)]    # gentle 40 deg turns
+
+    def closest(fly_over):
+        setup = build_swarm(f, [route], fly_over=fly_over)
+        ref = setup.refs[0, : setup.ref_len[0]]
+        return float(np.hypot(ref[:, m.R_X] - 6000.0, ref[:, m.R_Y]).min())
+    rounded = closest(None)
+    over = closest([[False, True, False, False]])
+    assert rounded > 25.0 and over < 7.0, (rounded, over)     # a tick is 12.5 m of flight
+    with pytest.raises(SwarmInputError, match="3 fly-over flags for 4 waypoints"):
+        build_swarm(f, [route], fly_over=[[False, True, False]])
+
+
 def test_formation_metrics_of_a_perfect_and_a_sheared_formation():
     f = Formation(NumInitUavs=30, swarmHeight=1, percentPath=(100.0,))
     setup = build_swarm(f, [[(0, 0), (10000, 0)]])

@@ -150,10 +150,10 @@ class AgentHost(Node):
         formation = formation_from_dict(
             {name: self.get_parameter(name).value for name in FORMATION_FIELDS},
             where=f"{self.get_name()} parameters")
-        routes, sizes = self._routes(p)
+        routes, sizes, fly_over = self._routes(p)
         terrain = self._terrain(p["terrain_service"], p["terrain_timeout"])
         t0 = time.perf_counter()
-        self.setup = build_swarm(formation, routes, terrain, sizes)
+        self.setup = build_swarm(formation, routes, terrain, sizes, fly_over)
         warm_up(self.setup)
         n = self.setup.num_uavs
         if single:
@@ -177,7 +177,7 @@ class AgentHost(Node):
 
     def _routes(self, p):
         if p["routes_file"]:
-            return load_routes(p["routes_file"])
+            return load_routes(p["routes_file"]) + (None,)
         plans = []
         sub = self.create_subscription(MissionPlan, p["plan_topic"], plans.append, LATCHED_QOS)
         self.get_logger().info(f"waiting for the mission plan on {p['plan_topic']}")

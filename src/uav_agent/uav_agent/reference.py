@@ -90,10 +90,11 @@ def _ground_speed(heading, airspeed, wind_x, wind_y):
 
 
 @nb.njit(cache=True)
-def _switch_distances(points, flyby_limit, kappa_max, kappa_rate):
+def _switch_distances(points, fly_over, flyby_limit, kappa_max, kappa_rate):
     """Distance before each waypoint at which the lead vehicle turns onto the next leg:
     round the corner (tangent length of the turn with its curvature ramps) where the route
-    turns by at most flyby_limit, over the waypoint (0) where it turns more."""
+    turns by at most flyby_limit, over the waypoint (0) where it turns more or where
+    fly_over says so (a target)."""
     n = points.shape[0]
     out = np.zeros(n)
     radius = 1.0 / kappa_max
@@ -102,7 +103,7 @@ def _switch_distances(points, flyby_limit, kappa_max, kappa_rate):
         h0 = math.atan2(points[k, 1] - points[k - 1, 1], points[k, 0] - points[k - 1, 0])
         h1 = math.atan2(points[k + 1, 1] - points[k, 1], points[k + 1, 0] - points[k, 0])
         turn = abs(m.wrap_angle(h1 - h0))
-        if turn > flyby_limit:
+        if turn > flyby_limit or fly_over[k]:
             continue
         if turn * radius < ramp:          # the ramps alone make the turn
             tangent = math.sqrt(turn / kappa_rate)
@@ -123,20 +124,38 @@ def _leg(points, k):
     return ax, ay, bx, by, (bx - ax) / length, (by - ay) / length
 
 
+HOME_TURN_RADII = 3.0     # the lead vehicle homes on a target from this many turn radii
+
+
 @nb.njit(cache=True)
-def fly_reference(points, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, wind_y, dt,
+def _passed(x, y, heading, bx, by, ux, uy, switch, over):
+    """Whether the lead vehicle at (x, y) is done with waypoint b: a target once it lies
+    behind the vehicle's own heading (the closest pass of its homing), any other waypoint
+    once the vehicle is within `switch` of it along the leg."""
+    if over:
+        return (bx - x) * math.cos(heading) + (by - y) * math.sin(heading) <= 0.0
+    return (bx - x) * ux + (by - y) * uy <= switch
+
+
+@nb.njit(cache=True)
+def fly_reference(points, fly_over, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, wind_y, dt,
                   beyond_m, max_ticks):
     """The reference table (ticks, REF_SIZE) of a lead vehicle flying the polyline `points`
     from its first point, with line-of-sight guidance onto each leg, curvature within
-    kappa_max and its change within kappa_rate; it ends beyond_m past the last point."""
+    kappa_max and its change within kappa_rate; it ends beyond_m past the last point. It
+    passes over the waypoints flagged in fly_over (bool per point)."""
     n = points.shape[0]
-    switch = _switch_distances(points, flyby_limit, kappa_max, kappa_rate)
+    switch = _switch_distances(points, fly_over, flyby_limit, kappa_max, kappa_rate)
     out = np.zeros((max_ticks, m.REF_SIZE))
     x, y = points[0, 0], points[0, 1]
     heading = math.atan2(points[1, 1] - y, points[1, 0] - x)
     kappa = 0.0
     k = 1
     lookahead = 1.5 / kappa_max
+    home_radius = HOME_TURN_RADII / kappa_max
+    next_target = np.full(n, -1)
+    for i in range(n - 1, 0, -1):
+        next_target[i] = i if fly_over[i] else (next_target[i + 1] if i + 1 < n else -1)
     gain = 4.0 / lookahead
     h = dt / SUBSTEPS
     last_leg = max_ticks
@@ -148,15 +167,24 @@ def fly_reference(points, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, 
         out[tick, m.R_SPEED] = v
         for _ in range(SUBSTEPS):
             ax, ay, bx, by, ux, uy = _leg(points, k)
-            while k < n - 1 and (bx - x) * ux + (by - y) * uy <= switch[k]:
+            while k < n - 1 and _passed(x, y, heading, bx, by, ux, uy, switch[k], fly_over[k]):
                 k += 1
+                ax, ay, bx, by, ux, uy = _leg(points, k)
+            # the planner's path wiggles at its cells' scale, far below the formation's turn
+            # radius: near the next target, home on it straight past the waypoints between
+            j = next_target[k]
+            if j > k and math.hypot(points[j, 0] - x, points[j, 1] - y) <= home_radius:
+                k = j
                 ax, ay, bx, by, ux, uy = _leg(points, k)
             if k == n - 1:
                 last_leg = min(last_leg, tick)
                 if (x - bx) * ux + (y - by) * uy > beyond_m:
                     return out[:tick + 1], last_leg
-            cross = -(x - ax) * uy + (y - ay) * ux          # left of the leg, m
-            wanted = math.atan2(uy, ux) - math.atan(cross / lookahead)
+            if fly_over[k]:
+                wanted = math.atan2(by - y, bx - x)         # home on a target: pass over it
+            else:
+                cross = -(x - ax) * uy + (y - ay) * ux      # left of the leg, m
+                wanted = math.atan2(uy, ux) - math.atan(cross / lookahead)
             kappa_cmd = min(max(gain * m.wrap_angle(wanted - heading), -kappa_max), kappa_max)
             dk = kappa_rate * v * h
             kappa += min(max(kappa_cmd - kappa, -dk), dk)

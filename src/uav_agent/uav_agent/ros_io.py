@@ -1,6 +1,6 @@
 """Messages <-> model arrays (the QoS of the swarm topics lives in sim_clock.qos)."""
 import numpy as np
-from swarm_msgs.msg import UavState
+from swarm_msgs.msg import UavState, Waypoint
 
 from . import model as m
 from . import state_codec
@@ -43,22 +43,27 @@ def message_view(msg: UavState) -> NeighbourState:
 
 
 def routes_from_plan(plan):
-    """(routes, sizes) of a MissionPlan: one waypoint list per sub-swarm route."""
+    """(routes, sizes, fly_over) of a MissionPlan: one waypoint list per sub-swarm route, and
+    per route a flag per waypoint, True at the waypoints that serve a target."""
     if not plan.routes:
         raise SwarmInputError(f"mission plan '{plan.mission_name}' has no routes")
     depot = (plan.depot.x, plan.depot.y)
-    routes = []
+    routes, fly_over = [], []
     for r in plan.routes:
         points = [(w.position.x, w.position.y) for w in r.waypoints]
+        over = [w.target_id != Waypoint.TARGET_NONE for w in r.waypoints]
         # every sub-swarm takes off from and returns to the mission's depot itself (the
         # planner's paths start and end at the centre of the depot's cell)
         if not points or np.hypot(points[0][0] - depot[0], points[0][1] - depot[1]) > 1.0:
             points.insert(0, depot)
+            over.insert(0, False)
         if np.hypot(points[-1][0] - depot[0], points[-1][1] - depot[1]) > 1.0:
             points.append(depot)
+            over.append(False)
         routes.append(points)
+        fly_over.append(over)
     sizes = [int(r.num_uavs) for r in plan.routes]
-    return routes, sizes
+    return routes, sizes, fly_over
 
 
 def elevation_from_response(response):

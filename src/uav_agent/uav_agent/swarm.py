@@ -48,8 +48,10 @@ class SwarmSetup:
         return self.refs[s, : self.ref_len[s]]
 
 
-def clean_route(points, where: str) -> np.ndarray:
-    """(m, 2) float array of a route without repeated points; at least two waypoints."""
+def clean_route(points, where: str, fly_over=None):
+    """(m, 2) float array of a route without repeated points; at least two waypoints. With
+    fly_over (a flag per given point), also the flags of the points kept (a dropped repeat
+    passes its flag to the point it repeats)."""
     try:
         xy = np.asarray(points, dtype=float).reshape(-1, 2) if len(points) else np.zeros((0, 2))
     except (TypeError, ValueError) as exc:
@@ -58,17 +60,28 @@ def clean_route(points, where: str) -> np.ndarray:
         raise SwarmInputError(f"{where}: waypoints must be finite numbers")
     keep = np.ones(len(xy), dtype=bool)
     keep[1:] = np.hypot(*(xy[1:] - xy[:-1]).T) > 1e-6
-    xy = xy[keep]
-    if len(xy) < 2:
+    if len(xy[keep]) < 2:
         raise SwarmInputError(f"{where}: a route needs at least two distinct waypoints")
-    return xy
+    if fly_over is None:
+        return xy[keep]
+    if len(fly_over) != len(xy):
+        raise SwarmInputError(f"{where}: {len(fly_over)} fly-over flags for {len(xy)} waypoints")
+    flags = np.logical_or.reduceat(np.asarray(fly_over, dtype=bool), np.flatnonzero(keep))
+    return xy[keep], flags
 
 
-def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None) -> SwarmSetup:
+def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_over=None) -> SwarmSetup:
     """routes_xy: one waypoint list per sub-swarm, all starting at the depot; terrain: None
-    (flat) or (elevation array, Grid); sizes: UAVs per sub-swarm (default percentPath)."""
+    (flat) or (elevation array, Grid); sizes: UAVs per sub-swarm (default percentPath);
+    fly_over: per route a flag per waypoint, True where the formation's centre must pass over
+    the waypoint itself (a target) rather than round it (slot rules)."""
     formation.validate()
-    routes_xy = [clean_route(r, f"route of sub-swarm {i}") for i, r in enumerate(routes_xy)]
+    if fly_over is None:
+        fly_over = [np.zeros(len(r), dtype=bool) for r in routes_xy]
+    if len(fly_over) != len(routes_xy):
+        raise SwarmInputError(f"fly-over flags for {len(fly_over)} routes, but {len(routes_xy)} routes")
+    cleaned = [clean_route(r, f"route of sub-swarm {i}", f) for i, (r, f) in enumerate(zip(routes_xy, fly_over))]
+    routes_xy, fly_over = [c[0] for c in cleaned], [c[1] for c in cleaned]
     if sizes is None:
         if len(formation.percentPath) != len(routes_xy):
             raise SwarmInputError(f"percentPath has {len(formation.percentPath)} shares but there "
@@ -96,8 +109,8 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None) -> Sw
     n = int(sum(sizes))
     states = np.zeros((n, m.STATE_SIZE))
     if formation.slot_rules:
-        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, lay, states,
-                                                       elevation)
+        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, fly_over, lay,
+                                                       states, elevation)
     else:
         refs, ref_len, conflicts, levels = np.zeros((len(sizes), 1, m.REF_SIZE)), np.ones(
             len(sizes), dtype=np.int64), [], [0] * len(sizes)
@@ -133,7 +146,7 @@ def _sausage_start(formation, routes_xy, lay, states):
     states[:, m.LANE] = lay.lane
 
 
-def _slot_start(formation, params, routes_xy, lay, states, elevation):
+def _slot_start(formation, params, routes_xy, fly_over, lay, states, elevation):
     """Slot rules: each sub-swarm's designed slots are its sausage rows about their centre;
     its reference starts as far behind the depot, along its own first leg, as its centre
     lies behind the lead row, so the sub-swarms pass the depot in the sausage's order, each
@@ -146,7 +159,7 @@ def _slot_start(formation, params, routes_xy, lay, states, elevation):
     wind = math.hypot(f.windEast, f.windNorth)
     margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * wind
     tables, slots, ends = [], [], []
-    for s, route in enumerate(routes_xy):
+    for s, (route, over) in enumerate(zip(routes_xy, fly_over)):
         members = np.flatnonzero(lay.subswarm == s)
         body = lay.body[members] if len(members) else np.zeros((1, 3))
         # The formation turns about its centre row on the route: fore-aft offsets from the
@@ -160,10 +173,12 @@ def _slot_start(formation, params, routes_xy, lay, states, elevation):
         first = first / np.hypot(*first)
         behind = max(-centre, 0.0)
         points = route if behind < 1.0 else np.vstack([route[0] - behind * first, route])
+        over = over if behind < 1.0 else np.concatenate([[False], over])
         length = float(np.hypot(*np.diff(points, axis=0).T).sum())
         beyond = float(fore.max() - fore.min()) + 2000.0
         max_ticks = int((length + beyond) / (0.5 * f.uavSpeed) / dt) + 10
-        table, last_leg = fly_reference(np.ascontiguousarray(points), math.radians(f.flyOverAngle),
+        table, last_leg = fly_reference(np.ascontiguousarray(points), np.ascontiguousarray(over),
+                                        math.radians(f.flyOverAngle),
                               kappa_max, kappa_rate, f.uavSpeed, f.windEast, f.windNorth, dt,
                               beyond, max_ticks)
         last = route[-1] - route[-2]

@@ -1,0 +1,103 @@
+"""The mission's outcome from the UAVs' states, without ROS: which targets were reached, by
+which sub-swarm's UAVs and when, how many UAVs came home and how many were lost. The
+recorder runs it live and latches /mission/result (also into the bag); the report reads
+that result, or runs it on the states of a bag recorded without one.
+
+A target counts as reached when a UAV of the sub-swarm whose route serves it passes within
+the mission's target_radius_m horizontally (its centre lane flies over the target). States
+of a rolled-back epoch are superseded by the later epoch's state of the same tick."""
+from dataclasses import asdict, dataclass
+import math
+
+TARGET_RADIUS_M = 150.0
+MODE_FINISHED = 4               # UavState.MODE_FINISHED
+
+
+@dataclass
+class TargetOutcome:
+    target_id: int
+    subswarm_id: int
+    reached: bool
+    first_s: float              # sim time the first of its UAVs passed within the radius (nan: none)
+    last_s: float               # sim time the last of them did (nan: none)
+    uavs: int                   # how many of its UAVs passed within the radius
+    closest_m: float            # closest horizontal pass of any of its UAVs (inf: none seen)
+
+
+class Accounting:
+    def __init__(self, routes, radius_m=TARGET_RADIUS_M):
+        """routes: [(subswarm_id, [(target_id, x, y), ...]), ...], the plan's routes."""
+        self.radius = float(radius_m)
+        # passes this near are kept tick by tick, so that a later epoch's state replaces them
+        self.near = max(5.0 * self.radius, 1000.0)
+        self.served_by = {}                     # subswarm -> [(target, x, y)]
+        self.closest = {}
+        self.subswarm_of_target = {}
+        for subswarm, targets in routes:
+            for target, x, y in targets:
+                self.served_by.setdefault(int(subswarm), []).append((int(target), float(x), float(y)))
+                self.subswarm_of_target[int(target)] = int(subswarm)
+                self.closest[int(target)] = math.inf
+        self.passes = {}                        # (target, uav) -> {tick: (epoch, distance)}, within near
+        self.last = {}                          # uav -> (tick, epoch, mode)
+        self.lost = set()
+
+    def observe(self, uav, subswarm, tick, epoch, x, y, mode):
+        latest = self.last.get(uav)
+        if latest is None or (tick, epoch) >= latest[:2]:
+            self.last[uav] = (tick, epoch, mode)
+        for target, tx, ty in self.served_by.get(int(subswarm), ()):
+            d = math.hypot(x - tx, y - ty)
+            self.closest[target] = min(self.closest[target], d)
+            seen = self.passes.get((target, uav))
+            if d > self.near and (seen is None or tick not in seen):
+                continue
+            seen = self.passes.setdefault((target, uav), {})
+            if tick not in seen or epoch >= seen[tick][0]:
+                seen[tick] = (epoch, d)
+
+    def declare_lost(self, uav):
+        self.lost.add(int(uav))
+
+    def targets(self, step_s):
+        out = []
+        for target in sorted(self.subswarm_of_target):
+            firsts = []                          # each UAV's first tick within the radius
+            near = []
+            for (t, uav), seen in self.passes.items():
+                if t != target:
+                    continue
+                near += [d for _, d in seen.values()]
+                inside = [tick for tick, (_, d) in seen.items() if d <= self.radius]
+                if inside:
+                    firsts.append(min(inside))
+            # closest of the final states where any came near, else of every state (farther)
+            closest = min(near) if near else self.closest[target]
+            out.append(TargetOutcome(target, self.subswarm_of_target[target], bool(firsts),
+                                     min(firsts) * step_s if firsts else math.nan,
+                                     max(firsts) * step_s if firsts else math.nan,
+                                     len(firsts), closest))
+        return out
+
+    def result(self, step_s):
+        """The outcome as a plain dict (the fields of MissionResult); step_s: s per tick."""
+        targets = self.targets(step_s)
+        home = sum(1 for uav, (_, _, mode) in self.last.items() if mode == MODE_FINISHED and uav not in self.lost)
+        reached = sum(t.reached for t in targets)
+        return dict(target_radius_m=self.radius, all_targets_reached=reached == len(targets),
+                    targets_total=len(targets), targets_reached=reached, uavs_total=len(self.last),
+                    uavs_home=home, uavs_lost=len(self.lost), targets=[asdict(t) for t in targets])
+
+
+def plan_routes(plan):
+    """Accounting's routes from a MissionPlan message."""
+    return [(r.subswarm_id, [(t, plan.targets[t].x, plan.targets[t].y) for t in r.target_ids]) for r in plan.routes]
+
+
+def result_line(result) -> str:
+    """One line a planner reads first: did the mission do its job."""
+    verdict = "SUCCESS" if result["all_targets_reached"] and not result["uavs_lost"] else "INCOMPLETE"
+    missed = [t["target_id"] for t in result["targets"] if not t["reached"]]
+    return (f"{verdict}: {result['targets_reached']}/{result['targets_total']} targets reached"
+            + (f" (not reached: {missed})" if missed else "")
+            + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost")

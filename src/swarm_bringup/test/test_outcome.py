@@ -1,0 +1,36 @@
+"""The mission's outcome rule (outcome.Accounting) where the answer is known."""
+import math
+
+from swarm_bringup.outcome import MODE_FINISHED, Accounting, result_line
+
+ROUTES = [(0, [(0, 1000.0, 0.0), (1, 2000.0, 0.0)]), (1, [(2, 0.0, 1000.0)])]
+
+
+def test_a_target_is_reached_only_by_its_own_subswarm_within_the_radius():
+    acc = Accounting(ROUTES, radius_m=150.0)
+    for tick in range(0, 25):
+        acc.observe(0, 0, tick, 0, tick * 100.0, 20.0, 0)           # sub-swarm 0 flies along x
+        acc.observe(1, 0, tick, 0, tick * 100.0 - 300.0, -20.0, 0)  # 3 ticks behind
+        acc.observe(2, 1, tick, 0, tick * 100.0, 1000.0, 0)         # sub-swarm 1 flies along y = 1000
+    acc.observe(0, 0, 25, 0, 0.0, 0.0, MODE_FINISHED)
+    result = acc.result(step_s=0.5)
+    t0, t1, t2 = result["targets"]
+    assert t0["reached"] and t0["uavs"] == 2 and t0["subswarm_id"] == 0
+    assert t0["first_s"] == 9 * 0.5 and t0["last_s"] == 12 * 0.5     # 1000 - 150 m first at tick 9
+    assert t1["reached"] and math.isclose(t1["closest_m"], 20.0)
+    # sub-swarm 1 passed 1000 m from target 2 (0, 1000) at tick 0 only at x = 0: that is within
+    assert t2["reached"] and t2["uavs"] == 1 and t2["first_s"] == 0.0
+    assert result["uavs_total"] == 3 and result["uavs_home"] == 1 and result["all_targets_reached"]
+
+
+def test_a_rolled_back_pass_does_not_count_and_losses_are_counted():
+    acc = Accounting([(0, [(0, 1000.0, 0.0)])], radius_m=150.0)
+    acc.observe(0, 0, 10, 0, 1000.0, 0.0, 0)      # optimistic state: over the target
+    acc.observe(0, 0, 10, 1, 1000.0, 400.0, 0)    # the same tick after a rollback: 400 m off
+    acc.observe(0, 0, 11, 1, 1100.0, 400.0, 0)
+    acc.declare_lost(0)
+    result = acc.result(step_s=1.0)
+    assert not result["targets"][0]["reached"] and math.isnan(result["targets"][0]["first_s"])
+    assert result["targets"][0]["closest_m"] == 400.0          # not the rolled-back 0 m
+    assert result["uavs_lost"] == 1 and result["uavs_home"] == 0 and not result["all_targets_reached"]
+    assert result_line(result) == "INCOMPLETE: 0/1 targets reached (not reached: [0]), 0/1 UAVs home, 1 lost"

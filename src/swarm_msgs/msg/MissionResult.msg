@@ -1,0 +1,12 @@
+# The mission's outcome, latched (transient local) on /mission/result by the recorder after
+# the sim clock's last tick, and recorded in the bag.
+std_msgs/Header header              # stamp = sim time of the last tick; frame_id = "map"
+string mission_name
+float64 target_radius_m             # capture radius a target is reached within, metres (horizontal)
+bool all_targets_reached
+uint32 targets_total
+uint32 targets_reached
+uint32 uavs_total                   # UAVs that published a state
+uint32 uavs_home                    # UAVs that finished their route and returned
+uint32 uavs_lost                    # UAVs the sim clock declared lost
+TargetOutcome[] targets             # one per target of the plan, by target id
