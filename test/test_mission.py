@@ -90,6 +90,36 @@ def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
     assert all(summary.schemas[ch.schema_id].data for ch in summary.channels.values())
 
 
+def test_the_bag_in_foxglove_one_time_base_markers_above_ground_no_stale_uavs(mission_run):
+    import json
+    from rclpy.serialization import deserialize_message
+    from swarm_bringup.bag import message_class
+    bag = mission_run["bag"]
+    reader = open_reader(bag)
+    types = {c.topic: c.msgtype for c in reader.connections}
+    wall_stamped, arrays = [], []
+    for conn, _, data in reader.messages():
+        msg = deserialize_message(data, message_class(conn.msgtype))
+        headers = [msg.header] if hasattr(msg, "header") else []
+        headers += [m.header for m in getattr(msg, "markers", [])] + [t.header for t in getattr(msg, "transforms", [])]
+        wall_stamped += [conn.topic for h in headers if h.stamp.sec > 10 ** 7]      # sim time is far below
+        if conn.topic == "/swarm/markers":
+            arrays.append(msg)
+        if conn.topic == "/mission/markers":
+            ground = min(m.pose.position.z for m in msg.markers if m.ns in ("targets", "depot"))
+    reader.close()
+    assert not wall_stamped, f"wall-clock stamps on {sorted(set(wall_stamped))}"
+    assert ground > 200.0           # the synthetic terrain's base: markers sit above it, not at z = 0
+    assert arrays and all(a.markers[0].action == a.markers[0].DELETEALL for a in arrays)
+    flying = [sum(len(m.points) for m in a.markers[1:]) for a in arrays]
+    assert max(flying) == sum(MISSION["subswarm_uavs"]) and flying[-1] == 0, flying   # all home: none left
+    layout = json.load(open(os.path.join(ROOT, "config", "foxglove", "mission_layout.json")))
+    panel = next(v for k, v in layout["configById"].items() if k.startswith("3D!"))
+    assert panel["followTf"] == "map" and set(panel["topics"]) <= set(types)
+    plotted = [p["value"].split(".")[0] for v in layout["configById"].values() for p in v.get("paths", [])]
+    assert plotted and set(plotted) <= set(types)
+
+
 def state_messages(bag):
     reader = open_reader(bag)
     out = {}

@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 import rclpy
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
@@ -134,7 +135,7 @@ class RouterNode(Node):
                            generations=self.generations, cache_hit_rate=self.cache.hit_rate,
                            total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
-        plan.header.stamp = self.get_clock().now().to_msg()
+        plan.header.stamp = Time()      # sim time 0: the plan holds from the mission's start
         plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
             Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]
         for r in assembled.routes:

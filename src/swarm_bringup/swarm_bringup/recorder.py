@@ -22,8 +22,8 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
-from std_msgs.msg import ColorRGBA
-from swarm_msgs.msg import MissionPlan, MissionResult, TargetOutcome, Tick, UavLost, UavState
+from std_msgs.msg import ColorRGBA, Float64
+from swarm_msgs.msg import MissionPlan, MissionResult, TargetOutcome, Tick, UavLost, UavState, Waypoint
 from sim_clock.qos import LATCHED_QOS
 from uav_agent import state_codec
 from visualization_msgs.msg import Marker, MarkerArray
@@ -85,6 +85,7 @@ class Recorder(Node):
         self.accounting = None          # from the plan on: the mission's outcome, state by state
         self.step_s = None
         self.last_tick = 0
+        self.gone = set()               # UAVs finished or lost (Tick.removed, /swarm/lost): no marker
         # /mission/result is this node's own: written into the bag directly, not recorded back
         self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
         self.subscriptions_by_topic["/mission/result"] = None
@@ -133,11 +134,15 @@ class Recorder(Node):
             plan = deserialize_message(data, MissionPlan)
             self.accounting = Accounting(plan_routes(plan), self.target_radius)
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
-        elif topic == "/swarm/lost" and self.accounting is not None:
-            self.accounting.declare_lost(deserialize_message(data, UavLost).uav_id)
+        elif topic == "/swarm/lost":
+            lost = deserialize_message(data, UavLost).uav_id
+            self.gone.add(lost)
+            if self.accounting is not None:
+                self.accounting.declare_lost(lost)
         elif topic == "/swarm/tick":
             tick = deserialize_message(data, Tick)
             self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
+            self.gone.update(tick.removed)
             if tick.window == 0:
                 self.ended_at = time.monotonic()
 
@@ -184,7 +189,12 @@ class Recorder(Node):
         if self.closed or not self.latest_state:
             return
         states = [deserialize_message(d, UavState) for d in self.latest_state.values()]
-        self._write_synthetic("/swarm/markers", uav_markers(states))
+        flying = [s for s in states if s.uav_id not in self.gone]
+        stamp = max((s.header.stamp for s in states), key=lambda t: (t.sec, t.nanosec))
+        self._write_synthetic("/swarm/markers", uav_markers(flying, stamp))
+        if flying:
+            size = Float64(data=sum(len(s.neighbours) for s in flying) / len(flying))
+            self._write_synthetic("/swarm/neighbourhood_size", size, msgtype="std_msgs/msg/Float64")
 
     def flush(self):
         if self.closed:
@@ -206,7 +216,14 @@ class Recorder(Node):
 
 
 def route_markers(plan: MissionPlan) -> MarkerArray:
+    """Routes, targets and the depot at the routes' altitude (their waypoints' z, above the
+    terrain), not at z = 0 under it."""
     out = MarkerArray()
+    altitude = {}
+    for route in plan.routes:
+        for w in route.waypoints:
+            if w.target_id != Waypoint.TARGET_NONE:
+                altitude[w.target_id] = w.position.z
     for i, route in enumerate(plan.routes):
         line = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, ns="routes", id=i)
         line.header = plan.header
@@ -218,14 +235,15 @@ def route_markers(plan: MissionPlan) -> MarkerArray:
     for i, target in enumerate(plan.targets):
         sphere = Marker(type=Marker.SPHERE, action=Marker.ADD, ns="targets", id=i)
         sphere.header = plan.header
-        sphere.pose.position = target
+        sphere.pose.position = Point(x=target.x, y=target.y, z=altitude.get(i, target.z))
         sphere.pose.orientation.w = 1.0
         sphere.scale.x = sphere.scale.y = sphere.scale.z = 600.0
         sphere.color = ColorRGBA(r=1.0, g=0.85, b=0.0, a=0.9)
         out.markers.append(sphere)
     depot = Marker(type=Marker.CUBE, action=Marker.ADD, ns="depot", id=0)
     depot.header = plan.header
-    depot.pose.position = plan.depot
+    first = plan.routes[0].waypoints[0].position.z if plan.routes and plan.routes[0].waypoints else plan.depot.z
+    depot.pose.position = Point(x=plan.depot.x, y=plan.depot.y, z=first)
     depot.pose.orientation.w = 1.0
     depot.scale.x = depot.scale.y = depot.scale.z = 800.0
     depot.color = ColorRGBA(r=1.0, g=1.0, b=1.0, a=0.9)
@@ -233,13 +251,17 @@ def route_markers(plan: MissionPlan) -> MarkerArray:
     return out
 
 
-def uav_markers(states) -> MarkerArray:
-    out = MarkerArray()
+def uav_markers(states, stamp) -> MarkerArray:
+    """One sphere list per sub-swarm of the UAVs still flying, after a DELETEALL: a viewer
+    drops the spheres of sub-swarms that finished or were lost."""
+    clear = Marker(action=Marker.DELETEALL, ns="uavs")
+    clear.header.frame_id = "map"
+    clear.header.stamp = stamp
+    out = MarkerArray(markers=[clear])
     groups = {}
     for s in states:
         if s.mode not in (UavState.MODE_FINISHED, UavState.MODE_LOST):
             groups.setdefault(s.subswarm_id, []).append(s)
-    stamp = max((s.header.stamp for s in states), key=lambda t: (t.sec, t.nanosec))
     for sub, members in sorted(groups.items()):
         m = Marker(type=Marker.SPHERE_LIST, action=Marker.ADD, ns="uavs", id=int(sub))
         m.header.frame_id = "map"

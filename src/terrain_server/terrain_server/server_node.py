@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import rclpy
+from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -79,7 +80,9 @@ class TerrainServer(Node):
 
         self.create_service(GetTerrain, "~/get_terrain", self.on_get_terrain)
         self.create_service(QueryVisibility, "~/query_visibility", self.on_query_visibility)
-        stamp = self.get_clock().now().to_msg()
+        # latched map data, valid from the mission's start: sim time 0, the one time base of
+        # a mission's bag (the sim clock's /clock), not this host's wall clock
+        stamp = Time()
         self.markers_pub = self.create_publisher(MarkerArray, "/terrain/markers", LATCHED)
         self.tf_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
         self.tf_pub.publish(TFMessage(transforms=[static_transform("world", self.frame_id, stamp)]))
