@@ -10,8 +10,8 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <test_depend>path_planner</test_depend>
-  <test_depend>terrain_server</test_depend>
+  <exec_depend>path_planner</exec_depend>
+  <exec_depend>terrain_server</exec_depend>
   <test_depend>swarm_processes</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>

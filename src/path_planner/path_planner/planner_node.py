@@ -81,6 +81,7 @@ class PlannerNode(Node):
     def announce(self, state):
         msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name, state=state,
                               terrain_hash=self.surface.content_hash, settings_hash=self.settings_hash,
+                              turn_limit=self.vehicle.turn_limit, min_leg_m=self.vehicle.min_leg,
                               host=socket.gethostname(),
                               goals_done=self.goals_done)
         msg.stamp = self.get_clock().now().to_msg()

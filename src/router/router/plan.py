@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .joints import JointError, repair_joints, route_joints
 from .mission import MissionError
 from .triplets import route_triplets, route_waypoints, routes_cost, routes_risk
 
@@ -82,12 +83,16 @@ class Plan:
     triplets: list = field(default_factory=list)    # cache entries of every triplet used
     total_cost: float = 0.0
     total_risk: float = 0.0
+    joints: int = 0                 # joints between triplet paths checked against the turn limit
+    joints_repaired: int = 0        # of them, turning too sharply and repaired
 
 
-def assemble_plan(routes, cache, points, subswarm_uavs) -> Plan:
+def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None) -> Plan:
     """The plan of the GA's routes (lists of node ids): longest route first, sub-swarm i
-    flies route i with subswarm_uavs[i] UAVs. A MissionError, before anything flies, when
-    there are more routes than sub-swarms or a route needs a triplet no planner could plan."""
+    flies route i with subswarm_uavs[i] UAVs; with a joints.JointRule, every joint between
+    triplet paths is checked against the turn limit and repaired. A MissionError, before
+    anything flies, when there are more routes than sub-swarms, a route needs a triplet no
+    planner could plan, or a joint cannot be repaired."""
     plan = Plan()
     routes = sorted(routes, key=len, reverse=True)
     if len(routes) > len(subswarm_uavs):
@@ -105,6 +110,14 @@ def assemble_plan(routes, cache, points, subswarm_uavs) -> Plan:
                 index[key] = len(plan.triplets)
                 plan.triplets.append(cache.entries[key])
         waypoints, where = route_waypoints(r, cache, points)
+        if joint_rule is not None:
+            joints = route_joints(where)
+            try:
+                waypoints, where, repaired = repair_joints(joint_rule, waypoints, where, joints)
+            except JointError as exc:
+                raise MissionError(f"route {i} (targets {[int(t - 1) for t in r]}): {exc}") from None
+            plan.joints += len(joints)
+            plan.joints_repaired += repaired
         xy = np.array([p[:2] for p in waypoints], dtype=float)
         plan.routes.append(RoutePlan(
             subswarm_id=i, num_uavs=int(subswarm_uavs[i]) if i < len(subswarm_uavs) else 0,

@@ -28,6 +28,8 @@ class Planner:
     client: ActionClient
     terrain_hash: str = ""
     settings_hash: str = ""
+    turn_limit: float = 0.0         # rad, the vehicle the pool plans for (same in every planner:
+    min_leg_m: float = 0.0          # the settings hash covers it)
 
     @property
     def identity(self):
@@ -77,7 +79,8 @@ class PlannerPool:
                 return
             client = ActionClient(self.node, PlanTriplet, msg.action_name)
             self.planners[msg.name] = Planner(msg.name, msg.action_name, client, terrain_hash=msg.terrain_hash,
-                                              settings_hash=msg.settings_hash)
+                                              settings_hash=msg.settings_hash, turn_limit=msg.turn_limit,
+                                              min_leg_m=msg.min_leg_m)
             self.slots[msg.name] = Slot(msg.name)
             self.node.get_logger().info(f"pool: found {msg.name} ({msg.action_name}) on {msg.host}")
 

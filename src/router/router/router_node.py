@@ -19,9 +19,13 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, Waypoint
+from terrain_server.client import fetch_terrain
+from terrain_server.errors import TerrainInputError
+from terrain_server.grid import Grid
 
 from .cvrplib import rounded_distances
 from .gvr import Gvr, GvrSettings
+from .joints import JointRule
 from .mission import MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
@@ -40,6 +44,8 @@ PARAMETERS = {
     "population": (-1, "GA population (-1: the mission's router.population)"),
     "seed": (-1, "seed (-1: the mission's router.seed)"),
     "frame_id": ("map", "frame of the plan"),
+    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service: the planning grid of the plan and its joints"),
+    "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
 }
 
 
@@ -67,6 +73,7 @@ class RouterNode(Node):
         identity = pool_identity(self.pool.planners)
         self.pool.identity = identity
         terrain_hash = identity[0]
+        self.grid_msg, self.joint_rule = self._joint_rule()
         self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, m.weights, m.points, self.seed))
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
                  f"{len(self.cache.entries)} triplets cached")
@@ -89,6 +96,18 @@ class RouterNode(Node):
         log.info(f"plan published: {len(plan.routes)} routes, cost {plan.total_cost:.0f}, "
                  f"{time.monotonic() - t0:.1f} s, pool {self.pool.stats}")
         return plan
+
+    def _joint_rule(self):
+        """The planning grid (from the terrain server) and the pool's vehicle: what the joints
+        between triplet paths are checked and repaired with."""
+        try:
+            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=False)
+        except TerrainInputError as exc:
+            raise MissionError(str(exc)) from None
+        g = response.grid
+        planner = next(iter(self.pool.planners.values()))
+        grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y))
+        return g, JointRule(grid, planner.turn_limit, planner.min_leg_m)
 
     def _goal(self, key):
         pts = self.mission.points
@@ -128,13 +147,16 @@ class RouterNode(Node):
 
     def plan_message(self, best, terrain_hash):
         m = self.mission
-        assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs)
+        assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs, self.joint_rule)
+        self.get_logger().info(f"joints between triplet paths: {assembled.joints} checked, "
+                               f"{assembled.joints_repaired} repaired to the turn limit")
         plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash,
                            depot=Point(x=m.depot[0], y=m.depot[1]),
                            targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],
                            generations=self.generations, cache_hit_rate=self.cache.hit_rate,
                            total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
+        plan.grid = self.grid_msg
         plan.header.stamp = Time()      # sim time 0: the plan holds from the mission's start
         plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
             Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]

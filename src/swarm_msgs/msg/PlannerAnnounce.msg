@@ -10,5 +10,7 @@ string action_name                  # fully qualified action, e.g. /planner_pool
 uint8 state                         # one of STATE_*
 string terrain_hash                 # content hash of the layers this planner uses
 string settings_hash                # hash of the planner settings, vehicle and algorithm version
+float64 turn_limit                  # largest heading change at a waypoint, rad (the vehicle model)
+float64 min_leg_m                   # shortest leg that holds the turn arcs at both its ends, metres
 string host                         # host name the planner runs on
 uint32 goals_done                   # number of goals completed so far
