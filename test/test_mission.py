@@ -174,3 +174,26 @@ def test_report_page_renders_without_console_errors(mission_run, tmp_path):
     import matplotlib.image
     pixels = matplotlib.image.imread(str(shot))
     assert pixels.shape[0] > 100 and float(np.std(pixels[..., :3])) > 0.02, "blank screenshot"
+
+
+def screenshot(browser, url, path):
+    proc = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+                           "--v=0", "--window-size=900,1100", f"--screenshot={path}", url],
+                          capture_output=True, text=True, timeout=120)
+    console = [line for line in proc.stderr.splitlines() if "CONSOLE" in line or "ERR_FILE_NOT_FOUND" in line]
+    import matplotlib.image
+    return matplotlib.image.imread(str(path))[..., :3], console
+
+
+def test_the_animation_plays_offline_and_moves(mission_run, tmp_path):
+    browser = chromium()
+    assert browser, "Debian chromium is not installed and could not be installed with apt-get"
+    report = os.path.join(mission_run["bag"], "report")
+    assert "href='animation.html'" in open(os.path.join(report, "report.html")).read()
+    page = open(os.path.join(report, "animation.html")).read()
+    assert "http://" not in page and "https://" not in page          # nothing fetched from a network
+    first, console_a = screenshot(browser, f"file://{report}/animation.html#t=0", tmp_path / "a.png")
+    later, console_b = screenshot(browser, f"file://{report}/animation.html#t=300", tmp_path / "b.png")
+    assert not console_a and not console_b, console_a + console_b
+    assert float(np.std(first)) > 0.02, "blank animation"
+    assert float(np.abs(first - later).mean()) > 1e-4, "the frames at 0 s and 300 s are the same"

@@ -23,6 +23,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GridInfo.msg"
   "msg/PlannerAnnounce.msg"
   "msg/TargetOutcome.msg"
+  "msg/TripletFront.msg"
   "msg/MissionResult.msg"
   "srv/GetTerrain.srv"
   "srv/QueryVisibility.srv"

@@ -67,6 +67,8 @@ def fill_result(result, surface, triplet, name, with_pareto=True):
     result.risk = chosen.risk
     result.measures = measures_msg(chosen.measures)
     result.half_measures = measures_msg(triplet.half_measures)
+    result.pareto_cost = [float(p.cost) for p in triplet.pareto]
+    result.pareto_risk = [float(p.risk) for p in triplet.pareto]
     if with_pareto:
         result.pareto = [ParetoPoint(cost=p.cost, risk=p.risk, measures=measures_msg(p.measures),
                                      waypoints=points_msg(surface, p.cells, p.waypoints)) for p in triplet.pareto]

@@ -12,7 +12,7 @@ import numpy as np
 from path_planner.evaluate import first_violation
 from path_planner.repair import BASE_REPAIR_ROUNDS, new_work, repair_path
 
-WINDOW = 2          # waypoints each side of a joint that its repair may reshape
+ROOM_OCTAGONS = 1.5  # waypoints nearer a sharp joint than this many octagon widths make way
 CAPACITY = 64       # waypoints a repaired window may grow to
 
 
@@ -59,22 +59,30 @@ def joint_violations(rule, waypoints, joints):
 def repair_joints(rule, waypoints, where, joints):
     """(waypoints, where, repaired): the route with every sharp joint repaired. waypoints:
     [(x, y, z)], where: index of each target among them, joints: the indices of the joints
-    (targets where two triplet paths meet: route_joints). Raises JointError naming a joint it
-    cannot repair."""
+    (targets where two triplet paths meet: route_joints). The waypoints closer to a sharp
+    joint than the repair octagon needs are dropped, then the planner's repair turns the
+    path round through the joint between the waypoints that remain. Raises JointError
+    naming a joint it cannot repair."""
     waypoints, where, joints = list(waypoints), list(where), sorted(joints)
     repaired = 0
     scale = max(1, int(math.ceil(rule.min_leg_cells - 1e-9)))
+    room = ROOM_OCTAGONS * 3 * scale           # cells: the octagon is 3 x scale wide
     for k in range(len(joints)):
         j = joints[k]
         if not joint_violations(rule, waypoints, [j]):
             continue
-        others = [t for t in where if t != j]
-        lo = max([0, j - WINDOW] + [t for t in others if t < j])
-        hi = min([len(waypoints) - 1, j + WINDOW] + [t for t in others if t > j])
-        cells = _cells(rule, waypoints[lo:hi + 1])
+        cells = _cells(rule, waypoints)
+        before = max([0] + [t for t in where if t < j])
+        after = min([len(waypoints) - 1] + [t for t in where if t > j])
+        a, b = j - 1, j + 1
+        while a > before and math.dist(cells[a], cells[j]) < room:
+            a -= 1
+        while b < after and math.dist(cells[b], cells[j]) < room:
+            b += 1
+        keep = sorted({max(before, a - 1), a, j, b, min(after, b + 1)})
         pts = np.zeros((CAPACITY, 2), np.int64)
-        pts[:len(cells)] = cells
-        n, mid = repair_path(pts, len(cells), j - lo, rule.turn_limit, rule.min_leg_cells, rule.grid.rows,
+        pts[:len(keep)] = cells[keep]
+        n, mid = repair_path(pts, len(keep), keep.index(j), rule.turn_limit, rule.min_leg_cells, rule.grid.rows,
                              rule.grid.cols, scale, np.zeros((CAPACITY, 2), np.int64), new_work(),
                              BASE_REPAIR_ROUNDS, True)
         if n < 0:
@@ -82,11 +90,12 @@ def repair_joints(rule, waypoints, where, joints):
                              f"more than {math.degrees(rule.turn_limit):.0f} deg and cannot be repaired")
         # the window's ends and the target keep their exact positions; new points are cell
         # centres at the height interpolated between the window's ends
+        lo, hi = keep[0], keep[-1]
         z0, z1 = waypoints[lo][2], waypoints[hi][2]
         new = []
         for i in range(n):
-            if i == 0 or i == n - 1 or i == mid:
-                new.append(waypoints[(lo, hi, j)[(0, n - 1, mid).index(i)]])
+            if i in (0, mid, n - 1):
+                new.append(waypoints[lo if i == 0 else (j if i == mid else hi)])
                 continue
             x, y = rule.grid.centre_of(pts[i, 0], pts[i, 1])
             new.append((float(x), float(y), z0 + (z1 - z0) * i / (n - 1)))

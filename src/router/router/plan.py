@@ -12,6 +12,7 @@ from .triplets import route_triplets, route_waypoints, routes_cost, routes_risk
 
 UNPLANNABLE = 1e12   # cost of a triplet every planner refused (a plan through it is an error)
 SEED_RULE = "goal_seed/1"   # names goal_seed's formula in the triplet cache key
+CACHE_FORMAT = 2            # bump when TripletCache entries gain or change a field
 
 
 def goal_seed(router_seed: int, key) -> int:
@@ -53,7 +54,8 @@ def cache_key_material(identity, weights, points, router_seed) -> dict:
     settings (the pool's identity), the weights, the node coordinates and the seed rule."""
     terrain_hash, settings_hash = identity
     return dict(terrain=terrain_hash, planner_settings=settings_hash, weights=weights,
-                points=[list(map(float, p)) for p in points], seed_rule=SEED_RULE, router_seed=int(router_seed))
+                points=[list(map(float, p)) for p in points], seed_rule=SEED_RULE, router_seed=int(router_seed),
+                format=CACHE_FORMAT)
 
 
 def unplannable_entry(points, key):
@@ -81,6 +83,7 @@ class RoutePlan:
 class Plan:
     routes: list = field(default_factory=list)
     triplets: list = field(default_factory=list)    # cache entries of every triplet used
+    keys: list = field(default_factory=list)        # their keys (node ids), same order
     total_cost: float = 0.0
     total_risk: float = 0.0
     joints: int = 0                 # joints between triplet paths checked against the turn limit
@@ -109,6 +112,7 @@ def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None) -> Plan
             if key not in index:
                 index[key] = len(plan.triplets)
                 plan.triplets.append(cache.entries[key])
+                plan.keys.append(key)
         waypoints, where = route_waypoints(r, cache, points)
         if joint_rule is not None:
             joints = route_joints(where)

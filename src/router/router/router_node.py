@@ -18,7 +18,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.action import PlanTriplet
-from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, Waypoint
+from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 from terrain_server.grid import Grid
@@ -139,7 +139,7 @@ class RouterNode(Node):
         results, errors = self.pool.solve(jobs, progress=progress, prefetch=self._next_prefetch)
         for key, r in results.items():
             self.cache.put(key, r.full_cost, r.half_cost, [(p.x, p.y, p.z) for p in r.waypoints],
-                           r.mid_index, r.cost, r.risk, r.half_risk)
+                           r.mid_index, r.cost, r.risk, r.half_risk, zip(r.pareto_cost, r.pareto_risk))
         for key, message in errors.items():
             self.get_logger().warn(f"triplet {key} cannot be planned ({message}); routes avoid it")
             self.cache.put(key, *unplannable_entry(self.mission.points, key))
@@ -160,6 +160,9 @@ class RouterNode(Node):
         plan.header.stamp = Time()      # sim time 0: the plan holds from the mission's start
         plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
             Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]
+        plan.fronts = [TripletFront(nodes=list(key), cost=[c for c, _ in t.get("front", [])],
+                                    risk=[r for _, r in t.get("front", [])])
+                       for key, t in zip(assembled.keys, assembled.triplets)]
         for r in assembled.routes:
             wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]),
                             target_id=r.target_at.get(k, Waypoint.TARGET_NONE))

@@ -36,9 +36,10 @@ class TripletCache:
     def get(self, key):
         return self.entries.get(key)
 
-    def put(self, key, full_cost, half_cost, waypoints, mid_index, cost, risk, half_risk):
+    def put(self, key, full_cost, half_cost, waypoints, mid_index, cost, risk, half_risk, front=()):
+        """front: (cost, risk) of every path of the planner's archive (the report draws it)."""
         self.entries[key] = dict(full=full_cost, half=half_cost, waypoints=waypoints, mid=mid_index,
-                                 cost=cost, risk=risk, half_risk=half_risk)
+                                 cost=cost, risk=risk, half_risk=half_risk, front=[list(p) for p in front])
 
     def save(self):
         if not self.path:

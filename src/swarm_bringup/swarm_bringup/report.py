@@ -36,7 +36,7 @@ class Recording:
 
     def __init__(self, bag_path):
         from rclpy.serialization import deserialize_message
-        from swarm_msgs.msg import MissionPlan, MissionResult, UavLost, UavState
+        from swarm_msgs.msg import MissionPlan, MissionResult, Tick, UavLost, UavState
         from uav_agent import state_codec
         from visualization_msgs.msg import MarkerArray
 
@@ -47,6 +47,7 @@ class Recording:
         self.terrain_markers = None
         self.lost = []
         self.result = None              # the recorder's /mission/result, as a dict
+        self.grants = []                # (tick, mode, window) of every /swarm/tick
         states = {}
         self.topics = {c.topic: c.msgtype for c in reader.connections}
         for conn, stamp, data in reader.messages():
@@ -66,6 +67,9 @@ class Recording:
                 self.terrain_markers = deserialize_message(data, MarkerArray)
             elif topic == "/swarm/lost":
                 self.lost.append(deserialize_message(data, UavLost))
+            elif topic == "/swarm/tick":
+                t = deserialize_message(data, Tick)
+                self.grants.append((t.tick, t.mode, t.window))
             elif topic == "/mission/result":
                 self.result = result_dict(deserialize_message(data, MissionResult))
         reader.close()
@@ -132,18 +136,41 @@ def _formation(recording):
     return formation_from_dict(parse_parameters(text, "bag formation"), where="bag formation")
 
 
+def _mission_box(rec, margin=0.08, least_m=2000.0):
+    """(x0, x1, y0, y1): the depot, the targets, the routes and the tracks, with a margin."""
+    xy = []
+    if rec.plan is not None:
+        xy += [(rec.plan.depot.x, rec.plan.depot.y)] + [(p.x, p.y) for p in rec.plan.targets]
+        xy += [(w.position.x, w.position.y) for r in rec.plan.routes for w in r.waypoints]
+    if rec.num_uavs:
+        flown = rec.position[:, :, :2].reshape(-1, 2)
+        xy += [tuple(p) for p in flown[np.isfinite(flown[:, 0])][:: max(1, len(flown) // 5000)]]
+    if not xy:
+        return None
+    xy = np.array(xy)
+    (x0, y0), (x1, y1) = xy.min(axis=0), xy.max(axis=0)
+    pad = max(margin * max(x1 - x0, y1 - y0), least_m)
+    return x0 - pad, x1 + pad, y0 - pad, y1 + pad
+
+
+def _plot_terrain(ax, rec):
+    if not rec.terrain_markers:
+        return
+    for m in rec.terrain_markers.markers:
+        if m.ns == "terrain" and m.points:
+            pts = np.array([(p.x, p.y, p.z) for p in m.points])
+            tri = np.arange(len(pts)).reshape(-1, 3)
+            ax.tripcolor(pts[:, 0], pts[:, 1], tri, pts[:, 2], cmap="terrain", shading="gouraud")
+        elif m.type == m.LINE_STRIP and m.points:
+            pts = np.array([(p.x, p.y) for p in m.points])
+            ax.plot(pts[:, 0], pts[:, 1], color=(m.color.r, m.color.g, m.color.b), lw=1.0)
+
+
 def _plot_map(rec, path):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(8, 8))
-    if rec.terrain_markers:
-        for m in rec.terrain_markers.markers:
-            if m.ns == "terrain" and m.points:
-                pts = np.array([(p.x, p.y, p.z) for p in m.points])
-                tri = np.arange(len(pts)).reshape(-1, 3)
-                ax.tripcolor(pts[:, 0], pts[:, 1], tri, pts[:, 2], cmap="terrain", shading="gouraud")
-            elif m.type == m.LINE_STRIP and m.points:
-                pts = np.array([(p.x, p.y) for p in m.points])
-                ax.plot(pts[:, 0], pts[:, 1], color=(m.color.r, m.color.g, m.color.b), lw=1.0)
+    arrived = {t["target_id"]: t for t in (rec.result or {}).get("targets", [])}
+    _plot_terrain(ax, rec)
     colours = plt.cm.tab10(np.arange(10))
     if rec.plan is not None:
         for i, route in enumerate(rec.plan.routes):
@@ -155,38 +182,177 @@ def _plot_map(rec, path):
         if len(t):
             ax.scatter(t[:, 0], t[:, 1], marker="*", s=120, color="gold", edgecolor="k", zorder=5)
             for k, (x, y) in enumerate(t):
-                ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
+                a = arrived.get(k)
+                when = "" if a is None else (f" @ {a['first_s']:.0f} s" if a["reached"] else " NOT REACHED")
+                ax.annotate(f"{k}{when}", (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="white", alpha=0.7, lw=0))
         ax.scatter([rec.plan.depot.x], [rec.plan.depot.y], marker="s", s=80, color="white",
                    edgecolor="k", zorder=5)
     if rec.num_uavs:
         for u in range(0, rec.num_uavs, max(1, rec.num_uavs // 20)):
             ax.plot(rec.position[:, u, 0], rec.position[:, u, 1], color=colours[rec.subswarm[u] % 10],
                     lw=0.6, alpha=0.8)
+    box = _mission_box(rec)
+    if box is not None:
+        ax.set_xlim(box[0], box[1])
+        ax.set_ylim(box[2], box[3])
     ax.set_aspect("equal")
     ax.set_xlabel("x (east), m")
     ax.set_ylabel("y (north), m")
-    ax.set_title("Terrain, threats, planned routes (dashed) and flown tracks")
+    ax.set_title("Terrain, threats, planned routes (dashed), flown tracks, first arrivals")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
-def _plot_pareto(rec, path):
+def _plot_fronts(rec, path, most=16):
+    """One small panel per triplet of the plan: the planner's Pareto archive (cost against
+    risk) with the chosen path marked; different triplets are different problems."""
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    pts = np.array([(p.cost, p.risk) for p in rec.plan.triplets]) if rec.plan and rec.plan.triplets else np.zeros((0, 2))
-    if len(pts):
-        front = [i for i, (c, r) in enumerate(pts)
-                 if not any((c2 <= c and r2 <= r) and (c2 < c or r2 < r) for c2, r2 in pts)]
-        ax.scatter(pts[:, 0], pts[:, 1], s=25, label="triplets of the plan")
-        f = pts[sorted(front, key=lambda i: pts[i, 0])]
-        ax.plot(f[:, 0], f[:, 1], "r-o", ms=4, label="non-dominated")
-        ax.legend(fontsize=8)
-    ax.set_xlabel("cost (eq. 3.1)")
-    ax.set_ylabel("risk (eq. 3.2)")
-    ax.set_title("Cost and risk of the triplet paths used")
-    ax.grid(alpha=0.3)
+    fronts = list(zip(rec.plan.fronts, rec.plan.triplets))[:most]
+    cols = min(4, max(1, len(fronts)))
+    rows = -(-len(fronts) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 2.4 * rows), squeeze=False)
+    for ax in axes.ravel()[len(fronts):]:
+        ax.axis("off")
+    for ax, (front, chosen) in zip(axes.ravel(), fronts):
+        if len(front.cost):
+            order = np.argsort(front.cost)
+            ax.plot(np.asarray(front.cost)[order], np.asarray(front.risk)[order], "o-", ms=3, lw=0.8,
+                    color="tab:blue", label="archive")
+        ax.plot([chosen.cost], [chosen.risk], "*", ms=12, color="tab:red", label="chosen")
+        a, b, c = (("depot" if n == 0 else f"t{n - 1}") for n in front.nodes)
+        ax.set_title(f"{a} > {b} > {c}", fontsize=8)
+        ax.tick_params(labelsize=6)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=6)
+    fig.supxlabel("cost (eq. 3.1)", fontsize=8)
+    fig.supylabel("risk (eq. 3.2)", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+ANIMATION_NUMBERS = 240000     # positions the animation page carries at most (page size)
+
+
+def _write_animation(rec, out_dir, step_s, width_px=800):
+    """animation.html: the flight over the terrain on a canvas with a time slider and a play
+    button; everything embedded (the background as a data URI), no network. Opens at the
+    time in its URL fragment, for example animation.html#t=600."""
+    import base64
+    import io
+    import matplotlib.pyplot as plt
+    box = _mission_box(rec)
+    x0, x1, y0, y1 = box
+    height_px = int(round(width_px * (y1 - y0) / (x1 - x0)))
+    fig = plt.figure(figsize=(width_px / 100, height_px / 100), dpi=100)
+    ax = fig.add_axes([0, 0, 1, 1])
+    _plot_terrain(ax, rec)
+    if rec.plan is not None:
+        for route in rec.plan.routes:
+            pts = np.array([(w.position.x, w.position.y) for w in route.waypoints])
+            ax.plot(pts[:, 0], pts[:, 1], "--", color="k", lw=0.8, alpha=0.6)
+        t = np.array([(p.x, p.y) for p in rec.plan.targets])
+        ax.scatter(t[:, 0], t[:, 1], marker="*", s=120, color="gold", edgecolor="k", zorder=5)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.axis("off")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    plt.close(fig)
+    frames = max(2, min(400, ANIMATION_NUMBERS // max(1, 2 * rec.num_uavs)))
+    index = np.unique(np.linspace(0, len(rec.ticks) - 1, frames).round().astype(int))
+    positions = []
+    for i in index:
+        xy = np.where(rec.alive[i][:, None], rec.position[i, :, :2], np.nan)
+        positions.append([None if not np.isfinite(v) else int(round(v)) for v in xy.ravel()])
+    palette = [[int(255 * c) for c in plt.cm.tab10(k)[:3]] for k in range(10)]
+    data = dict(box=[x0, x1, y0, y1], times=[float(rec.ticks[i] * step_s) for i in index], frames=positions,
+                subswarm=[int(s) for s in rec.subswarm], palette=palette)
+    page = os.path.join(out_dir, "animation.html")
+    with open(page, "w") as handle:
+        handle.write(ANIMATION_PAGE.replace("__DATA__", json.dumps(data, separators=(",", ":")))
+                     .replace("__BACKGROUND__", base64.b64encode(buffer.getvalue()).decode())
+                     .replace("__W__", str(width_px)).replace("__H__", str(height_px)))
+    return page
+
+
+ANIMATION_PAGE = """<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>Flight</title>
+<style>body{font-family:sans-serif;margin:1em}canvas{border:1px solid #bbb;display:block}</style></head>
+<body><h1>The flight</h1><canvas id='map' width='__W__' height='__H__'></canvas>
+<p><input id='slider' type='range' min='0' value='0' style='width:__W__px'><br>
+<button id='play'>play</button> <span id='clock'></span></p>
+<script>
+const data = __DATA__;
+const canvas = document.getElementById('map'), ctx = canvas.getContext('2d');
+const slider = document.getElementById('slider'), clock = document.getElementById('clock');
+const [x0, x1, y0, y1] = data.box, W = canvas.width, H = canvas.height;
+const background = new Image();
+slider.max = data.frames.length - 1;
+function draw(k) {
+  ctx.drawImage(background, 0, 0, W, H);
+  const p = data.frames[k];
+  let flying = 0;
+  for (let u = 0; 2 * u < p.length; u++) {
+    if (p[2 * u] === null) continue;
+    flying++;
+    const c = data.palette[data.subswarm[u] % data.palette.length];
+    ctx.fillStyle = 'rgb(' + c.join(',') + ')';
+    ctx.beginPath();
+    ctx.arc((p[2 * u] - x0) / (x1 - x0) * W, H - (p[2 * u + 1] - y0) / (y1 - y0) * H, 3, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+  clock.textContent = 't = ' + data.times[k].toFixed(0) + ' s, ' + flying + ' UAVs flying';
+}
+function frameAt(seconds) {
+  let best = 0;
+  data.times.forEach((t, k) => { if (Math.abs(t - seconds) < Math.abs(data.times[best] - seconds)) best = k; });
+  return best;
+}
+slider.addEventListener('input', () => draw(+slider.value));
+let timer = null;
+document.getElementById('play').addEventListener('click', () => {
+  if (timer) { clearInterval(timer); timer = null; return; }
+  timer = setInterval(() => { slider.value = (+slider.value + 1) % data.frames.length; draw(+slider.value); }, 50);
+});
+background.onload = () => {
+  const m = /t=([0-9.]+)/.exec(location.hash);
+  slider.value = m ? frameAt(parseFloat(m[1])) : 0;
+  draw(+slider.value);
+};
+background.src = 'data:image/png;base64,__BACKGROUND__';
+</script></body></html>
+"""
+
+
+def _plot_timeline(rec, result, step_s, path):
+    """The clock's modes over sim time, each target's first and last arrivals, the losses."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(9, 2.8))
+    colours = {0: "#cde8c8", 1: "#f7d08a", 2: "#e88f8f"}
+    names = {0: "WARP", 1: "SYNC", 2: "TURN_SYNC"}
+    for k, (tick, mode, window) in enumerate(rec.grants):
+        end = rec.grants[k + 1][0] if k + 1 < len(rec.grants) else tick + max(window, 1)
+        ax.axvspan(tick * step_s, end * step_s, ymin=0.0, ymax=0.15, color=colours.get(mode, "#ddd"), lw=0)
+    for mode, name in names.items():
+        ax.plot([], [], "s", color=colours[mode], label=name)
+    targets = (result or {}).get("targets", [])
+    for i, t in enumerate(targets):
+        if t["reached"]:
+            ax.plot([t["first_s"], t["last_s"]], [i + 1, i + 1], "-|", color="tab:green", lw=2)
+        else:
+            ax.plot([0], [i + 1], "x", color="tab:red")
+    for lost in rec.lost:
+        ax.axvline(lost.tick * step_s, color="tab:red", lw=1, ls="--")
+    ax.set_yticks(range(1, len(targets) + 1))
+    ax.set_yticklabels([f"t{t['target_id']} (s{t['subswarm_id']})" for t in targets], fontsize=6)
+    ax.set_ylim(-0.5, len(targets) + 1)
+    ax.set_xlabel("sim time, s")
+    ax.set_title("Timeline: clock modes (band), arrivals at each target (first to last UAV), losses (dashed)",
+                 fontsize=9)
+    ax.legend(fontsize=6, loc="upper right", ncol=3)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -307,9 +473,13 @@ def write_report(bag_path) -> str:
     images = []
     _plot_map(rec, os.path.join(out_dir, "map.png"))
     images.append(("map.png", "Terrain, threats, routes and tracks"))
-    if rec.plan is not None:
-        _plot_pareto(rec, os.path.join(out_dir, "pareto.png"))
-        images.append(("pareto.png", "Triplet cost and risk"))
+    if rec.plan is not None and rec.plan.fronts:
+        _plot_fronts(rec, os.path.join(out_dir, "fronts.png"))
+        images.append(("fronts.png", "Pareto archive of each triplet the plan uses (chosen path: star)"))
+    if rec.grants:
+        _plot_timeline(rec, rec.result, step_s, os.path.join(out_dir, "timeline.png"))
+        images.append(("timeline.png", "Timeline"))
+    animation = _write_animation(rec, out_dir, step_s) if rec.num_uavs else None
     summary = {}
     if rec.num_uavs:
         stride = max(1, len(rec.ticks) // 600)         # at most 600 samples of the metrics
@@ -376,7 +546,9 @@ def write_report(bag_path) -> str:
             "img{max-width:100%;border:1px solid #ddd;margin:1em 0}</style></head><body>"
             f"<h1>Mission report: {html.escape(str(rows[0][1]))}</h1>"
             f"<p>Bag: <code>{html.escape(os.path.abspath(bag_path))}</code></p>"
-            "<h2>Summary</h2><table>"
+            + ("<p><a href='animation.html'>Animation of the flight</a> (a time slider over the terrain)</p>"
+               if animation else "")
+            + "<h2>Summary</h2><table>"
             + "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
             + "</table><h2>Targets</h2><p>Reached: a UAV of its sub-swarm passed within "
             + f"{result.get('target_radius_m', TARGET_RADIUS_M):.0f} m (horizontally)."

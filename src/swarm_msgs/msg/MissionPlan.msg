@@ -11,3 +11,4 @@ float64 total_cost                  # sum of route costs
 float64 total_risk                  # sum of route risks
 uint32 generations                  # router generations run
 float64 cache_hit_rate              # triplet cache hits / lookups over the run, [0, 1]
+TripletFront[] fronts               # the Pareto archive of each triplet in `triplets`, same order

@@ -93,6 +93,18 @@ class AgentCore:
             ids, count = self.nb_ids, self.nb_count
         return [int(u) for u in ids[:count] if not self.removed[u]]
 
+    def missing(self) -> list:
+        """Neighbours whose state at the granted tick the pending step still lacks."""
+        g = self.grant
+        if g is None or g.mode == m.MODE_WARP:
+            return []
+        out = []
+        for u in self.wanted():
+            entry = self.inbox.get((u, g.tick))
+            if entry is None or not self._valid(entry[0], g.tick):
+                out.append(u)
+        return out
+
     # --- input ------------------------------------------------------------------------------
     def receive(self, uav: int, tick: int, epoch: int, payload):
         if tick < self.floor:

@@ -53,6 +53,7 @@ HOST_PARAMETERS = {
 
 
 DELIVERY_WAIT_S = 10.0   # at the end, at most this long for readers to acknowledge every state
+RESUBSCRIBE_AFTER_S = 2.0  # a step waiting this long for a neighbour's state subscribes to it anew
 
 
 class AgentNode(Node):
@@ -66,9 +67,11 @@ class AgentNode(Node):
         self.step_s = core.setup.formation.simTimeInterval
         self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
         self.ack_pub = self.create_publisher(TickAck, "/swarm/ack", ack_qos(num_uavs))
-        self.neighbour_subs = {}
+        self.neighbour_subs = {}             # uav -> subscription, oldest first
         self.max_subscriptions = 0
         self.subscriptions_made = 0
+        self.resubscriptions = 0
+        self.waiting_since = None            # when the pending step started waiting for states
         self.ended = False
         self.mode = Tick.MODE_SYNC
         self.create_subscription(Tick, "/swarm/tick", self.on_tick, TICK_QOS)
@@ -115,24 +118,50 @@ class AgentNode(Node):
         result = self.core.advance()
         self._reconcile()
         if result is None:
+            if self.waiting_since is None:
+                self.waiting_since = time.monotonic()
             return
+        self.waiting_since = None
         published, ack = result
         for p in published:
             self._publish(p)
         self._ack(ack.reached, ack.flags)
 
     def _reconcile(self):
-        """Subscribe to exactly the neighbours the core wants: drop first, then add, so the
-        node never holds more than 13 state subscriptions."""
+        """Subscribe to every neighbour the core wants, never to more than 13 UAVs: a
+        neighbour no longer wanted keeps its subscription while there is room (the oldest
+        goes first), since a neighbourhood often flips back and forth between steps and
+        destroying and re-creating a subscription each time loses deliveries (ros2/rclpy#1147)."""
         wanted = set() if self.core.done else set(self.core.wanted())
-        for uav in [u for u in self.neighbour_subs if u not in wanted]:
+        spare = [u for u in self.neighbour_subs if u not in wanted]
+        room = 0 if self.core.done else m.MAX_NEIGHBOURS - len(wanted)
+        for uav in spare[: max(0, len(spare) - room)]:
             self.destroy_subscription(self.neighbour_subs.pop(uav))
         for uav in sorted(wanted - set(self.neighbour_subs)):
-            self.neighbour_subs[uav] = self.create_subscription(
-                UavState, state_topic(uav), lambda data, u=uav: self.on_state(u, data),
-                state_qos(self.depth), raw=True)
-            self.subscriptions_made += 1
+            self._subscribe(uav)
         self.max_subscriptions = max(self.max_subscriptions, len(self.neighbour_subs))
+
+    def _subscribe(self, uav):
+        self.neighbour_subs[uav] = self.create_subscription(
+            UavState, state_topic(uav), lambda data, u=uav: self.on_state(u, data),
+            state_qos(self.depth), raw=True)
+        self.subscriptions_made += 1
+
+    def resubscribe_stalled(self, now):
+        """Safety net: a step that has waited RESUBSCRIBE_AFTER_S for some neighbours' states
+        subscribes to them anew (the new reader gets their latched history)."""
+        if self.waiting_since is None or now - self.waiting_since < RESUBSCRIBE_AFTER_S:
+            return
+        missing = self.core.missing()
+        for uav in missing:
+            if uav in self.neighbour_subs:
+                self.destroy_subscription(self.neighbour_subs.pop(uav))
+            self._subscribe(uav)
+        if missing:
+            self.resubscriptions += len(missing)
+            self.get_logger().warn(f"tick {self.core.tick}: no state of {missing} after "
+                                   f"{now - self.waiting_since:.1f} s; subscribed anew")
+        self.waiting_since = now
 
 
 class AgentHost(Node):
@@ -170,6 +199,7 @@ class AgentHost(Node):
         self.agents = [AgentNode(AgentCore(u, self.setup, neighbour_state), p["history_depth"], n,
                                  context=self.context) for u in self.uavs]
         self.exit_at_end = p["exit_at_end"]
+        self.create_timer(1.0, self._check_stalls)
         self.get_logger().info(
             f"flying UAVs {self.uavs[0]}..{self.uavs[-1]} of {n} in {len(self.setup.route_len)} "
             f"sub-swarms ({'terrain following' if terrain is not None else 'flat ground'}); "
@@ -197,6 +227,11 @@ class AgentHost(Node):
             return elevation_from_response(fetch_terrain(self, service, timeout))
         except TerrainInputError as exc:
             raise SwarmInputError(str(exc)) from None
+
+    def _check_stalls(self):
+        now = time.monotonic()
+        for agent in self.agents:
+            agent.resubscribe_stalled(now)
 
     @property
     def finished(self) -> bool:
@@ -227,8 +262,9 @@ def run(single: bool, args=None):
             agent.state_pub.wait_for_all_acked(Duration(seconds=left))
         most = max(a.max_subscriptions for a in host.agents)
         made = sum(a.subscriptions_made for a in host.agents)
+        again = sum(a.resubscriptions for a in host.agents)
         host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "
-                               f"{made} neighbour subscriptions made")
+                               f"{made} neighbour subscriptions made ({again} anew after a stall)")
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
