@@ -44,11 +44,12 @@ class RouterResult:
 
 
 class Gvr:
-    def __init__(self, D, demand, capacity, settings=GvrSettings(), seed=1, max_routes=None):
+    def __init__(self, D, demand, capacity, settings=GvrSettings(), seed=1, max_routes=None, apart=()):
         self.D = np.ascontiguousarray(D, dtype=np.float64)
         self.demand = np.asarray(demand, dtype=np.int64)
         self.capacity = int(capacity)
         self.max_routes = max_routes
+        self.apart = frozenset(int(c) for c in apart)     # customers that must be on different routes
         if max_routes is not None and int(self.demand.sum()) > self.capacity * max_routes:
             raise ValueError(f"total demand {int(self.demand.sum())} exceeds {max_routes} vehicles x "
                              f"capacity {self.capacity}")
@@ -67,8 +68,11 @@ class Gvr:
         return total
 
     def fleet_penalty(self, routes):
+        """FLEET_PENALTY per route beyond max_routes and per customer of `apart` sharing a
+        route with another (time on target times one target per sub-swarm)."""
         extra = len([r for r in routes if r]) - self.max_routes if self.max_routes is not None else 0
-        return FLEET_PENALTY * max(0, extra)
+        shared = sum(max(0, len(self.apart.intersection(r)) - 1) for r in routes) if self.apart else 0
+        return FLEET_PENALTY * (max(0, extra) + shared)
 
     def load(self, route):
         return int(self.demand[route].sum()) if route else 0

@@ -21,6 +21,9 @@ class Mission:
     subswarm_uavs: list
     weights: dict
     router: dict = field(default_factory=dict)
+    target_radius_m: float = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
+    tot_targets: tuple = ()          # time on target (thesis 7.2): these targets' sub-swarms are timed
+    tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
 
     @property
     def points(self):
@@ -97,5 +100,32 @@ def load_mission(path) -> Mission:
             raise MissionError(f"{where}: router.{k}: expected an integer >= {ROUTER_KEYS[k]}, got {v!r}")
     if not isinstance(doc["name"], str) or not doc["name"]:
         raise MissionError(f"{where}: name: expected a non-empty string, got {doc['name']!r}")
+    radius = doc.get("target_radius_m", 150.0)
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
+        raise MissionError(f"{where}: target_radius_m: expected metres > 0, got {radius!r}")
+    tot_targets, tot_time = _time_on_target(doc.get("time_on_target"), len(xy), len(uavs), where)
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   {k: float(v) for k, v in weights.items()}, dict(router))
+                   {k: float(v) for k, v in weights.items()}, dict(router), float(radius), tot_targets, tot_time)
+
+
+def _time_on_target(section, num_targets, num_subswarms, where):
+    """(targets, time) of `time_on_target: {targets: [ids], at: simultaneous | seconds}`."""
+    if section is None:
+        return (), math.nan
+    where = f"{where}: time_on_target"
+    if not isinstance(section, dict) or set(section) - {"targets", "at"} or "targets" not in section:
+        raise MissionError(f"{where}: expected {{targets: [target ids], at: simultaneous or seconds}}")
+    targets = section["targets"]
+    if (not isinstance(targets, list) or len(targets) < 1
+            or any(isinstance(t, bool) or not isinstance(t, int) or not 0 <= t < num_targets for t in targets)
+            or len(set(targets)) != len(targets)):
+        raise MissionError(f"{where}.targets: expected distinct target ids 0..{num_targets - 1}, got {targets!r}")
+    if len(targets) > num_subswarms:
+        raise MissionError(f"{where}.targets: {len(targets)} timed targets need as many sub-swarms, the mission "
+                           f"has {num_subswarms} (each sub-swarm can be timed to one target)")
+    at = section.get("at", "simultaneous")
+    if at == "simultaneous":
+        return tuple(targets), math.nan
+    if isinstance(at, bool) or not isinstance(at, (int, float)) or not 0 < at < 1e7:
+        raise MissionError(f"{where}.at: expected 'simultaneous' or a sim time in seconds > 0, got {at!r}")
+    return tuple(targets), float(at)

@@ -90,17 +90,23 @@ class Plan:
     joints_repaired: int = 0        # of them, turning too sharply and repaired
 
 
-def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None) -> Plan:
+def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None, timed=()) -> Plan:
     """The plan of the GA's routes (lists of node ids): longest route first, sub-swarm i
     flies route i with subswarm_uavs[i] UAVs; with a joints.JointRule, every joint between
     triplet paths is checked against the turn limit and repaired. A MissionError, before
     anything flies, when there are more routes than sub-swarms, a route needs a triplet no
-    planner could plan, or a joint cannot be repaired."""
+    planner could plan, a joint cannot be repaired, or a route serves two of the `timed`
+    targets (time on target times one target per sub-swarm)."""
     plan = Plan()
     routes = sorted(routes, key=len, reverse=True)
     if len(routes) > len(subswarm_uavs):
         raise MissionError(f"the router found {len(routes)} routes but the mission has {len(subswarm_uavs)} "
                            "sub-swarms (subswarm_uavs): raise vehicles.capacity or add sub-swarms")
+    for r in routes:
+        both = [int(t - 1) for t in r if int(t - 1) in set(timed)]
+        if len(both) > 1:
+            raise MissionError(f"time on target: targets {both} ended up on one route (capacity lets a sub-swarm "
+                               "serve them all); a sub-swarm can be timed to one target")
     unplanned = [key for r in routes for key in route_triplets(r) if cache.entries[key]["full"] >= UNPLANNABLE]
     if unplanned:
         raise MissionError(f"no planner could plan triplet(s) {', '.join(map(str, unplanned))} (node ids, "

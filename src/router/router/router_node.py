@@ -83,7 +83,7 @@ class RouterNode(Node):
         self.prefetch_rng = np.random.default_rng(self.seed)
         self.asked = set()
         gvr = Gvr(D, m.demand, m.capacity, GvrSettings(population=self.population),
-                  seed=self.seed, max_routes=len(m.subswarm_uavs))
+                  seed=self.seed, max_routes=len(m.subswarm_uavs), apart=[t + 1 for t in m.tot_targets])
         t0 = time.monotonic()
 
         def report(g, best, bought, hit_rate, elapsed):
@@ -147,10 +147,12 @@ class RouterNode(Node):
 
     def plan_message(self, best, terrain_hash):
         m = self.mission
-        assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs, self.joint_rule)
+        assembled = assemble_plan(best.routes, self.cache, m.points, m.subswarm_uavs, self.joint_rule,
+                                  m.tot_targets)
         self.get_logger().info(f"joints between triplet paths: {assembled.joints} checked, "
                                f"{assembled.joints_repaired} repaired to the turn limit")
-        plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash,
+        plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash, target_radius_m=m.target_radius_m,
+                           tot_targets=list(m.tot_targets), tot_time_s=m.tot_time_s,
                            depot=Point(x=m.depot[0], y=m.depot[1]),
                            targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],
                            generations=self.generations, cache_hit_rate=self.cache.hit_rate,

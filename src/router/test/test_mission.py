@@ -28,12 +28,23 @@ def test_the_default_mission_loads():
     (("subswarm_uavs: [10]", "subswarm_uavs: []"), "subswarm_uavs"),
     (("name: m\n", ""), "missing 'name'"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nweights: {gamma: 1.0}"), "weights.gamma: unknown"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\ntime_on_target: {targets: [3]}"), r"time_on_target.targets"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\ntime_on_target: {targets: [0], at: soon}"), r"time_on_target.at"),
+    (("demand: 1}", "demand: 2}\n  - {x: 9.0, y: 9.0}"), "the targets. demand 3 exceeds what 1 sub-swarms"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\ntarget_radius_m: -5"), "target_radius_m"),
 ])
 def test_bad_missions_name_the_field(tmp_path, change, message):
     path = tmp_path / "m.yaml"
     path.write_text(GOOD.replace(*change))
     with pytest.raises(MissionError, match=message):
         load_mission(path)
+
+
+def test_time_on_target_loads(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD + "time_on_target: {targets: [0], at: 600}\n")
+    m = load_mission(path)
+    assert m.tot_targets == (0,) and m.tot_time_s == 600.0 and m.target_radius_m == 150.0
 
 
 def test_unreadable_mission_files(tmp_path):

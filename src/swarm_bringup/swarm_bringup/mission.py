@@ -19,7 +19,7 @@ import yaml
 
 from swarm_processes import NodeProcess, isolated_ros_env
 
-from .outcome import TARGET_RADIUS_M, result_line
+from .outcome import result_line
 
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 
@@ -72,10 +72,6 @@ def read_mission(path):
         formation_from_dict(formation, where="values")
     except SwarmInputError as exc:
         raise MissionFailed(f"{where}.formation: {exc}") from None
-    radius = doc.get("target_radius_m", TARGET_RADIUS_M)
-    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
-        raise MissionFailed(f"mission {path}: target_radius_m: expected metres > 0, got {radius!r}")
-    sim["target_radius_m"] = float(radius)
     return mission, doc, sim
 
 
@@ -191,7 +187,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
         "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}",
-        "-p", f"target_radius_m:={sim['target_radius_m']}"])
+        "-p", f"target_radius_m:={mission.target_radius_m}"])
     if not recorder.wait_for_log("recording to", 60.0):
         graph.check()
         raise MissionFailed(f"recorder did not start; its log:\n{recorder.log_text()}")

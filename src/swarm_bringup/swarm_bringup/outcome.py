@@ -79,12 +79,17 @@ class Accounting:
                                      len(firsts), closest))
         return out
 
-    def result(self, step_s):
-        """The outcome as a plain dict (the fields of MissionResult); step_s: s per tick."""
+    def result(self, step_s, tot_targets=(), tot_time_s=math.nan):
+        """The outcome as a plain dict (the fields of MissionResult); step_s: s per tick;
+        tot_*: the plan's time on target, whose spread and error the result gives."""
         targets = self.targets(step_s)
+        firsts = [t.first_s for t in targets if t.target_id in set(tot_targets)]
+        spread = max(firsts) - min(firsts) if firsts else math.nan
+        error = max(abs(f - tot_time_s) for f in firsts) if firsts and not math.isnan(tot_time_s) else math.nan
         home = sum(1 for uav, (_, _, mode) in self.last.items() if mode == MODE_FINISHED and uav not in self.lost)
         reached = sum(t.reached for t in targets)
         return dict(target_radius_m=self.radius, all_targets_reached=reached == len(targets),
+                    tot_arrival_spread_s=spread, tot_arrival_error_s=error,
                     targets_total=len(targets), targets_reached=reached, uavs_total=len(self.last),
                     uavs_home=home, uavs_lost=len(self.lost), targets=[asdict(t) for t in targets])
 
@@ -100,4 +105,8 @@ def result_line(result) -> str:
     missed = [t["target_id"] for t in result["targets"] if not t["reached"]]
     return (f"{verdict}: {result['targets_reached']}/{result['targets_total']} targets reached"
             + (f" (not reached: {missed})" if missed else "")
-            + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost")
+            + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost"
+            + (f"; time on target: first arrivals within {result['tot_arrival_spread_s']:.1f} s of each other"
+               if math.isfinite(result.get("tot_arrival_spread_s", math.nan)) else "")
+            + (f", {result['tot_arrival_error_s']:.1f} s from the set time"
+               if math.isfinite(result.get("tot_arrival_error_s", math.nan)) else ""))

@@ -11,6 +11,7 @@ the sim clock's last tick:
 """
 import datetime
 import fnmatch
+import math
 import os
 import sys
 import time
@@ -83,6 +84,7 @@ class Recorder(Node):
         self.target_radius = p["target_radius_m"]
         self.mission_name = p["mission_name"]
         self.accounting = None          # from the plan on: the mission's outcome, state by state
+        self.tot = ((), math.nan)       # the plan's time on target (targets, time)
         self.step_s = None
         self.last_tick = 0
         self.gone = set()               # UAVs finished or lost (Tick.removed, /swarm/lost): no marker
@@ -133,6 +135,7 @@ class Recorder(Node):
         elif topic == "/mission/plan":
             plan = deserialize_message(data, MissionPlan)
             self.accounting = Accounting(plan_routes(plan), self.target_radius)
+            self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
         elif topic == "/swarm/lost":
             lost = deserialize_message(data, UavLost).uav_id
@@ -161,7 +164,7 @@ class Recorder(Node):
         """Latch the mission's outcome on /mission/result and write it into the bag."""
         if self.accounting is None or self.step_s is None:
             return
-        result = self.accounting.result(self.step_s)
+        result = self.accounting.result(self.step_s, *self.tot)
         fields = {k: v for k, v in result.items() if k != "targets"}
         msg = MissionResult(mission_name=self.mission_name, targets=[TargetOutcome(**t) for t in result["targets"]],
                             **fields)

@@ -89,7 +89,7 @@ class Recording:
             accounting.observe(uav, rec[7], tick, rec[2], rec[3], rec[4], rec[9])
         for lost in self.lost:
             accounting.declare_lost(lost.uav_id)
-        return accounting.result(_formation(self).simTimeInterval)
+        return accounting.result(_formation(self).simTimeInterval, tuple(self.plan.tot_targets), self.plan.tot_time_s)
 
     def _arrays(self, states):
         from swarm_msgs.msg import UavState
@@ -428,7 +428,7 @@ def _finish_time_plot(fig, axes, title, path):
 def result_dict(msg) -> dict:
     """A MissionResult message as outcome.Accounting.result() gives it."""
     fields = ("target_radius_m", "all_targets_reached", "targets_total", "targets_reached", "uavs_total",
-              "uavs_home", "uavs_lost")
+              "uavs_home", "uavs_lost", "tot_arrival_spread_s", "tot_arrival_error_s")
     out = {k: getattr(msg, k) for k in fields}
     out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",
                                                   "uavs", "closest_m")} for t in msg.targets]

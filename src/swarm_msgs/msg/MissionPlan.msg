@@ -12,3 +12,9 @@ float64 total_risk                  # sum of route risks
 uint32 generations                  # router generations run
 float64 cache_hit_rate              # triplet cache hits / lookups over the run, [0, 1]
 TripletFront[] fronts               # the Pareto archive of each triplet in `triplets`, same order
+float64 target_radius_m             # a target is reached when a UAV of its sub-swarm passes this near, metres
+# Time on target (thesis 7.2): the first UAVs of the sub-swarms serving tot_targets arrive
+# together (tot_time_s NaN) or at tot_time_s; every agent times its sub-swarm's reference by
+# the same rule (airspeed within the envelope, then a path stretch before the target).
+uint32[] tot_targets                # target ids, at most one per route
+float64 tot_time_s                  # sim time, s, or NaN for a simultaneous arrival

@@ -174,7 +174,7 @@ def test_the_formation_centre_flies_over_a_target_waypoint_it_would_otherwise_ro
     rounded = closest(None)
     over = closest([[False, True, False, False]])
     assert rounded > 25.0 and over < 7.0, (rounded, over)     # a tick is 12.5 m of flight
-    with pytest.raises(SwarmInputError, match="3 fly-over flags for 4 waypoints"):
+    with pytest.raises(SwarmInputError, match="3 waypoint flags for 4 waypoints"):
         build_swarm(f, [route], fly_over=[[False, True, False]])
 
 

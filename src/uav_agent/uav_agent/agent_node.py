@@ -179,10 +179,10 @@ class AgentHost(Node):
         formation = formation_from_dict(
             {name: self.get_parameter(name).value for name in FORMATION_FIELDS},
             where=f"{self.get_name()} parameters")
-        routes, sizes, fly_over = self._routes(p)
+        routes, sizes, fly_over, timing = self._routes(p)
         terrain = self._terrain(p["terrain_service"], p["terrain_timeout"])
         t0 = time.perf_counter()
-        self.setup = build_swarm(formation, routes, terrain, sizes, fly_over)
+        self.setup = build_swarm(formation, routes, terrain, sizes, fly_over, timing)
         warm_up(self.setup)
         n = self.setup.num_uavs
         if single:
@@ -200,6 +200,12 @@ class AgentHost(Node):
                                  context=self.context) for u in self.uavs]
         self.exit_at_end = p["exit_at_end"]
         self.create_timer(1.0, self._check_stalls)
+        t = self.setup.timing
+        if t is not None and t.planned_s:
+            self.get_logger().info(
+                f"time on target at {t.goal_s:.1f} s: cruise " + ", ".join(
+                    f"sub-swarm {s} {t.cruise[s]:.1f} m/s" + (f" + stretch {t.stretch_m[s]:.0f} m" if s in t.stretch_m
+                                                              else "") for s in sorted(t.planned_s)))
         self.get_logger().info(
             f"flying UAVs {self.uavs[0]}..{self.uavs[-1]} of {n} in {len(self.setup.route_len)} "
             f"sub-swarms ({'terrain following' if terrain is not None else 'flat ground'}); "
@@ -207,7 +213,7 @@ class AgentHost(Node):
 
     def _routes(self, p):
         if p["routes_file"]:
-            return load_routes(p["routes_file"]) + (None,)
+            return load_routes(p["routes_file"]) + (None, None)
         plans = []
         sub = self.create_subscription(MissionPlan, p["plan_topic"], plans.append, LATCHED_QOS)
         self.get_logger().info(f"waiting for the mission plan on {p['plan_topic']}")

@@ -249,6 +249,36 @@ def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
         ref[t, m.R_FLOOR] = floor
 
 
+def sub_swarm_reference(f, route, fly_over, body, cruise):
+    """The reference of one sub-swarm (slot rules): (table, end tick, fore, lane). Its
+    designed slots are its sausage rows about their centre, and the formation turns about
+    that centre row on the route: fore-aft offsets from the middle of the sub-swarm, lateral
+    ones as the lattice has them (the sub-swarms' lattices keep meshing where they fly one
+    after another). The reference starts as far behind the depot, along the first leg, as
+    the centre lies behind the lead row, and flies at airspeed `cruise` (m/s) with the turn
+    limits of the rigid formation at that speed. f: the Formation."""
+    dt = f.simTimeInterval
+    low, high = f.airspeed_range()
+    margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * math.hypot(f.windEast, f.windNorth)
+    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+    fore, lane = body[:, 0] - centre, body[:, 1].copy()
+    kappa_max, kappa_rate = turn_limits(fore, lane, cruise, low + margin, high - margin,
+                                        math.radians(f.maxBank), f.maxAccel)
+    first = route[1] - route[0]
+    first = first / np.hypot(*first)
+    behind = max(-centre, 0.0)
+    points = route if behind < 1.0 else np.vstack([route[0] - behind * first, route])
+    over = fly_over if behind < 1.0 else np.concatenate([[False], fly_over])
+    length = float(np.hypot(*np.diff(points, axis=0).T).sum())
+    beyond = float(fore.max() - fore.min()) + 2000.0
+    max_ticks = int((length + beyond) / (0.5 * cruise) / dt) + 10
+    table, last_leg = fly_reference(np.ascontiguousarray(points), np.ascontiguousarray(over, dtype=np.bool_),
+                                    math.radians(f.flyOverAngle), kappa_max, kappa_rate, cruise, f.windEast,
+                                    f.windNorth, dt, beyond, max_ticks)
+    last = route[-1] - route[-2]
+    return table, end_tick(table, last_leg, route[-1], last / np.hypot(*last), fore), fore, lane
+
+
 def end_tick(ref, last_leg, end_xy, last_dir, fore):
     """First tick (on the last leg) at which every slot of the sub-swarm has passed the
     route's end plane."""

@@ -6,6 +6,7 @@ from . import model as m
 from . import state_codec
 from .agent import NeighbourState
 from .formation import SwarmInputError
+from .timing import Timing
 
 MODE_OF_STATUS = {m.STATUS_RETURNING: UavState.MODE_RETURNING, m.STATUS_FINISHED: UavState.MODE_FINISHED}
 
@@ -43,27 +44,34 @@ def message_view(msg: UavState) -> NeighbourState:
 
 
 def routes_from_plan(plan):
-    """(routes, sizes, fly_over) of a MissionPlan: one waypoint list per sub-swarm route, and
-    per route a flag per waypoint, True at the waypoints that serve a target."""
+    """(routes, sizes, fly_over, timing) of a MissionPlan: one waypoint list per sub-swarm
+    route; per route a flag per waypoint, True at the waypoints that serve a target; and the
+    plan's time on target (timing.Timing, None without one)."""
     if not plan.routes:
         raise SwarmInputError(f"mission plan '{plan.mission_name}' has no routes")
     depot = (plan.depot.x, plan.depot.y)
-    routes, fly_over = [], []
+    routes, fly_over, timed = [], [], []
+    tot = set(plan.tot_targets)
     for r in plan.routes:
         points = [(w.position.x, w.position.y) for w in r.waypoints]
         over = [w.target_id != Waypoint.TARGET_NONE for w in r.waypoints]
+        on_time = [w.target_id in tot for w in r.waypoints]
         # every sub-swarm takes off from and returns to the mission's depot itself (the
         # planner's paths start and end at the centre of the depot's cell)
         if not points or np.hypot(points[0][0] - depot[0], points[0][1] - depot[1]) > 1.0:
             points.insert(0, depot)
             over.insert(0, False)
+            on_time.insert(0, False)
         if np.hypot(points[-1][0] - depot[0], points[-1][1] - depot[1]) > 1.0:
             points.append(depot)
             over.append(False)
+            on_time.append(False)
         routes.append(points)
         fly_over.append(over)
+        timed.append(on_time)
     sizes = [int(r.num_uavs) for r in plan.routes]
-    return routes, sizes, fly_over
+    timing = Timing(timed, plan.tot_time_s, plan.target_radius_m) if tot else None
+    return routes, sizes, fly_over, timing
 
 
 def elevation_from_response(response):

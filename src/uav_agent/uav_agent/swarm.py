@@ -10,7 +10,8 @@ import numpy as np
 
 from . import model as m
 from .formation import Formation, Layout, SwarmInputError, layout
-from .reference import deconflict, end_tick, fly_reference, formation_floor, share_floors, turn_limits
+from .reference import deconflict, formation_floor, share_floors, sub_swarm_reference
+from .timing import TimedRoutes, Timing, time_routes
 
 
 @dataclass
@@ -30,6 +31,7 @@ class SwarmSetup:
     ref_len: np.ndarray         # (sub-swarms,) rows of each table
     conflicts: list             # (sub-swarm, sub-swarm, ticks) deconflicted by altitude bands
     band_levels: list           # altitude band level of each sub-swarm (0 = set altitude)
+    timing: TimedRoutes = None  # time on target: each sub-swarm's cruise, stretch, planned arrival
 
     @property
     def num_uavs(self) -> int:
@@ -48,9 +50,9 @@ class SwarmSetup:
         return self.refs[s, : self.ref_len[s]]
 
 
-def clean_route(points, where: str, fly_over=None):
+def clean_route(points, where: str, *flags):
     """(m, 2) float array of a route without repeated points; at least two waypoints. With
-    fly_over (a flag per given point), also the flags of the points kept (a dropped repeat
+    flag lists (a flag per given point), also the flags of the points kept (a dropped repeat
     passes its flag to the point it repeats)."""
     try:
         xy = np.asarray(points, dtype=float).reshape(-1, 2) if len(points) else np.zeros((0, 2))
@@ -62,26 +64,33 @@ def clean_route(points, where: str, fly_over=None):
     keep[1:] = np.hypot(*(xy[1:] - xy[:-1]).T) > 1e-6
     if len(xy[keep]) < 2:
         raise SwarmInputError(f"{where}: a route needs at least two distinct waypoints")
-    if fly_over is None:
+    if not flags:
         return xy[keep]
-    if len(fly_over) != len(xy):
-        raise SwarmInputError(f"{where}: {len(fly_over)} fly-over flags for {len(xy)} waypoints")
-    flags = np.logical_or.reduceat(np.asarray(fly_over, dtype=bool), np.flatnonzero(keep))
-    return xy[keep], flags
+    kept = []
+    for f in flags:
+        if len(f) != len(xy):
+            raise SwarmInputError(f"{where}: {len(f)} waypoint flags for {len(xy)} waypoints")
+        kept.append(np.logical_or.reduceat(np.asarray(f, dtype=bool), np.flatnonzero(keep)))
+    return (xy[keep], *kept)
 
 
-def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_over=None) -> SwarmSetup:
+def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_over=None,
+                timing=None) -> SwarmSetup:
     """routes_xy: one waypoint list per sub-swarm, all starting at the depot; terrain: None
     (flat) or (elevation array, Grid); sizes: UAVs per sub-swarm (default percentPath);
     fly_over: per route a flag per waypoint, True where the formation's centre must pass over
-    the waypoint itself (a target) rather than round it (slot rules)."""
+    the waypoint itself (a target) rather than round it (slot rules); timing: a
+    timing.Timing (time on target, slot rules)."""
     formation.validate()
-    if fly_over is None:
-        fly_over = [np.zeros(len(r), dtype=bool) for r in routes_xy]
-    if len(fly_over) != len(routes_xy):
-        raise SwarmInputError(f"fly-over flags for {len(fly_over)} routes, but {len(routes_xy)} routes")
-    cleaned = [clean_route(r, f"route of sub-swarm {i}", f) for i, (r, f) in enumerate(zip(routes_xy, fly_over))]
-    routes_xy, fly_over = [c[0] for c in cleaned], [c[1] for c in cleaned]
+    none = [np.zeros(len(r), dtype=bool) for r in routes_xy]
+    fly_over = none if fly_over is None else fly_over
+    timed = none if timing is None else timing.targets
+    for name, flags in (("fly-over", fly_over), ("timed-target", timed)):
+        if len(flags) != len(routes_xy):
+            raise SwarmInputError(f"{name} flags for {len(flags)} routes, but {len(routes_xy)} routes")
+    cleaned = [clean_route(r, f"route of sub-swarm {i}", f, t)
+               for i, (r, f, t) in enumerate(zip(routes_xy, fly_over, timed))]
+    routes_xy, fly_over, timed = [c[0] for c in cleaned], [c[1] for c in cleaned], [c[2] for c in cleaned]
     if sizes is None:
         if len(formation.percentPath) != len(routes_xy):
             raise SwarmInputError(f"percentPath has {len(formation.percentPath)} shares but there "
@@ -99,6 +108,11 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_o
     elevation = (np.ascontiguousarray(terrain[0], dtype=np.float64) if terrain is not None
                  else np.zeros((1, 1)))
     lay = layout(formation, sizes)
+    if any(t.any() for t in timed) and not formation.slot_rules:
+        raise SwarmInputError("time on target needs rules: slot (the thesis rules have no reference to time)")
+    timed_routes = time_routes(formation, routes_xy, fly_over, [subswarm_body(lay, s) for s in range(len(routes_xy))],
+                               Timing(timed, *((timing.at, timing.radius_m) if timing else ())))
+    routes_xy, fly_over, cruise = timed_routes.routes, timed_routes.fly_over, timed_routes.cruise
     turn = math.radians(formation.turnAngle)
     table = np.zeros((len(routes_xy), max(len(r) for r in routes_xy), 3))
     for i, r in enumerate(routes_xy):
@@ -109,7 +123,7 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_o
     n = int(sum(sizes))
     states = np.zeros((n, m.STATE_SIZE))
     if formation.slot_rules:
-        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, fly_over, lay,
+        refs, ref_len, conflicts, levels = _slot_start(formation, params, routes_xy, fly_over, cruise, lay,
                                                        states, elevation)
     else:
         refs, ref_len, conflicts, levels = np.zeros((len(sizes), 1, m.REF_SIZE)), np.ones(
@@ -127,7 +141,7 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_o
                                                  formation.sameSubswarmNeighbours, params)
     carried = gather_positions(states, nb_ids, nb_count)
     return SwarmSetup(formation, params, lay, table, route_len, elevation, states, nb_ids,
-                      nb_req, nb_count, carried, refs, ref_len, conflicts, levels)
+                      nb_req, nb_count, carried, refs, ref_len, conflicts, levels, timed_routes)
 
 
 def _sausage_start(formation, routes_xy, lay, states):
@@ -146,43 +160,25 @@ def _sausage_start(formation, routes_xy, lay, states):
     states[:, m.LANE] = lay.lane
 
 
-def _slot_start(formation, params, routes_xy, fly_over, lay, states, elevation):
-    """Slot rules: each sub-swarm's designed slots are its sausage rows about their centre;
-    its reference starts as far behind the depot, along its own first leg, as its centre
-    lies behind the lead row, so the sub-swarms pass the depot in the sausage's order, each
-    already on its own route. Fills the initial states (the UAVs in their slots, flying the
-    slot's velocity, at the set altitude over the formation's floor); returns the reference
-    tables and the deconfliction."""
+def subswarm_body(lay, s):
+    """Designed slot offsets (body frame, m) of sub-swarm s's members."""
+    members = np.flatnonzero(lay.subswarm == s)
+    return lay.body[members] if len(members) else np.zeros((1, 3))
+
+
+def _slot_start(formation, params, routes_xy, fly_over, cruise, lay, states, elevation):
+    """Slot rules: each sub-swarm flies its reference (reference.sub_swarm_reference) at its
+    cruise airspeed; the references start behind the depot along each sub-swarm's first leg,
+    so the sub-swarms pass the depot in the sausage's order, each already on its own route.
+    Fills the initial states (the UAVs in their slots, flying the slot's velocity, at the set
+    altitude over the formation's floor); returns the reference tables and the deconfliction."""
     f = formation
     dt = f.simTimeInterval
-    low, high = f.airspeed_range()
-    wind = math.hypot(f.windEast, f.windNorth)
-    margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * wind
     tables, slots, ends = [], [], []
     for s, (route, over) in enumerate(zip(routes_xy, fly_over)):
         members = np.flatnonzero(lay.subswarm == s)
-        body = lay.body[members] if len(members) else np.zeros((1, 3))
-        # The formation turns about its centre row on the route: fore-aft offsets from the
-        # middle of the sub-swarm, lateral ones as the lattice has them (the sub-swarms'
-        # lattices keep meshing where they fly one after another).
-        centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-        fore, lane = body[:, 0] - centre, body[:, 1].copy()
-        kappa_max, kappa_rate = turn_limits(fore, lane, f.uavSpeed, low + margin, high - margin,
-                                            math.radians(f.maxBank), f.maxAccel)
-        first = route[1] - route[0]
-        first = first / np.hypot(*first)
-        behind = max(-centre, 0.0)
-        points = route if behind < 1.0 else np.vstack([route[0] - behind * first, route])
-        over = over if behind < 1.0 else np.concatenate([[False], over])
-        length = float(np.hypot(*np.diff(points, axis=0).T).sum())
-        beyond = float(fore.max() - fore.min()) + 2000.0
-        max_ticks = int((length + beyond) / (0.5 * f.uavSpeed) / dt) + 10
-        table, last_leg = fly_reference(np.ascontiguousarray(points), np.ascontiguousarray(over),
-                                        math.radians(f.flyOverAngle),
-                              kappa_max, kappa_rate, f.uavSpeed, f.windEast, f.windNorth, dt,
-                              beyond, max_ticks)
-        last = route[-1] - route[-2]
-        ends.append(end_tick(table, last_leg, route[-1], last / np.hypot(*last), fore))
+        table, end, fore, lane = sub_swarm_reference(f, route, over, subswarm_body(lay, s), cruise[s])
+        ends.append(end)
         tables.append(table)
         slots.append((fore, lane))
         if len(members):
