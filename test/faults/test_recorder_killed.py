@@ -34,7 +34,14 @@ def test_killed_recorder_leaves_a_readable_bag(tmp_path):
                 pub.publish(Tick(tick=tick, step_s=0.5, window=1))
                 published += 1
                 rclpy.spin_once(node, timeout_sec=0.01)
-            time.sleep(1.5)                               # at least one flush after the last tick
+            # kill on the recorder's own progress: once its bag has grown after the last tick
+            # (a chunk flushed), not after a wall-clock sleep
+            mcap = next(p for p in (tmp_path / "killed").iterdir() if p.suffix == ".mcap")
+            size = mcap.stat().st_size
+            deadline = time.monotonic() + 30.0
+            while mcap.stat().st_size <= size and time.monotonic() < deadline:
+                rclpy.spin_once(node, timeout_sec=0.05)
+            assert mcap.stat().st_size > size, "the recorder flushed nothing after the last tick"
             recorder.kill()                               # SIGKILL: no close, no metadata.yaml
             node.destroy_node()
             rclpy.try_shutdown()
