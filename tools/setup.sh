@@ -63,6 +63,10 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
     | sha256sum | cut -c1-16)
   if [[ "$(cat "$STAMPS/kernels" 2>/dev/null)" != "$kernel_hash" ]]; then
     find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
+    # compile them now, once, rather than in every node of the first mission
+    echo "setup: compiling the numba kernels (about a minute)"
+    (set +u; source tools/env.sh; python tools/warm_kernels.py) || {
+      echo "setup: compiling the kernels failed" >&2; exit 1; }
     echo "$kernel_hash" > "$STAMPS/kernels"
   fi
   echo "$src_hash" > "$STAMPS/build"
