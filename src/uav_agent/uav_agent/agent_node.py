@@ -1,8 +1,9 @@
 """UAV agent nodes and the agent host.
 
-Each agent is one node, /swarm/uav_<id>, holding one UAV: it subscribes to /swarm/tick,
-publishes /swarm/uav_<id>/state and /swarm/ack, and subscribes ONLY to the state topics of
-its current neighbours (at most 13), re-subscribing when its neighbourhood changes.
+Each agent is one node, /swarm/uav_<id>, holding one UAV: it is stepped by /swarm/tick (the
+process's host node takes each tick once and hands it to its agents), publishes
+/swarm/uav_<id>/state and /swarm/ack, and subscribes ONLY to the state topics of its
+neighbours (at most 13; a neighbour it dropped keeps its subscription while there is room).
 
 `agent_host` runs K agent nodes in one process (like a component container): the host node
 (`agent_host`, parameters from config/formation.yaml) loads the routes (a file, or the
@@ -74,7 +75,6 @@ class AgentNode(Node):
         self.waiting_since = None            # when the pending step started waiting for states
         self.ended = False
         self.mode = Tick.MODE_SYNC
-        self.create_subscription(Tick, "/swarm/tick", self.on_tick, TICK_QOS)
         self._reconcile()
         self._publish(core.current())
         self._ack(0, 0)                             # ready
@@ -199,6 +199,9 @@ class AgentHost(Node):
         self.agents = [AgentNode(AgentCore(u, self.setup, neighbour_state), p["history_depth"], n,
                                  context=self.context) for u in self.uavs]
         self.exit_at_end = p["exit_at_end"]
+        # one /swarm/tick subscription per process, handed to each of its agents: 160 agents
+        # each taking every tick from DDS cost 160 deliveries per step
+        self.create_subscription(Tick, "/swarm/tick", self._on_tick, TICK_QOS)
         self.create_timer(1.0, self._check_stalls)
         t = self.setup.timing
         if t is not None and t.planned_s:
@@ -233,6 +236,10 @@ class AgentHost(Node):
             return elevation_from_response(fetch_terrain(self, service, timeout))
         except TerrainInputError as exc:
             raise SwarmInputError(str(exc)) from None
+
+    def _on_tick(self, msg):
+        for agent in self.agents:
+            agent.on_tick(msg)
 
     def _check_stalls(self):
         now = time.monotonic()
