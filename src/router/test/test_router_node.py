@@ -37,17 +37,29 @@ router: {population: 6, generations: 3, seed: 2}
 """
 
 
-def test_plan_completes_when_a_planner_is_killed(tmp_path):
-    env = isolated_ros_env()
+def start_pool(tmp_path, env, planner_extras=([], [])):
+    """The terrain server and one planner per entry of planner_extras (extra arguments),
+    with the mission file written: the processes, terrain server first."""
     (tmp_path / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp_path / "cache")))
     (tmp_path / "mission.yaml").write_text(textwrap.dedent(MISSION))
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp_path / "terrain.yaml")],
                          env=env, log_path=str(tmp_path / "terrain.log"))]
-    for k in range(2):
-        planner_args = ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
-                        "-r", f"__node:=planner_{k}"]
-        procs.append(NodeProcess("path_planner", "planner", planner_args,
-                                 env=env, log_path=str(tmp_path / f"planner_{k}.log")))
+    for k, extra in enumerate(planner_extras):
+        procs.append(NodeProcess("path_planner", "planner", [
+            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"] + extra,
+            env=env, log_path=str(tmp_path / f"planner_{k}.log")))
+    return procs
+
+
+def start_router(tmp_path, env):
+    return NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
+                                            "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
+                       env=env, log_path=str(tmp_path / "router.log"))
+
+
+def test_plan_completes_when_a_planner_is_killed(tmp_path):
+    env = isolated_ros_env()
+    procs = start_pool(tmp_path, env)
     with in_ros_env(env):
         rclpy.init()
         node = rclpy.create_node("router_test")
@@ -55,9 +67,7 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
         try:
             for p in procs[1:]:
                 assert p.wait_for_log("ready:", timeout=300), p.log_text()
-            router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
-                                                      "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
-                                 env=env, log_path=str(tmp_path / "router.log"))
+            router = start_router(tmp_path, env)
             for _ in range(3000):                           # until planner_1 has solved a goal
                 if "job " in procs[2].log_text() or not router.alive():
                     break
@@ -94,20 +104,11 @@ def test_plan_completes_when_a_planner_is_killed(tmp_path):
 
 def test_the_router_refuses_a_pool_whose_planners_disagree(tmp_path):
     env = isolated_ros_env()
-    (tmp_path / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp_path / "cache")))
-    (tmp_path / "mission.yaml").write_text(textwrap.dedent(MISSION))
-    procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp_path / "terrain.yaml")],
-                         env=env, log_path=str(tmp_path / "terrain.log"))]
-    for k, extra in enumerate(([], ["-p", "population:=40"])):
-        procs.append(NodeProcess("path_planner", "planner", [
-            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"] + extra,
-            env=env, log_path=str(tmp_path / f"planner_{k}.log")))
+    procs = start_pool(tmp_path, env, ([], ["-p", "population:=40"]))
     try:
         for p in procs[1:]:
             assert p.wait_for_log("ready:", timeout=300), p.log_text()
-        router = NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
-                                                  "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
-                             env=env, log_path=str(tmp_path / "router.log"))
+        router = start_router(tmp_path, env)
         procs.append(router)
         assert router.proc.wait(timeout=120) == 2
         log = router.log_text()
