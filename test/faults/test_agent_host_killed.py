@@ -19,28 +19,36 @@ FORMATION = os.path.join(ROOT, "config", "formation.yaml")
 KILL_AT_TICK = 40            # 20 s of sim time: after the split, long before the end (800)
 
 
-def wait_for_tick(env, tick, timeout):
-    """Whether /swarm/tick reached `tick` within `timeout` wall seconds."""
-    import rclpy
-    from sim_clock.qos import TICK_QOS
-    from swarm_msgs.msg import Tick
-    seen = []
-    with in_ros_env(env):
+class TickWatch:
+    """Follows /swarm/tick from before the clock starts (a simulation may now run its 400 s
+    in about a second: a watcher started after the start would miss it)."""
+
+    def __init__(self, env):
+        import rclpy
+        from sim_clock.qos import TICK_QOS
+        from swarm_msgs.msg import Tick
+        self.rclpy, self.seen = rclpy, []
+        self.env = in_ros_env(env)
+        self.env.__enter__()
         rclpy.init()
-        try:
-            node = rclpy.create_node("fault_injector")
-            node.create_subscription(Tick, "/swarm/tick", lambda m: seen.append(m.tick), TICK_QOS)
-            deadline = time.monotonic() + timeout
-            while not (seen and seen[-1] >= tick) and time.monotonic() < deadline:
-                rclpy.spin_once(node, timeout_sec=0.01)
-            node.destroy_node()
-        finally:
-            rclpy.try_shutdown()
-    return bool(seen) and seen[-1] >= tick
+        self.node = rclpy.create_node("fault_injector")
+        self.node.create_subscription(Tick, "/swarm/tick", lambda m: self.seen.append(m.tick), TICK_QOS)
+
+    def wait_for(self, tick, timeout):
+        """Whether /swarm/tick reached `tick` within `timeout` wall seconds."""
+        deadline = time.monotonic() + timeout
+        while not (self.seen and self.seen[-1] >= tick) and time.monotonic() < deadline:
+            self.rclpy.spin_once(self.node, timeout_sec=0.005)
+        return bool(self.seen) and self.seen[-1] >= tick
+
+    def close(self):
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+        self.env.__exit__(None, None, None)
 
 
 def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
-    routes = thesis_routes(trunk_m=400.0, leg_m=600.0, legs=4)
+    routes = thesis_routes(trunk_m=400.0, leg_m=900.0, legs=8)
     (tmp_path / "routes.yaml").write_text(yaml.safe_dump({"routes": [
         {"waypoints": r.tolist(), "num_uavs": n} for r, n in zip(routes, [8, 3, 3, 3, 3])]}))
     env = isolated_ros_env()
@@ -49,20 +57,20 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=lost"], env=env,
         log_path=str(tmp_path / "recorder.log"))
     assert recorder.wait_for_log("recording to", 30.0)
-    clock = NodeProcess("sim_clock", "sim_clock", common + [
-        "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
-        "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))
     hosts = [NodeProcess("uav_agent", "agent_host", common + [
         "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
         "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
         env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
+    watch = TickWatch(env)
+    clock = NodeProcess("sim_clock", "sim_clock", common + [
+        "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
+        "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))
     try:
-        assert clock.wait_for_log("simulation starts", 120.0), clock.log_text()
         # inject on the simulation's own progress (a tick), never after a wall-clock sleep
-        assert wait_for_tick(env, KILL_AT_TICK, 120.0), clock.log_text()[-2000:]
-        assert clock.alive() and "simulation ended" not in clock.log_text()
+        assert watch.wait_for(KILL_AT_TICK, 180.0), clock.log_text()[-2000:]
         killed_at = time.monotonic()
         hosts[1].kill()
+        assert "simulation ended" not in clock.log_text(), "the run ended before the fault"
         assert clock.wait_for_log("lost at tick", 30.0), clock.log_text()[-2000:]
         declared_after = time.monotonic() - killed_at
         clock.proc.wait(timeout=180)
@@ -70,6 +78,7 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
         hosts[0].proc.wait(timeout=30)
         assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
     finally:
+        watch.close()
         for p in [recorder, clock] + hosts:
             p.stop()
     summary = json.loads(re.search(r"simulation ended: (\{.*\})", clock.log_text()).group(1))
