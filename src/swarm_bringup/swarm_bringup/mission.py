@@ -119,6 +119,12 @@ class Graph:
             print(f"mission: stopped {p.name} (pid {p.pid}, exit {code})", flush=True)
 
 
+def _recording_states(node, num_uavs) -> bool:
+    """Whether the recorder has subscribed to the state topic of every UAV."""
+    return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(f"/swarm/uav_{u}/state"))
+               for u in range(num_uavs))
+
+
 def merged_formation_file(base, overrides, path) -> str:
     """Write `base` (a ros__parameters file) with `overrides` applied to `path`."""
     with open(base) as handle:
@@ -222,15 +228,20 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     num_uavs = sum(r.num_uavs for r in plan.routes)
     t_sim = time.monotonic()
     common = ["--ros-args", "--params-file", formation_file]
-    clock = graph.start("sim_clock", "sim_clock", common + [
-        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
-        "-p", f"schedule:={schedule}"])
     hosts = []
     per = -(-num_uavs // args.hosts)
     for k, first in enumerate(range(0, num_uavs, per)):
         hosts.append(graph.start("uav_agent", "agent_host", common + [
             "-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}",
             "-p", f"num_agents:={min(per, num_uavs - first)}"], name=f"agent_host_{k}"))
+    # The clock starts only once the recorder takes every UAV's states: a run of a few
+    # seconds would otherwise be over, and its early states beyond the writers' history,
+    # before the recorder's discovery had subscribed (the agents' ready acks are latched).
+    graph.spin_until(lambda: _recording_states(graph.node, num_uavs), "recorder (subscribing to every UAV's state)",
+                     120.0, allowed_exits=())
+    clock = graph.start("sim_clock", "sim_clock", common + [
+        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
+        "-p", f"schedule:={schedule}"])
     finished = [clock] + hosts + [recorder]
     graph.spin_until(lambda: not clock.alive(), "simulation", args.timeout, allowed_exits=finished)
     if clock.proc.returncode != 0:
