@@ -86,6 +86,11 @@ class Formation:
         low = max(self.minSpeed, 1.2 * self.stallSpeed) if self.fixed_wing else self.minSpeed
         return low, self.maxSpeed
 
+    def turn_speed_margin(self):
+        """m/s of the airspeed envelope a formation's turns keep free, at each end: the set
+        margin, two gust amplitudes and 30 % of the steady wind."""
+        return self.turnSpeedMargin + 2.0 * self.gustAmplitude + 0.3 * math.hypot(self.windEast, self.windNorth)
+
     @property
     def b(self) -> float:
         """The separation b of 3.5.2: lateral and fore-aft distance of co-planar members."""

@@ -259,7 +259,7 @@ def sub_swarm_reference(f, route, fly_over, body, cruise):
     limits of the rigid formation at that speed. f: the Formation."""
     dt = f.simTimeInterval
     low, high = f.airspeed_range()
-    margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * math.hypot(f.windEast, f.windNorth)
+    margin = f.turn_speed_margin()
     centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
     fore, lane = body[:, 0] - centre, body[:, 1].copy()
     kappa_max, kappa_rate = turn_limits(fore, lane, cruise, low + margin, high - margin,

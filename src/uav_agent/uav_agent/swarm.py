@@ -111,7 +111,7 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_o
     if any(t.any() for t in timed) and not formation.slot_rules:
         raise SwarmInputError("time on target needs rules: slot (the thesis rules have no reference to time)")
     timed_routes = time_routes(formation, routes_xy, fly_over, [subswarm_body(lay, s) for s in range(len(routes_xy))],
-                               Timing(timed, *((timing.at, timing.radius_m) if timing else ())))
+                               Timing(timed, timing.at, timing.radius_m) if timing else Timing(timed))
     routes_xy, fly_over, cruise = timed_routes.routes, timed_routes.fly_over, timed_routes.cruise
     turn = math.radians(formation.turnAngle)
     table = np.zeros((len(routes_xy), max(len(r) for r in routes_xy), 3))

@@ -40,7 +40,7 @@ def cruise_range(f):
     """(slowest, fastest) airspeed a timed sub-swarm's reference may fly, m/s: within
     SPEED_BAND of uavSpeed and inside the envelope less the turn margin."""
     low, high = f.airspeed_range()
-    margin = f.turnSpeedMargin + 2.0 * f.gustAmplitude + 0.3 * math.hypot(f.windEast, f.windNorth)
+    margin = f.turn_speed_margin()
     return (max(f.uavSpeed * (1.0 - SPEED_BAND), low + 2.0 * margin),
             min(f.uavSpeed * (1.0 + SPEED_BAND), high - 2.0 * margin))
 
