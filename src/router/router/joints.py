@@ -46,14 +46,14 @@ def route_joints(where):
 def joint_violations(rule, waypoints, joints):
     """The joints (waypoint indices) whose turn breaks the limit, checked in cells."""
     cells = _cells(rule, waypoints)
-    bad = []
-    for j in joints:
-        lo, hi = max(0, j - 1), min(len(cells), j + 2)
-        window = np.ascontiguousarray(cells[lo:hi])
-        v = first_violation(window, len(window), rule.turn_limit, 0.0, rule.grid.rows, rule.grid.cols)
-        if v >= 0 and lo + v == j:
-            bad.append(j)
-    return bad
+    return [j for j in joints if _turns_too_sharply(rule, cells, j)]
+
+
+def _turns_too_sharply(rule, cells, j):
+    lo, hi = max(0, j - 1), min(len(cells), j + 2)
+    window = np.ascontiguousarray(cells[lo:hi])
+    v = first_violation(window, len(window), rule.turn_limit, 0.0, rule.grid.rows, rule.grid.cols)
+    return v >= 0 and lo + v == j
 
 
 def repair_joints(rule, waypoints, where, joints):
@@ -69,9 +69,9 @@ def repair_joints(rule, waypoints, where, joints):
     room = ROOM_OCTAGONS * 3 * scale           # cells: the octagon is 3 x scale wide
     for k in range(len(joints)):
         j = joints[k]
-        if not joint_violations(rule, waypoints, [j]):
-            continue
         cells = _cells(rule, waypoints)
+        if not _turns_too_sharply(rule, cells, j):
+            continue
         before = max([0] + [t for t in where if t < j])
         after = min([len(waypoints) - 1] + [t for t in where if t > j])
         a, b = j - 1, j + 1

@@ -12,10 +12,15 @@ def evolve_with_triplets(gvr, cache, buy, generations, progress=None):
     """`buy(keys)` solves the triplet keys and puts them into `cache`. Returns the best
     Solution (true triplet cost) and the history [(generation, best cost)]."""
     t0 = time.perf_counter()
+
+    def fitness(routes):
+        """The true triplet cost, plus the GA's penalty for a fleet the repair could not meet."""
+        return routes_cost(routes, cache) + gvr.fleet_penalty(routes)
+
     pop = [gvr.make(gvr.random_solution()) for _ in range(gvr.s.population)]
     buy(missing([p.routes for p in pop], cache))
     for p in pop:
-        p.cost = routes_cost(p.routes, cache) + gvr.fleet_penalty(p.routes)
+        p.cost = fitness(p.routes)
     pop.sort(key=lambda s: s.cost)
     history = [(0, pop[0].cost)]
     for g in range(1, generations + 1):
@@ -27,7 +32,7 @@ def evolve_with_triplets(gvr, cache, buy, generations, progress=None):
         need = missing([c.routes for c in children], cache)
         buy(need)
         for c in children:
-            c.cost = routes_cost(c.routes, cache) + gvr.fleet_penalty(c.routes)
+            c.cost = fitness(c.routes)
         merged = {tuple(tuple(r) for r in sorted(s.routes)): s for s in pop + children}
         pop = sorted(merged.values(), key=lambda s: s.cost)[:gvr.s.population]
         history.append((g, pop[0].cost))

@@ -102,8 +102,9 @@ def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None, timed=(
     if len(routes) > len(subswarm_uavs):
         raise MissionError(f"the router found {len(routes)} routes but the mission has {len(subswarm_uavs)} "
                            "sub-swarms (subswarm_uavs): raise vehicles.capacity or add sub-swarms")
+    timed = set(timed)
     for r in routes:
-        both = [int(t - 1) for t in r if int(t - 1) in set(timed)]
+        both = [int(t - 1) for t in r if int(t - 1) in timed]
         if len(both) > 1:
             raise MissionError(f"time on target: targets {both} ended up on one route (capacity lets a sub-swarm "
                                "serve them all); a sub-swarm can be timed to one target")
