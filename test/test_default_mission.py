@@ -9,7 +9,7 @@ import yaml
 from path_planner.config import load_planner_yaml
 from path_planner.problem import Surface
 from router.mission import load_mission
-from router.offline import route_mission
+from router.offline import route_mission, swarm_routes
 from swarm_bringup.outcome import MODE_FINISHED, Accounting
 from terrain_server.layers import load_or_compute
 from terrain_server.scenario import build_terrain, load_threats
@@ -35,14 +35,11 @@ def test_every_target_of_the_default_mission_is_reached_and_every_uav_comes_home
     assert len(plan.routes) <= len(mission.subswarm_uavs)
     assert sorted(t for r in plan.routes for t in r.target_ids) == list(range(len(mission.targets)))
 
-    depot = np.asarray(mission.depot, float)
-    routes = [[depot] + [p[:2] for p in r.waypoints] + [depot] for r in plan.routes]
-    fly_over = [[False] + [k in r.target_at for k in range(len(r.waypoints))] + [False] for r in plan.routes]
+    routes, sizes, fly_over = swarm_routes(plan, mission.depot)
     with open(mission_file) as handle:
         overrides = yaml.safe_load(handle)["simulation"]["formation"]
     formation = load_formation(os.path.join(ROOT, "config", "formation.yaml"), overrides)
-    setup = build_swarm(formation, routes, (terrain.elevation, terrain.grid), [r.num_uavs for r in plan.routes],
-                        fly_over)
+    setup = build_swarm(formation, routes, (terrain.elevation, terrain.grid), sizes, fly_over)
     result = run_batch(setup, 3600.0)
     ticks, position, _, alive, _ = result.track.arrays()
 

@@ -26,6 +26,12 @@ class Mission:
     tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
 
     @property
+    def fleet(self) -> dict:
+        """The Gvr's fleet constraints of this mission: one route per sub-swarm at most, the
+        timed targets on different routes (Gvr customer ids are target ids + 1)."""
+        return dict(max_routes=len(self.subswarm_uavs), apart=[t + 1 for t in self.tot_targets])
+
+    @property
     def points(self):
         """(n + 1, 2): the depot, then the targets; index = node id."""
         return np.vstack([np.asarray(self.depot, float)[None, :], self.targets])

@@ -13,30 +13,43 @@ from .plan import assemble_plan, goal_seed, unplannable_entry
 from .triplets import TripletCache
 
 
-def route_mission(mission, surface, grid, planner_settings, vehicle):
-    """(Plan, TripletCache) of `mission` (router.mission.Mission) on `surface` (the planner's
-    layers) and `grid` (terrain_server.grid.Grid), with the mission's router settings."""
-    points = mission.points
-    weights = Weights(**mission.weights)
-    seed = int(mission.router.get("seed", 1))
-    cache = TripletCache("", {})
-
+def triplet_buyer(surface, points, weights, vehicle, planner_settings, router_seed, cache):
+    """The GA's `buy(keys)` with the planner core in this process: each triplet planned with
+    the node's goal seed, stored as the node stores it (an unplannable one as the node does)."""
     def buy(keys):
         for key in keys:
             a, b, c = (tuple(points[i]) for i in key)
             try:
-                r = plan_triplet(surface, a, b, c, weights, vehicle, planner_settings, seed=goal_seed(seed, key))
+                r = plan_triplet(surface, a, b, c, weights, vehicle, planner_settings, seed=goal_seed(router_seed, key))
             except PlanningError:
                 cache.put(key, *unplannable_entry(points, key))
                 continue
             cache.put(key, r.full_cost, r.half_cost, [(w[0], w[1], 0.0) for w in r.chosen.waypoints],
-                      r.chosen.mid_index, r.cost, r.risk, r.half_risk,
-                      [(p.cost, p.risk) for p in r.pareto])
+                      r.chosen.mid_index, r.cost, r.risk, r.half_risk, [(p.cost, p.risk) for p in r.pareto])
+    return buy
 
+
+def route_mission(mission, surface, grid, planner_settings, vehicle):
+    """(Plan, TripletCache) of `mission` (router.mission.Mission) on `surface` (the planner's
+    layers) and `grid` (terrain_server.grid.Grid), with the mission's router settings."""
+    points = mission.points
+    seed = int(mission.router.get("seed", 1))
+    cache = TripletCache("", {})
+    buy = triplet_buyer(surface, points, Weights(**mission.weights), vehicle, planner_settings, seed, cache)
     gvr = Gvr(rounded_distances(points), mission.demand, mission.capacity,
-              GvrSettings(population=int(mission.router.get("population", 12))), seed=seed,
-              max_routes=len(mission.subswarm_uavs), apart=[t + 1 for t in mission.tot_targets])
+              GvrSettings(population=int(mission.router.get("population", 12))), seed=seed, **mission.fleet)
     best, _ = evolve_with_triplets(gvr, cache, buy, int(mission.router.get("generations", 15)))
     plan = assemble_plan(best.routes, cache, points, mission.subswarm_uavs,
                          JointRule(grid, vehicle.turn_limit, vehicle.min_leg), mission.tot_targets)
     return plan, cache
+
+
+def swarm_routes(plan, depot):
+    """(routes, sizes, fly_over) for uav_agent.swarm.build_swarm from a Plan, as the agents
+    take them from the MissionPlan (uav_agent.ros_io.routes_from_plan): each route from and
+    back to the depot itself, flown over at its targets."""
+    routes, fly_over = [], []
+    for r in plan.routes:
+        routes.append([tuple(depot)] + [tuple(p[:2]) for p in r.waypoints] + [tuple(depot)])
+        fly_over.append([False] + [k in r.target_at for k in range(len(r.waypoints))] + [False])
+    return routes, [r.num_uavs for r in plan.routes], fly_over

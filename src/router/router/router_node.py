@@ -83,7 +83,7 @@ class RouterNode(Node):
         self.prefetch_rng = np.random.default_rng(self.seed)
         self.asked = set()
         gvr = Gvr(D, m.demand, m.capacity, GvrSettings(population=self.population),
-                  seed=self.seed, max_routes=len(m.subswarm_uavs), apart=[t + 1 for t in m.tot_targets])
+                  seed=self.seed, **m.fleet)
         t0 = time.monotonic()
 
         def report(g, best, bought, hit_rate, elapsed):

@@ -27,6 +27,7 @@ from std_msgs.msg import ColorRGBA, Float64
 from swarm_msgs.msg import MissionPlan, MissionResult, TargetOutcome, Tick, UavLost, UavState, Waypoint
 from sim_clock.qos import LATCHED_QOS
 from uav_agent import state_codec
+from uav_agent.ros_io import state_record
 from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
@@ -152,12 +153,7 @@ class Recorder(Node):
     def _account(self, data):
         if self.accounting is None:
             return
-        rec = state_codec.read_record(data)
-        if rec is None:
-            m = deserialize_message(data, UavState)
-            rec = (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z,
-                   m.heading, m.subswarm_id, m.waypoint_index, m.mode)
-        uav, tick, epoch, x, y, _, _, subswarm, _, mode = rec
+        uav, tick, epoch, x, y, _, _, subswarm, _, mode = state_record(data)
         self.accounting.observe(uav, subswarm, tick, epoch, x, y, mode)
 
     def publish_result(self):

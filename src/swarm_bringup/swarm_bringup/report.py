@@ -36,8 +36,8 @@ class Recording:
 
     def __init__(self, bag_path):
         from rclpy.serialization import deserialize_message
-        from swarm_msgs.msg import MissionPlan, MissionResult, Tick, UavLost, UavState
-        from uav_agent import state_codec
+        from swarm_msgs.msg import MissionPlan, MissionResult, Tick, UavLost
+        from uav_agent.ros_io import state_record
         from visualization_msgs.msg import MarkerArray
 
         reader = open_reader(bag_path)
@@ -53,11 +53,7 @@ class Recording:
         for conn, stamp, data in reader.messages():
             topic = conn.topic
             if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
-                rec = state_codec.read_record(data)
-                if rec is None:
-                    m = deserialize_message(data, UavState)
-                    rec = (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z,
-                           m.heading, m.subswarm_id, m.waypoint_index, m.mode)
+                rec = state_record(data)
                 key = (rec[0], rec[1])
                 if key not in states or rec[2] >= states[key][2]:
                     states[key] = rec

@@ -43,6 +43,18 @@ def message_view(msg: UavState) -> NeighbourState:
     return NeighbourState((p.x, p.y, p.z), ids, pos)
 
 
+def state_record(data: bytes):
+    """(uav_id, tick, epoch, x, y, z, heading, subswarm_id, waypoint_index, mode) of a
+    serialised UavState: our layout read directly (state_codec), any other through rclpy."""
+    rec = state_codec.read_record(data)
+    if rec is not None:
+        return rec
+    from rclpy.serialization import deserialize_message
+    m = deserialize_message(data, UavState)
+    return (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z, m.heading, m.subswarm_id,
+            m.waypoint_index, m.mode)
+
+
 def routes_from_plan(plan):
     """(routes, sizes, fly_over, timing) of a MissionPlan: one waypoint list per sub-swarm
     route; per route a flag per waypoint, True at the waypoints that serve a target; and the
