@@ -6,7 +6,7 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target test-faults clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet test-faults clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -21,6 +21,7 @@ help:
 	@echo "make bench-swarm-scale  swarm scalability through the ROS graph and the batch engine (JSON last line)"
 	@echo "make bench-formation  slot rules vs the thesis' rules on 5 scenarios: formation measures (JSON last line)"
 	@echo "make bench-time-on-target  3 sub-swarms timed to their targets through the ROS graph (JSON last line)"
+	@echo "make bench-fleet    routes vs sub-swarms on 300 seeded random missions (JSON last line)"
 
 setup:
 	@bash tools/setup.sh
@@ -58,6 +59,9 @@ bench-formation: setup
 
 bench-time-on-target: setup
 	@$(RUN) python benchmarks/time_on_target
+
+bench-fleet: setup
+	@$(RUN) python benchmarks/fleet
 
 clean:
 	rm -rf build install log cache
