@@ -4,12 +4,11 @@ schedules; no agent ever holds more than 13 state subscriptions."""
 import math
 import os
 
-import numpy as np
 import pytest
 import yaml
 
 from sim_clock.protocol import FLAG_WAYPOINT_REACHED
-from swarm_bringup.swarm_graph import run_swarm_graph
+from swarm_bringup.swarm_graph import deviation_from_batch, run_swarm_graph
 from terrain_server.scenario import build_terrain
 from terrain_server.summary import settings_from_yaml
 from uav_agent.batch import run_batch
@@ -69,15 +68,7 @@ def test_graph_equals_batch(scenario, schedule):
                           overrides=list(OVERRIDES.items()),
                           terrain_params_file=str(scenario["terrain_file"]), timeout_s=240.0)
     batch = scenario["batch"]
-    worst = 0.0
-    missing = []
-    for tick, position in zip(batch.track.ticks, batch.track.position):
-        for uav in range(NUM_UAVS):
-            got = run.positions.get((uav, tick))
-            if got is None:
-                missing.append((uav, tick))
-                continue
-            worst = max(worst, float(np.abs(got - position[uav]).max()))
+    worst, missing = deviation_from_batch(run.positions, batch.track, NUM_UAVS)
     assert not missing, f"{len(missing)} states never seen, first {missing[:5]}"
     assert worst <= TOLERANCE_M, f"graph and batch differ by {worst} m"
     assert 0 < run.max_state_subscriptions <= 13

@@ -1,14 +1,15 @@
 """Two hosts: the planners in their own network namespace, joined to the default one by a
 veth pair (made here, inside the test's sandbox), DDS discovery across that link (static
 peers, UDP only so nothing crosses through shared memory); the terrain server and the router
-in the default namespace. The plan equals the single-host plan; then with 10 % packet loss
-on the link (tc netem) it still completes and still equals it."""
+in the default namespace. The plan equals the single-host plan. (The same over a lossy,
+slow link: test_lossy_link.py.)"""
 import os
 import shutil
 import subprocess
 
 import pytest
 
+from lossy_link import two_host_env
 from test_planner_killed import plan_once, routes_of
 
 NS = f"swarm_ns_{os.getpid()}"
@@ -23,8 +24,8 @@ def sh(*cmd, ns=None):
 
 @pytest.fixture
 def link():
-    if os.geteuid() != 0 or not shutil.which("ip") or not shutil.which("tc"):
-        pytest.fail("needs root and iproute2 (ip, tc) to build the two-host link")
+    if os.geteuid() != 0 or not shutil.which("ip"):
+        pytest.fail("needs root and iproute2 (ip) to build the two-host link")
     sh("ip", "netns", "add", NS)
     try:
         sh("ip", "link", "add", "swveth0", "type", "veth", "peer", "name", "swveth1")
@@ -40,14 +41,6 @@ def link():
         subprocess.run(["ip", "netns", "del", NS], capture_output=True)
 
 
-def two_host_env(env, peer):
-    env = dict(env)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
-    env["ROS_STATIC_PEERS"] = peer
-    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
-    return env
-
-
 SPLIT = dict(env_local=lambda e: two_host_env(e, NS_IP), env_remote=lambda e: two_host_env(e, HOST_IP))
 
 
@@ -60,21 +53,3 @@ def test_planners_on_another_host(tmp_path, link, single):
     two, log = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
     assert "found planner_0" in log and "found planner_1" in log
     assert routes_of(two) == routes_of(single)
-
-
-def netem_available():
-    probe = subprocess.run(["tc", "qdisc", "add", "dev", "lo", "root", "netem", "delay", "0ms"],
-                           capture_output=True, text=True)
-    if probe.returncode == 0:
-        subprocess.run(["tc", "qdisc", "del", "dev", "lo", "root"], capture_output=True)
-    return probe.returncode == 0, probe.stderr.strip()
-
-
-def test_planners_on_another_host_with_ten_percent_loss(tmp_path, link, single):
-    ok, why = netem_available()
-    if not ok:
-        pytest.skip(f"this kernel has no netem qdisc ({why}), so no packet loss can be emulated")
-    sh("tc", "qdisc", "add", "dev", "swveth1", "root", "netem", "loss", "10%", ns=link)
-    sh("tc", "qdisc", "add", "dev", "swveth0", "root", "netem", "loss", "10%")
-    lossy, _ = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
-    assert routes_of(lossy) == routes_of(single)

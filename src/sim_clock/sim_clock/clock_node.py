@@ -23,7 +23,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import Rollback, Tick, TickAck, UavLost
 
-from .protocol import MODE_NAMES, STOP_FLAGS, steps
+from .protocol import MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
 
@@ -57,8 +57,9 @@ class SimClock(Node):
                     "ack_timeout_s", "start_timeout_s"):
             if p[key] <= 0:
                 raise ClockError(f"{key}={p[key]}: must be positive")
-        if p["max_window"] < 1:
-            raise ClockError(f"max_window={p['max_window']}: must be at least 1 step")
+        if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
+            raise ClockError(f"max_window={p['max_window']}: must be 1 to {MAX_WINDOW_STEPS} steps "
+                             "(agents drop states further ahead than that as bogus)")
         self.step_s = p["simTimeInterval"]
         self.num_uavs = p["num_uavs"] or p["NumInitUavs"]
         self.schedule = Schedule(steps(p["syncPeriod"], self.step_s),
@@ -77,6 +78,7 @@ class SimClock(Node):
         self.grant = None
         self.lost = []
         self.started = time.monotonic()
+        self.started_unix = None                  # wall-clock time of the first tick
         self.run_started = None
         self.grant_started = None
         self.wall_per_mode = {name: 0.0 for name in MODE_NAMES.values()}
@@ -141,6 +143,7 @@ class SimClock(Node):
         self.get_logger().info(f"{len(self.ready)} agents ready after "
                                f"{time.monotonic() - self.started:.1f} s; simulation starts")
         self.run_started = time.monotonic()
+        self.started_unix = time.time()          # lets a launcher count its start-up
         self._next()
 
     def _complete(self):
@@ -179,7 +182,9 @@ class SimClock(Node):
         summary = dict(sim_time_s=s.tick * self.step_s, wall_s=round(wall, 3),
                        steps_per_mode={MODE_NAMES[k]: v for k, v in s.steps_per_mode.items()},
                        wall_per_mode_s={k: round(v, 3) for k, v in self.wall_per_mode.items()},
-                       rollbacks=s.rollbacks, lost=self.lost, live_at_end=len(s.live))
+                       rollbacks=s.rollbacks, epoch=s.epoch, step_s=self.step_s, lost=self.lost,
+                       live_at_end=len(s.live),
+                       started_unix=round(self.started_unix, 3))
         self.get_logger().info("simulation ended: " + json.dumps(summary))
 
     def _progress(self):

@@ -14,6 +14,10 @@ ALL_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED | FLAG_FINISHED
 STOP_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED   # an agent stops its window there
 
 
+MAX_WINDOW_STEPS = 1000     # longest optimistic window the clock grants (its max_window is refused above)
+MAX_EPOCHS_AHEAD = 4        # a neighbour's epoch can lead an agent's by the grants not yet delivered
+
+
 def steps(seconds: float, step_s: float) -> int:
     """Whole simulation steps in `seconds` (at least one)."""
     return max(1, int(round(seconds / step_s)))

@@ -16,8 +16,10 @@ trajectories.
 """
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from .protocol import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED,  # noqa: F401
-                       MODE_NAMES, STOP_FLAGS, SYNC, TURN_SYNC, WARP)
+                       MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, SYNC, TURN_SYNC, WARP)
 
 
 @dataclass
@@ -49,36 +51,64 @@ class Schedule:
     sync_duration_steps: int
     end_tick: int                       # the simulation stops at this tick
     optimistic: bool = False            # warp windows with rollback, else lock-step
-    max_window: int = 1000
+    max_window: int = MAX_WINDOW_STEPS
     tick: int = 0
     epoch: int = 0
     sync_until: int = 0
-    turns: dict = field(default_factory=dict)       # uav -> turn waypoints passed
-    subswarm: dict = field(default_factory=dict)    # uav -> sub-swarm
+    turns: np.ndarray = None        # turn waypoints passed, by UAV id
+    subswarm: np.ndarray = None     # sub-swarm, by UAV id
     live: set = field(default_factory=set)
     rollbacks: int = 0
     steps_per_mode: dict = field(default_factory=lambda: {WARP: 0, SYNC: 0, TURN_SYNC: 0})
+    _live: np.ndarray = None        # live, by UAV id (the set's mask, for the array rules)
     _pending_removed: list = field(default_factory=list)
     _grant: Grant = None
 
     def add_agent(self, uav: int, subswarm: int, turns: int = 0):
+        if self.turns is None or uav >= len(self.turns):
+            self._grow(max(uav + 1, 2 * (0 if self.turns is None else len(self.turns))))
         self.live.add(uav)
+        self._live[uav] = True
         self.subswarm[uav] = subswarm
         self.turns[uav] = turns
+
+    def add_agents(self, subswarm):
+        """UAVs 0 .. len(subswarm) - 1, all at their first waypoint (the batch engine)."""
+        count = len(subswarm)
+        self._grow(count)
+        self.live.update(range(count))
+        self._live[:count] = True
+        self.subswarm[:count] = subswarm
+        self.turns[:count] = 0
+
+    def _grow(self, size):
+        old = 0 if self.turns is None else len(self.turns)
+        if size <= old:
+            return
+        for name, dtype in (("turns", np.int64), ("subswarm", np.int64), ("_live", np.bool_)):
+            grown = np.zeros(size, dtype=dtype)
+            if old:
+                grown[:old] = getattr(self, name)
+            setattr(self, name, grown)
 
     def remove(self, uav: int):
         """Remove a UAV (finished, or declared lost by the clock)."""
         if uav in self.live:
             self.live.discard(uav)
+            self._live[uav] = False
             self._pending_removed.append(uav)
 
     def turn_in_progress(self) -> bool:
-        low, high = {}, {}
-        for uav in self.live:
-            s, t = self.subswarm[uav], self.turns[uav]
-            low[s] = min(low.get(s, t), t)
-            high[s] = max(high.get(s, t), t)
-        return any(high[s] > low[s] for s in low)
+        """Whether some sub-swarm's live members have passed different numbers of turns."""
+        if not self.live:
+            return False
+        live = np.flatnonzero(self._live)
+        sub, turns = self.subswarm[live], self.turns[live]
+        low = np.full(int(sub.max()) + 1, np.iinfo(np.int64).max)
+        high = np.full(len(low), np.iinfo(np.int64).min)
+        np.minimum.at(low, sub, turns)
+        np.maximum.at(high, sub, turns)
+        return bool((high > low).any())
 
     @property
     def done(self) -> bool:
@@ -113,26 +143,32 @@ class Schedule:
         return self._grant
 
     def complete(self, acks: dict) -> Outcome:
-        """Take every live agent's ack of the current grant; decide where the swarm stands."""
+        """Take every live agent's ack of the current grant (uav -> Ack); decide where the
+        swarm stands."""
+        uavs = sorted(acks)
+        return self.complete_arrays(np.array(uavs, dtype=np.int64),
+                                    np.array([acks[u].reached for u in uavs], dtype=np.int64),
+                                    np.array([acks[u].flags for u in uavs], dtype=np.int64),
+                                    np.array([acks[u].turns for u in uavs], dtype=np.int64))
+
+    def complete_arrays(self, uavs, reached, flags, turns) -> Outcome:
+        """complete() with the acks as arrays, one entry per acking UAV in ascending id order
+        (the batch engine: no object per UAV and step)."""
         g = self._grant
-        end = g.tick + g.window
-        stops = [a.reached for a in acks.values() if a.flags & STOP_FLAGS]
-        next_tick = min(stops) if stops else end
-        rollback = any(a.reached > next_tick for a in acks.values())
+        stopping = (flags & STOP_FLAGS) != 0
+        next_tick = int(reached[stopping].min()) if stopping.any() else g.tick + g.window
+        rollback = bool((reached > next_tick).any())
         if rollback:
             self.epoch += 1
             self.rollbacks += 1
         self.steps_per_mode[g.mode] += next_tick - g.tick
-        for uav, a in sorted(acks.items()):
-            if a.reached != next_tick:
-                continue                     # an agent past next_tick is rolled back
-            if a.flags & FLAG_SYNC_REQUESTED:
-                self.sync_until = max(self.sync_until, next_tick + self.sync_duration_steps)
-            self.turns[uav] = a.turns
-        removed = []
-        for uav, a in sorted(acks.items()):
-            if a.flags & FLAG_FINISHED and a.reached <= next_tick:
-                self.remove(uav)
-                removed.append(uav)
+        at = reached == next_tick            # an agent past next_tick is rolled back
+        if (flags[at] & FLAG_SYNC_REQUESTED).any():
+            self.sync_until = max(self.sync_until, next_tick + self.sync_duration_steps)
+        self.turns[uavs[at]] = turns[at]
+        finished = uavs[((flags & FLAG_FINISHED) != 0) & (reached <= next_tick)]
+        removed = [int(u) for u in finished]
+        for uav in removed:
+            self.remove(uav)
         self.tick = next_tick
         return Outcome(next_tick, rollback, removed)

@@ -4,9 +4,11 @@ Starts, on a fresh ROS domain with discovery on loopback: the recorder, the terr
 N planners, the router, the sim clock and K agent hosts (the executables `ros2 run` starts),
 each waited for by its topics and services; the agents take the router's latched
 MissionPlan; the simulation runs to its end; every process is stopped by PID (SIGINT, then
-SIGTERM); the report is written from the bag. Exits non-zero with the failing node's log if
-any node fails.
-  mission config/missions/default.yaml [--planners 2] [--hosts 2] [--terrain DEM]"""
+SIGTERM); the report is written from the bag. Exit status: 0 when every target was reached
+and no UAV lost (result SUCCESS), 3 when the mission flew but its result is INCOMPLETE, 1 with
+the failing node's log if any node fails. --chaos SEED injects faults into the run itself
+(chaos.py).
+  mission config/missions/default.yaml [--planners 2] [--hosts 2] [--terrain DEM] [--chaos SEED]"""
 import argparse
 import json
 import os
@@ -19,9 +21,11 @@ import yaml
 
 from swarm_processes import NodeProcess, isolated_ros_env
 
+from .chaos import FAULTS, ChaosError, chaos_plan
 from .outcome import result_line
 
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
+EXIT_INCOMPLETE = 3
 
 
 class MissionFailed(RuntimeError):
@@ -43,6 +47,8 @@ def parse_args(argv):
     parser.add_argument("--duration", type=float, help="simulated seconds at most (default: the mission's)")
     parser.add_argument("--no-report", action="store_true")
     parser.add_argument("--timeout", type=float, default=1800.0, help="wall seconds for the whole mission")
+    parser.add_argument("--chaos", type=int, metavar="SEED", help="inject faults into the mission, chosen by SEED")
+    parser.add_argument("--chaos-faults", default=",".join(FAULTS), help=f"which (default: {','.join(FAULTS)})")
     return parser.parse_args(argv)
 
 
@@ -83,6 +89,7 @@ class Graph:
         self.log_dir = log_dir
         self.deadline = time.monotonic() + timeout
         self.procs = []
+        self.killed = set()             # processes the launcher killed on purpose (chaos)
         self.node = None
 
     def start(self, package, executable, args, name=None):
@@ -98,7 +105,7 @@ class Graph:
         """Raise with the log of any process that died (except those allowed to finish)."""
         for p in self.procs:
             code = p.proc.poll()
-            if code is not None and (p not in allowed_exits or code != 0):
+            if code is not None and p not in self.killed and (p not in allowed_exits or code != 0):
                 raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; "
                                     f"its log ({p.log_path}):\n{p.log_text()[-4000:]}")
         if time.monotonic() > self.deadline:
@@ -112,6 +119,11 @@ class Graph:
             self.check(allowed_exits)
             if time.monotonic() > end:
                 raise MissionFailed(f"{what}: not ready after {timeout:.0f} s")
+
+    def kill(self, proc, why):
+        self.killed.add(proc)
+        proc.kill()
+        print(f"mission: chaos: killed {proc.name} (pid {proc.pid}, SIGKILL) {why}", flush=True)
 
     def stop_all(self):
         for p in reversed(self.procs):
@@ -139,6 +151,13 @@ def merged_formation_file(base, overrides, path) -> str:
 
 def run_mission(args):
     mission, doc, sim = read_mission(args.mission_file)
+    chaos = None
+    if args.chaos is not None:
+        try:
+            chaos = chaos_plan(args.chaos, args.planners, args.hosts,
+                               [f for f in args.chaos_faults.split(",") if f])
+        except ChaosError as exc:
+            raise MissionFailed(str(exc)) from None
     num_uavs = sum(mission.subswarm_uavs)
     schedule = args.schedule or sim.get("schedule", "warp")
     duration = args.duration or float(sim.get("duration_s", 7200.0))
@@ -156,13 +175,15 @@ def run_mission(args):
     rclpy.init()
     try:
         graph.node = rclpy.create_node("mission_launcher")
-        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0)
+        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos)
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
         rclpy.try_shutdown()
         graph.stop_all()
     stages["total_s"] = round(time.monotonic() - t0, 1)
+    if chaos is not None:
+        stages["chaos"] = dict(seed=args.chaos, injected=chaos.injected)
     with open(os.path.join(bag_path, "stages.json"), "w") as handle:
         json.dump(stages, handle, indent=1)
     print(f"mission: bag {bag_path}", flush=True)
@@ -176,10 +197,10 @@ def run_mission(args):
     result = read_result(bag_path)
     print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),
           flush=True)
-    return 0
+    return 0 if result and result_line(result).startswith("SUCCESS") else EXIT_INCOMPLETE
 
 
-def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0):
+def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos):
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from swarm_msgs.msg import MissionPlan, PlannerAnnounce
     from swarm_msgs.srv import GetTerrain
@@ -217,9 +238,17 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     t_plan = time.monotonic()
     plans = []
     graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
-    graph.start("router", "router", ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
-                                     "-p", f"min_planners:={args.planners}"])
-    graph.spin_until(lambda: bool(plans), "router (mission plan)", args.timeout)
+    router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
+                   "-p", f"min_planners:={args.planners}"]
+    if chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
+        router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
+    graph.start("router", "router", router_args)
+
+    def planned():
+        if chaos is not None:
+            _chaos_while_planning(graph, chaos, terrain_args)
+        return bool(plans)
+    graph.spin_until(planned, "router (mission plan)", args.timeout)
     plan = plans[-1]
     stages["planning_s"] = round(time.monotonic() - t_plan, 1)
     print(f"mission: plan ready after {stages['planning_s']} s: {len(plan.routes)} routes, cost "
@@ -243,7 +272,18 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
         "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
         "-p", f"schedule:={schedule}"])
     finished = [clock] + hosts + [recorder]
-    graph.spin_until(lambda: not clock.alive(), "simulation", args.timeout, allowed_exits=finished)
+    ticks = []
+    if chaos is not None and chaos.host is not None:
+        from sim_clock.qos import TICK_QOS
+        from swarm_msgs.msg import Tick
+        graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
+
+    def flown():
+        if ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick and chaos.host < len(hosts):
+            graph.kill(hosts[chaos.host], f"at tick {ticks[-1]}")
+            chaos.injected.append(dict(fault="host", host=hosts[chaos.host].name, tick=ticks[-1]))
+        return not clock.alive()
+    graph.spin_until(flown, "simulation", args.timeout, allowed_exits=finished)
     if clock.proc.returncode != 0:
         raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
     stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
@@ -256,6 +296,23 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     if not match:
         raise MissionFailed(f"recorder did not close its bag; its log:\n{recorder.log_text()[-4000:]}")
     return match.group(1)
+
+
+def _chaos_while_planning(graph, chaos, terrain_args):
+    """The planning faults, each on progress: the planner once its log shows enough
+    finished jobs, then (or at once without a planner fault) the terrain server restarted."""
+    if chaos.planner is not None and not chaos.done("planner"):
+        planner = next(p for p in graph.procs if p.name == f"planner_{chaos.planner}")
+        jobs = planner.log_text().count("]: job ")
+        if jobs < chaos.planner_after_jobs:
+            return
+        graph.kill(planner, f"after {jobs} finished jobs, while the router plans")
+        chaos.injected.append(dict(fault="planner", planner=planner.name, after_jobs=jobs))
+    if chaos.restart_terrain and not chaos.done("terrain"):
+        old = next(p for p in graph.procs if p.name == "terrain_server")
+        graph.kill(old, "while the router plans; starting it again")
+        graph.start("terrain_server", "terrain_server", terrain_args, name="terrain_server_restarted")
+        chaos.injected.append(dict(fault="terrain", restarted=True))
 
 
 def _interrupt(signum, frame):

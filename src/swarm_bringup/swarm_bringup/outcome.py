@@ -91,12 +91,24 @@ class Accounting:
         return dict(target_radius_m=self.radius, all_targets_reached=reached == len(targets),
                     tot_arrival_spread_s=spread, tot_arrival_error_s=error,
                     targets_total=len(targets), targets_reached=reached, uavs_total=len(self.last),
-                    uavs_home=home, uavs_lost=len(self.lost), targets=[asdict(t) for t in targets])
+                    uavs_home=home, uavs_lost=len(self.lost), lost_uav_ids=sorted(self.lost),
+                    targets=[asdict(t) for t in targets])
 
 
 def plan_routes(plan):
     """Accounting's routes from a MissionPlan message."""
     return [(r.subswarm_id, [(t, plan.targets[t].x, plan.targets[t].y) for t in r.target_ids]) for r in plan.routes]
+
+
+def _ranges(ids) -> str:
+    """UAV ids as runs: [10, 11, 12, 15] -> 'UAVs 10-12, 15'."""
+    runs, ids = [], sorted(ids)
+    for uav in ids:
+        if runs and uav == runs[-1][1] + 1:
+            runs[-1][1] = uav
+        else:
+            runs.append([uav, uav])
+    return "UAVs " + ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in runs)
 
 
 def result_line(result) -> str:
@@ -106,6 +118,7 @@ def result_line(result) -> str:
     return (f"{verdict}: {result['targets_reached']}/{result['targets_total']} targets reached"
             + (f" (not reached: {missed})" if missed else "")
             + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost"
+            + (f" ({_ranges(result['lost_uav_ids'])})" if result.get("lost_uav_ids") else "")
             + (f"; time on target: first arrivals within {result['tot_arrival_spread_s']:.1f} s of each other"
                if math.isfinite(result.get("tot_arrival_spread_s", math.nan)) else "")
             + (f", {result['tot_arrival_error_s']:.1f} s from the set time"

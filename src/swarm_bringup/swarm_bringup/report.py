@@ -426,6 +426,7 @@ def result_dict(msg) -> dict:
     fields = ("target_radius_m", "all_targets_reached", "targets_total", "targets_reached", "uavs_total",
               "uavs_home", "uavs_lost", "tot_arrival_spread_s", "tot_arrival_error_s")
     out = {k: getattr(msg, k) for k in fields}
+    out["lost_uav_ids"] = [int(u) for u in msg.lost_uav_ids]
     out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",
                                                   "uavs", "closest_m")} for t in msg.targets]
     return out

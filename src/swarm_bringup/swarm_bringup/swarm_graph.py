@@ -21,6 +21,8 @@ STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
 class GraphRun:
     wall_s: float                       # clock start to clock end (the clock's own figure)
     clock_summary: dict
+    startup_s: float                    # first process started to the first tick (nodes, discovery, kernels)
+    total_s: float                      # first process started to the last one stopped
     max_state_subscriptions: int        # most state subscriptions any agent held (graph API)
     positions: dict = field(default_factory=dict)   # (uav, tick) -> (x, y, z), latest epoch
     logs: dict = field(default_factory=dict)
@@ -38,23 +40,35 @@ DRAIN_MAX_S = 60.0          # and at most this long after the clock ended (hosts
 
 def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockstep", hosts=2,
                     formation_file=None, overrides=(), terrain_params_file=None, record=True,
-                    monitor=True, timeout_s=900.0, domain_id=None):
-    """Run one simulation; raise RuntimeError with the failing process's log on failure."""
+                    monitor=True, timeout_s=900.0, domain_id=None, place=None, attach=None):
+    """Run one simulation; raise RuntimeError with the failing process's log on failure.
+    place(label, env) -> (env, wrapper) puts each process on a host: "sim_clock",
+    "agent_host_K", "terrain_server", and "observer" (this process's own node, whose
+    wrapper is ignored): its environment and the command it runs under (for example
+    `ip netns exec NAMESPACE` for a host on the far side of an emulated link). attach(node)
+    is called with the observer's node before the clock starts, for a test's own entities
+    (a fault injector following the agents' states); they are spun with the observer, and
+    if it returns a callable, the clock starts only once that returns True."""
     import rclpy
     from rclpy.node import Node
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+    launched = time.time()
     formation_file = formation_file or os.path.join(ROOT, "config", "formation.yaml")
-    env = isolated_ros_env(domain_id)
+    base_env = isolated_ros_env(domain_id)
+    place = place or (lambda label, env: (env, ()))
+    env = place("observer", base_env)[0]
     os.makedirs(log_dir, exist_ok=True)
     common = ["--ros-args", "--params-file", formation_file]
     for key, value in overrides:
         common += ["-p", f"{key}:={value}"]
     procs = []
     if terrain_params_file:
+        terrain_env, wrapper = place("terrain_server", base_env)
         procs.append(NodeProcess("terrain_server", "terrain_server",
-                                 ["--ros-args", "--params-file", terrain_params_file], env=env,
-                                 log_path=os.path.join(log_dir, "terrain_server.log"), cwd=ROOT))
+                                 ["--ros-args", "--params-file", terrain_params_file], env=terrain_env,
+                                 log_path=os.path.join(log_dir, "terrain_server.log"), cwd=ROOT,
+                                 wrapper=wrapper))
     terrain_arg = "terrain_service:=/terrain_server/get_terrain" if terrain_params_file else "terrain_service:=''"
     clock_args = common + ["-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
                            "-p", f"schedule:={schedule}"]
@@ -63,10 +77,11 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     depth = ["-p", f"history_depth:={RECORD_STEPS_MARGIN + int(duration_s / 0.1)}"] if record else []
     agent_hosts = []
     for k, (first, count) in enumerate(_hosts_args(num_uavs, hosts)):
+        host_env, wrapper = place(f"agent_host_{k}", base_env)
         agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + depth + [
             "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={routes_file}", "-p", terrain_arg,
-            "-p", f"first_uav:={first}", "-p", f"num_agents:={count}"], env=env,
-            log_path=os.path.join(log_dir, f"agent_host_{k}.log")))
+            "-p", f"first_uav:={first}", "-p", f"num_agents:={count}"], env=host_env,
+            log_path=os.path.join(log_dir, f"agent_host_{k}.log"), wrapper=wrapper))
     procs += agent_hosts
     raw = {}
     last_taken = [time.monotonic()]         # when the observer last took a state
@@ -96,17 +111,19 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                         subs.append(node.create_subscription(
                             UavState, f"/swarm/uav_{uav}/state",
                             lambda data, u=uav: take(data, u), qos, raw=True))
+                attached_ready = (attach(node) if attach else None) or (lambda: True)
                 deadline = time.monotonic() + timeout_s
                 # the clock starts only once the observer hears every agent: a state published
                 # before its reader matched could be overwritten in the writer's history
-                while not all(s.get_publisher_count() > 0 for s in subs):
+                while not (all(s.get_publisher_count() > 0 for s in subs) and attached_ready()):
                     executor.spin_once(timeout_sec=0.05)
                     dead = [p for p in procs if not p.alive()]
                     if dead or time.monotonic() > deadline:
                         what = f"{dead[0].label} exited:\n{dead[0].log_text()[-3000:]}" if dead else "timeout"
                         raise RuntimeError(f"agents never appeared on their state topics ({what})")
-                clock = NodeProcess("sim_clock", "sim_clock", clock_args, env=env,
-                                    log_path=os.path.join(log_dir, "sim_clock.log"))
+                clock_env, wrapper = place("sim_clock", base_env)
+                clock = NodeProcess("sim_clock", "sim_clock", clock_args, env=clock_env,
+                                    log_path=os.path.join(log_dir, "sim_clock.log"), wrapper=wrapper)
                 procs.append(clock)
                 last_poll = 0.0
                 while clock.alive():
@@ -147,10 +164,26 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
         found = re.search(r"most state subscriptions of one agent: (\d+)", text)
         if found:
             max_subs = max(max_subs, int(found.group(1)))
-    run = GraphRun(summary["wall_s"], summary, max_subs, logs=logs)
+    started = summary.get("started_unix")
+    run = GraphRun(summary["wall_s"], summary, started - launched if started else float("nan"),
+                   time.time() - launched, max_subs, logs=logs)
     if record:
-        run.positions = _decode(raw)
+        run.positions = _decode(raw, num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"])
     return run
+
+
+def deviation_from_batch(positions, track, num_uavs):
+    """(largest deviation in metres, [(uav, tick) never seen]) of a graph run's positions
+    from a batch run's Track: every UAV at every tick the batch engine recorded."""
+    worst, missing = 0.0, []
+    for tick, position in zip(track.ticks, track.position):
+        for uav in range(num_uavs):
+            got = positions.get((uav, tick))
+            if got is None:
+                missing.append((uav, tick))
+            else:
+                worst = max(worst, float(np.abs(got - position[uav]).max()))
+    return worst, missing
 
 
 def _most_state_subscriptions(node) -> int:
@@ -166,14 +199,22 @@ def _most_state_subscriptions(node) -> int:
     return most
 
 
-def _decode(raw):
-    from rclpy.serialization import deserialize_message
-    from swarm_msgs.msg import UavState
+def _decode(raw, num_uavs, end_tick, last_epoch):
+    """(uav, tick) -> position of the latest epoch, from the agents' states alone: a state
+    that is not one of theirs (another UAV's id, not finite, past the end or of an epoch the
+    clock never granted, as a rogue publisher sends) is left out, and of two states of one
+    epoch the first stays (a replayed or forged copy comes later)."""
+    from uav_agent.ros_io import state_record
+    from uav_agent.state_codec import defect, read_tick
     best = {}
     for uav, items in raw.items():
         for data in items:
-            msg = deserialize_message(data, UavState)
-            key = (uav, msg.tick)
-            if key not in best or msg.epoch >= best[key][0]:
-                best[key] = (msg.epoch, (msg.position.x, msg.position.y, msg.position.z))
+            if read_tick(data) is not None and defect(data, uav, num_uavs):
+                continue
+            uav_id, tick, epoch, x, y, z = state_record(data)[:6]
+            if uav_id != uav or tick > end_tick or epoch > last_epoch or not np.isfinite((x, y, z)).all():
+                continue
+            key = (uav, tick)
+            if key not in best or epoch > best[key][0]:
+                best[key] = (epoch, (x, y, z))
     return {key: np.array(value[1]) for key, value in best.items()}

@@ -9,6 +9,7 @@ uint32 targets_reached
 uint32 uavs_total                   # UAVs that published a state
 uint32 uavs_home                    # UAVs that finished their route and returned
 uint32 uavs_lost                    # UAVs the sim clock declared lost
+uint32[] lost_uav_ids               # which, ascending
 TargetOutcome[] targets             # one per target of the plan, by target id
 float64 tot_arrival_spread_s        # time on target: latest minus earliest first arrival at the timed targets (NaN: none)
 float64 tot_arrival_error_s         # largest |first arrival - set time| at the timed targets (NaN: simultaneous or none)

@@ -25,10 +25,16 @@ def isolated_ros_env(domain_id=None, base=None):
 
 @contextlib.contextmanager
 def in_ros_env(env):
-    """Run this process's own rclpy in `env`'s ROS domain (and restore the environment)."""
-    keys = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
+    """Run this process's own rclpy in `env`'s ROS domain, with its discovery and Fast DDS
+    settings (and restore the environment)."""
+    keys = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_STATIC_PEERS", "FASTDDS_BUILTIN_TRANSPORTS",
+            "FASTRTPS_DEFAULT_PROFILES_FILE")
     saved = {k: os.environ.get(k) for k in keys}
-    os.environ.update({k: env[k] for k in keys})
+    for k in keys:
+        if k in env:
+            os.environ[k] = env[k]
+        else:
+            os.environ.pop(k, None)
     try:
         yield env
     finally:

@@ -80,3 +80,27 @@ def test_batch_optimistic_windows_change_nothing(setup):
     warp = run_batch(setup, DURATION_S, optimistic=True)
     assert warp.schedule.rollbacks > 0
     assert np.array_equal(lock.states, warp.states)
+
+
+def test_states_beyond_any_window_or_grant_are_counted_and_never_kept(setup):
+    from sim_clock.protocol import MAX_EPOCHS_AHEAD, MAX_WINDOW_STEPS
+    agent = AgentCore(0, setup)
+    view = NeighbourState((0.0, 0.0, 0.0), np.zeros(0, dtype=np.int64), np.zeros((0, 3)))
+    assert agent.receive(1, 2 * MAX_WINDOW_STEPS + 1, 0, view) == "tick beyond any window"
+    assert agent.receive(1, 5, MAX_EPOCHS_AHEAD + 1, view) == "epoch beyond any grant"
+    assert agent.receive(1, 2 * MAX_WINDOW_STEPS, MAX_EPOCHS_AHEAD, view) is None   # the limits themselves are legal
+    assert agent.rejected == {"tick beyond any window": 1, "epoch beyond any grant": 1}
+    assert (1, 2 * MAX_WINDOW_STEPS + 1) not in agent.inbox and (1, 5) not in agent.inbox
+    agent.floor = 100
+    assert agent.receive(1, 99, 0, view) is None and agent.stale == 1 and (1, 99) not in agent.inbox
+
+
+def test_the_first_state_of_a_tick_and_epoch_stays(setup):
+    agent = AgentCore(0, setup)
+    first, second = (NeighbourState((float(x), 0.0, 0.0), np.zeros(0, dtype=np.int64), np.zeros((0, 3)))
+                     for x in (1, 2))
+    agent.receive(1, 3, 0, first)
+    agent.receive(1, 3, 0, second)                 # a second, different state of one epoch: forged
+    assert agent.inbox[(1, 3)] == (0, first)
+    agent.receive(1, 3, 1, second)                 # a newer epoch replaces it (after a rollback)
+    assert agent.inbox[(1, 3)] == (1, second)

@@ -62,3 +62,29 @@ def test_other_layouts_are_refused():
     msg.header.frame_id = "odom"
     assert codec.read_tick(serialize_message(msg)) is None
     assert codec.read_tick(b"\x00\x01\x00\x00") is None
+
+
+@pytest.mark.parametrize("change, why", [
+    (dict(), None),
+    (dict(uav_id=8), "uav_id is not the topic's"),
+    (dict(x=float("nan")), "position not finite"),
+    (dict(z=float("-inf")), "position not finite"),
+    (dict(ids=[1000]), "carried neighbour not in the swarm or not finite"),
+    (dict(carried=[(0.0, float("inf"), 0.0)]), "carried neighbour not in the swarm or not finite"),
+])
+def test_defect_names_what_makes_a_state_bogus_in_both_layouts(change, why):
+    from uav_agent.ros_io import message_defect
+    fields = dict(uav_id=7, x=1.0, y=2.0, z=3.0, ids=[4], carried=[(5.0, 6.0, 7.0)])
+    fields.update(change)
+    data = codec.write(fields["uav_id"], 25, 3, 0, fields["x"], fields["y"], fields["z"], 0.0, 0.0, 0.0,
+                       0.0, 0.0, 30.0, 1, 2, 0, fields["ids"], np.array(fields["carried"]))
+    assert codec.defect(data, 7, 1000) == why
+    assert message_defect(deserialize_message(data, UavState), 7, 1000) == why
+
+
+def test_defect_refuses_more_than_13_neighbours_and_short_messages():
+    data = codec.write(7, 25, 3, 0, 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 30.0, 1, 2, 0,
+                       list(range(14)), np.zeros((14, 3)))
+    assert codec.defect(data, 7, 1000) == "more than 13 neighbours"
+    data = codec.write(7, 25, 3, 0, 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 30.0, 1, 2, 0, [1, 2], np.zeros((2, 3)))
+    assert codec.defect(data[:-8], 7, 1000) == "truncated"

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim_clock.protocol import ack_flags, warp_stops
+from sim_clock.protocol import MAX_EPOCHS_AHEAD, MAX_WINDOW_STEPS, ack_flags, warp_stops
 from sim_clock.schedule import Ack, Grant
 
 from . import model as m
@@ -65,6 +65,8 @@ class AgentCore:
         self.subswarm = int(setup.subswarm[uav])
         self._same = setup.formation.sameSubswarmNeighbours
         self._subswarm_all = setup.subswarm.astype(np.int64)
+        self.rejected = {}              # reason -> neighbour states dropped as bogus
+        self.stale = 0                  # states older than any step or rollback can need
 
     # --- state of this agent -------------------------------------------------------------
     def _snapshot(self):
@@ -107,12 +109,29 @@ class AgentCore:
 
     # --- input ------------------------------------------------------------------------------
     def receive(self, uav: int, tick: int, epoch: int, payload):
+        """Keep a neighbour's state for the steps that need it. Returns why it was dropped as
+        bogus (a tick beyond the longest window, an epoch beyond any grant not yet delivered),
+        None when kept or merely stale (a late delivery, a history replay)."""
+        why = None
+        if tick > self.floor + 2 * MAX_WINDOW_STEPS:
+            why = "tick beyond any window"
+        elif epoch > self.epoch + MAX_EPOCHS_AHEAD:
+            why = "epoch beyond any grant"
+        if why:
+            return self.reject(why)
         if tick < self.floor:
-            return                      # older than anything a step or rollback can need
+            self.stale += 1             # older than anything a step or rollback can need
+            return None
         key = (uav, tick)
         old = self.inbox.get(key)
-        if old is None or epoch >= old[0]:
+        # the first state of an epoch stays: a writer sends one state per tick and epoch (a
+        # replay is the same bytes), so a second, different one is a forgery
+        if old is None or epoch > old[0]:
             self.inbox[key] = (epoch, payload)
+
+    def reject(self, why: str) -> str:
+        self.rejected[why] = self.rejected.get(why, 0) + 1
+        return why
 
     def _valid(self, epoch: int, tick: int) -> bool:
         if epoch == self.epoch:

@@ -13,6 +13,7 @@ the same with one agent, chosen by the `uav_id` parameter:
   agent_host --ros-args --params-file config/formation.yaml -p first_uav:=0 -p num_agents:=50
   uav_agent --ros-args --params-file config/formation.yaml -p uav_id:=7
 """
+import json
 import sys
 import time
 
@@ -34,8 +35,8 @@ from . import model as m
 from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
 from . import state_codec
-from .ros_io import (elevation_from_response, message_view, neighbour_state, routes_from_plan,
-                     state_bytes, state_topic)
+from .ros_io import (elevation_from_response, message_defect, message_view, neighbour_state,
+                     routes_from_plan, state_bytes, state_topic)
 from .scenarios import load_routes
 from .swarm import build_swarm
 
@@ -73,6 +74,7 @@ class AgentNode(Node):
         self.subscriptions_made = 0
         self.resubscriptions = 0
         self.waiting_since = None            # when the pending step started waiting for states
+        self.offences = set()                # (uav, reason) of the bogus states logged
         self.ended = False
         self.mode = Tick.MODE_SYNC
         self._reconcile()
@@ -105,12 +107,31 @@ class AgentNode(Node):
         self._serve()
 
     def on_state(self, uav: int, data: bytes):
-        """A neighbour's state, taken raw: only its tick and epoch are read on arrival."""
+        """A neighbour's state, taken raw: its tick and epoch, and what the model reads of it
+        checked (state_codec.defect); a bogus state is dropped and counted, and the first of
+        each kind on a topic is logged."""
+        n = self.core.setup.num_uavs
         head = state_codec.read_tick(data)
-        if head is None:                      # not our wire layout: let rclpy decode it
-            msg = deserialize_message(data, UavState)
-            head, data = (msg.tick, msg.epoch), message_view(msg)
-        self.core.receive(uav, head[0], head[1], data)
+        if head is not None:
+            why = state_codec.defect(data, uav, n)
+        else:                                 # not our wire layout: let rclpy decode it
+            try:
+                msg = deserialize_message(data, UavState)
+            except Exception as exc:          # noqa: BLE001 (rclpy raises its own types)
+                msg, why = None, f"not a UavState ({type(exc).__name__})"
+            if msg is not None:
+                why = message_defect(msg, uav, n)
+                head, data = (msg.tick, msg.epoch), message_view(msg)
+        if why:
+            self.core.reject(why)
+        else:
+            why = self.core.receive(uav, head[0], head[1], data)
+        if why:
+            if (uav, why) not in self.offences:
+                self.offences.add((uav, why))
+                self.get_logger().warn(f"dropping bogus states on {state_topic(uav)}: {why} "
+                                       f"(first at tick {self.core.tick}; every one is counted)")
+            return
         if self.core.grant is not None:
             self._serve()
 
@@ -276,8 +297,13 @@ def run(single: bool, args=None):
         most = max(a.max_subscriptions for a in host.agents)
         made = sum(a.subscriptions_made for a in host.agents)
         again = sum(a.resubscriptions for a in host.agents)
+        rejected = {}
+        for agent in host.agents:
+            for why, count in agent.core.rejected.items():
+                rejected[why] = rejected.get(why, 0) + count
         host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "
-                               f"{made} neighbour subscriptions made ({again} anew after a stall)")
+                               f"{made} neighbour subscriptions made ({again} anew after a stall); "
+                               f"bogus neighbour states dropped: {json.dumps(rejected, sort_keys=True)}")
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -8,8 +8,8 @@ import time
 import numba as nb
 import numpy as np
 
-from sim_clock.protocol import TURN_SYNC, WARP, ack_flags, steps, warp_stops
-from sim_clock.schedule import Ack, Schedule
+from sim_clock.protocol import ALL_FLAGS, STOP_FLAGS, TURN_SYNC, WARP, steps
+from sim_clock.schedule import Schedule
 
 from . import model as m
 from .swarm import SwarmSetup, gather_positions, oracle_neighbours
@@ -45,8 +45,10 @@ class BatchResult:
     track: Track
     schedule: Schedule
     wall_s: float
-    steps: int
+    steps: int                  # simulation steps the swarm advanced
+    uav_steps: int              # UAV-steps advanced: each step times the UAVs it stepped
     arrival_ticks: dict         # uav -> ticks at which it passed turn waypoints / finished
+    profile_s: dict             # wall time spent in discovery, steps, and the rest (schedule, recording)
 
 
 @nb.njit(cache=True)
@@ -59,56 +61,71 @@ def neighbour_positions(states, ids, count, out):
         out[j, 2] = states[u, m.Z]
 
 
-@nb.njit(cache=True)
+CHUNKS = 64      # UAVs are stepped in this many chunks, spread over the cores (prange)
+
+
+@nb.njit(cache=True, parallel=True)
 def discover_all(states, mode, nb_ids, nb_req, nb_count, carried_pos, removed, subswarm,
                  same_subswarm, params, active, out_ids, out_req, out_count):
-    """model.neighbourhood for every active UAV, each fed its neighbours' states at this tick."""
+    """model.neighbourhood for every active UAV, each fed its neighbours' states at this tick.
+    Each UAV writes only its own rows, so the parallel run equals the serial one bit for bit."""
     n = states.shape[0]
     k13 = m.MAX_NEIGHBOURS
-    nb_pos = np.empty((k13, 3))
-    c_ids = np.empty((k13, k13), dtype=np.int64)
-    c_count = np.empty(k13, dtype=np.int64)
-    c_pos = np.empty((k13, k13, 3))
-    for i in range(n):
-        if not active[i]:
-            out_count[i] = 0
-            continue
-        neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
-        for j in range(nb_count[i]):
-            u = nb_ids[i, j]
-            m.carry(j, nb_ids[u], carried_pos[u], nb_count[u], c_ids, c_count, c_pos)
-        out_count[i] = m.neighbourhood(i, states[i], mode, nb_ids[i], nb_req[i], nb_count[i],
-                                       nb_pos, c_ids, c_count, c_pos, removed, subswarm,
-                                       same_subswarm, params, out_ids[i], out_req[i])
+    for c in nb.prange(CHUNKS):
+        nb_pos = np.empty((k13, 3))
+        c_ids = np.empty((k13, k13), dtype=np.int64)
+        c_count = np.empty(k13, dtype=np.int64)
+        c_pos = np.empty((k13, k13, 3))
+        for i in range(c * n // CHUNKS, (c + 1) * n // CHUNKS):
+            if not active[i]:
+                out_count[i] = 0
+                continue
+            neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
+            for j in range(nb_count[i]):
+                u = nb_ids[i, j]
+                m.carry(j, nb_ids[u], carried_pos[u], nb_count[u], c_ids, c_count, c_pos)
+            out_count[i] = m.neighbourhood(i, states[i], mode, nb_ids[i], nb_req[i], nb_count[i],
+                                           nb_pos, c_ids, c_count, c_pos, removed, subswarm,
+                                           same_subswarm, params, out_ids[i], out_req[i])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def step_all(states, out, tick, mode, nb_ids, nb_req, nb_count, active, routes, route_len, refs,
              ref_len, subswarm, params, terrain):
     """model.step for every active UAV with its neighbours' positions in `states` (and their
-    slots, which the plan gave them: every state keeps its own)."""
+    slots, which the plan gave them: every state keeps its own). Inactive UAVs keep their
+    state with no events. Each UAV writes only its own row: parallel equals serial."""
     n = states.shape[0]
-    nb_pos = np.empty((m.MAX_NEIGHBOURS, 3))
-    nb_slot = np.empty((m.MAX_NEIGHBOURS, 3))
-    for i in range(n):
-        if not active[i]:
-            for q in range(m.STATE_SIZE):
-                out[i, q] = states[i, q]
-            out[i, m.EVENTS] = 0.0
-            continue
-        neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
-        s = subswarm[i]
-        m.neighbour_slots(states, nb_ids[i], nb_count[i], subswarm, s, nb_slot)
-        m.step(states[i], nb_pos, nb_req[i], nb_slot, nb_count[i], mode, routes[s], route_len[s],
-               refs[s, : ref_len[s]], tick, params, terrain, out[i])
+    for c in nb.prange(CHUNKS):
+        nb_pos = np.empty((m.MAX_NEIGHBOURS, 3))
+        nb_slot = np.empty((m.MAX_NEIGHBOURS, 3))
+        for i in range(c * n // CHUNKS, (c + 1) * n // CHUNKS):
+            if not active[i]:
+                for q in range(m.STATE_SIZE):
+                    out[i, q] = states[i, q]
+                out[i, m.EVENTS] = 0.0
+                continue
+            neighbour_positions(states, nb_ids[i], nb_count[i], nb_pos)
+            s = subswarm[i]
+            m.neighbour_slots(states, nb_ids[i], nb_count[i], subswarm, s, nb_slot)
+            m.step(states[i], nb_pos, nb_req[i], nb_slot, nb_count[i], mode, routes[s],
+                   route_len[s], refs[s, : ref_len[s]], tick, params, terrain, out[i])
+
+
+@nb.njit(cache=True)
+def step_flags(states, uavs):
+    """The ack flags (protocol.ack_flags) of the last step of each UAV in `uavs`."""
+    out = np.empty(uavs.shape[0], dtype=np.int64)
+    for k in range(uavs.shape[0]):
+        out[k] = np.int64(states[uavs[k], m.EVENTS]) & ALL_FLAGS
+    return out
 
 
 def make_schedule(setup: SwarmSetup, end_tick: int, optimistic: bool) -> Schedule:
     f = setup.formation
     dt = f.simTimeInterval
     schedule = Schedule(steps(f.syncPeriod, dt), steps(f.syncDuration, dt), end_tick, optimistic)
-    for uav in range(setup.num_uavs):
-        schedule.add_agent(uav, int(setup.subswarm[uav]))
+    schedule.add_agents(setup.subswarm)
     return schedule
 
 
@@ -136,7 +153,8 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     new_count = np.empty_like(nb_count)
     nxt = np.empty_like(states)
     started = time.perf_counter()
-    stepped = 0
+    spent = {"discover": 0.0, "step": 0.0}
+    stepped = uav_steps = 0
     last_report = started
     while not schedule.done:
         g = schedule.grant()
@@ -146,6 +164,7 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
         if record:
             track.add(g.tick, states, active & (states[:, m.STATUS] != m.STATUS_FINISHED),
                       nb_count, g.mode)
+        t0 = time.perf_counter()
         if g.mode != WARP:
             if discovery == "oracle" and g.mode != TURN_SYNC:
                 new_ids, new_req, new_count = oracle_neighbours(states, active, subswarm, same,
@@ -156,22 +175,24 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
             nb_ids, new_ids = new_ids, nb_ids
             nb_req, new_req = new_req, nb_req
             nb_count, new_count = new_count, nb_count
-            carried = gather_positions(states, nb_ids, nb_count)
+            gather_positions(states, nb_ids, nb_count, carried)
+        t1 = time.perf_counter()
         if g.window == 1:
             step_all(states, nxt, g.tick, g.mode, nb_ids, nb_req, nb_count, active, *args)
             states, nxt = nxt, states
-            acks = {int(u): Ack(g.tick + 1, ack_flags(states[u, m.EVENTS]), int(states[u, m.TURNS]))
-                    for u in np.flatnonzero(active)}
-            stepped += 1
+            uavs = np.flatnonzero(active)
+            acks = (uavs, np.full(len(uavs), g.tick + 1), step_flags(states, uavs),
+                    states[uavs, m.TURNS].astype(np.int64))
         else:
-            states, acks, snapshots = _warp_window(g, states, active, nb_ids, nb_req, nb_count, args)
-            stepped += g.window
-        outcome = schedule.complete(acks)
-        if outcome.rollback:
-            states = snapshots[outcome.next_tick]
-        for uav, ack in acks.items():
-            if ack.flags and ack.reached <= outcome.next_tick:
-                arrivals.setdefault(uav, []).append((ack.reached, ack.flags))
+            states, nxt, acks = _warp_window(g, states, nxt, active, nb_ids, nb_req, nb_count, args)
+        spent["discover"] += t1 - t0
+        spent["step"] += time.perf_counter() - t1
+        outcome = schedule.complete_arrays(*acks)
+        stepped += outcome.next_tick - g.tick
+        uav_steps += (outcome.next_tick - g.tick) * len(acks[0])
+        uavs, reached, flags, _ = acks
+        for k in np.flatnonzero((flags != 0) & (reached <= outcome.next_tick)):
+            arrivals.setdefault(int(uavs[k]), []).append((int(reached[k]), int(flags[k])))
         if progress and time.perf_counter() - last_report > 5.0:
             last_report = time.perf_counter()
             progress(f"batch: sim time {outcome.next_tick * f.simTimeInterval:.1f} s of "
@@ -179,27 +200,36 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     if record:
         track.add(schedule.tick, states, ~removed & (states[:, m.STATUS] != m.STATUS_FINISHED),
                   nb_count, WARP)
-    return BatchResult(states, track, schedule, time.perf_counter() - started, stepped, arrivals)
+    wall = time.perf_counter() - started
+    spent["other"] = wall - spent["discover"] - spent["step"]
+    return BatchResult(states, track, schedule, wall, stepped, uav_steps, arrivals, spent)
 
 
-def _warp_window(g, states, active, nb_ids, nb_req, nb_count, args):
-    """Optimistic window: each UAV steps until the window ends or it meets an event; the
-    swarm's state after every step is kept so that the schedule can roll back."""
-    snapshots = {g.tick: states.copy()}
+def _warp_window(g, states, nxt, active, nb_ids, nb_req, nb_count, args):
+    """Optimistic window: each UAV steps until the window ends or it meets an event. The
+    earliest stop flag is where the schedule cuts the window (every agent past it rolls back
+    to it), so the batch engine stops the whole swarm there instead of computing steps it
+    would undo and keeping a snapshot per step: the UAVs still flying ack "past the cut"
+    (reached = cut + 1, no flags), which is all the schedule reads of an agent that went
+    past. Returns (states, spare buffer, acks as arrays for Schedule.complete_arrays)."""
+    n = states.shape[0]
     running = active.copy()
-    reached = np.full(states.shape[0], g.tick)
-    acks = {}
-    nxt = np.empty_like(states)
-    for tick in range(g.tick, g.tick + g.window):
+    reached = np.full(n, g.tick, dtype=np.int64)
+    flags = np.zeros(n, dtype=np.int64)
+    turns = states[:, m.TURNS].astype(np.int64)
+    end = g.tick + g.window
+    for tick in range(g.tick, end):
         step_all(states, nxt, tick, WARP, nb_ids, nb_req, nb_count, running, *args)
-        states = nxt.copy()
-        for u in np.flatnonzero(running):
-            reached[u] = tick + 1
-            flags = ack_flags(states[u, m.EVENTS])
-            if warp_stops(flags) or tick + 1 == g.tick + g.window:
-                acks[int(u)] = Ack(tick + 1, flags, int(states[u, m.TURNS]))
-                running[u] = False
-        snapshots[tick + 1] = states.copy()
+        states, nxt = nxt, states
+        uavs = np.flatnonzero(running)
+        step = step_flags(states, uavs)
+        reached[uavs], flags[uavs] = tick + 1, step
+        turns[uavs] = states[uavs, m.TURNS]
+        running[uavs[step != 0]] = False      # an agent ends its window at any event
+        if (step & STOP_FLAGS).any() and tick + 1 < end:
+            reached[running] = tick + 2       # they would fly on and be rolled back to here
+            break
         if not running.any():
             break
-    return states, acks, snapshots
+    uavs = np.flatnonzero(active)
+    return states, nxt, (uavs, reached[uavs], flags[uavs], turns[uavs])

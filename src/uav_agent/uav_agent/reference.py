@@ -25,6 +25,7 @@ import numba as nb
 import numpy as np
 
 from . import model as m
+from .grid_index import cell_index
 
 CONFLICT_B = 0.65     # slots of two sub-swarms nearer than this (in b) at one tick conflict
 SUBSTEPS = 4          # integration steps of the lead vehicle per simulation step
@@ -196,29 +197,54 @@ def fly_reference(points, fly_over, flyby_limit, kappa_max, kappa_rate, airspeed
     return out, last_leg
 
 
-@nb.njit(cache=True)
 def _conflict_ticks(ref_a, fore_a, lane_a, end_a, ref_b, fore_b, lane_b, end_b, radius_a,
                     radius_b, limit):
     """Ticks at which a slot of sub-swarm a and one of b are nearer than `limit` (m),
     horizontally (so that no altitude of either, bands and their ramps included, can bring
-    them nearer), while both still fly (before their end ticks)."""
-    ticks = min(end_a, end_b)
+    them nearer), while both still fly (before their end ticks). The larger sub-swarm's
+    slots are put in a grid in its own frame (rigid: one grid for every tick), and each slot
+    of the smaller one is tested against the slots of the 3 x 3 cells about it."""
+    if len(fore_a) < len(fore_b):
+        ref_a, fore_a, lane_a, ref_b, fore_b, lane_b = ref_b, fore_b, lane_b, ref_a, fore_a, lane_a
+    return _conflict_ticks_grid(ref_a, fore_a, lane_a, ref_b, fore_b, lane_b, min(end_a, end_b),
+                                radius_a + radius_b, limit)
+
+
+@nb.njit(cache=True)
+def _conflict_ticks_grid(ref_a, fore_a, lane_a, ref_b, fore_b, lane_b, ticks, radii, limit):
     out = np.zeros(max(ticks, 0), dtype=np.bool_)
     limit2 = limit * limit
+    cell = limit * (1.0 + 1e-6)        # a slot within `limit` is never two cells away
+    alive = np.ones(fore_a.shape[0], dtype=np.bool_)
+    f0, l0, columns, rows, start, order = cell_index(fore_a, lane_a, alive, cell)
     for t in range(ticks):
         dx = ref_a[t, m.R_X] - ref_b[t, m.R_X]
         dy = ref_a[t, m.R_Y] - ref_b[t, m.R_Y]
-        if math.hypot(dx, dy) > radius_a + radius_b + limit:
+        if math.hypot(dx, dy) > radii + limit:
             continue
         ca, sa = math.cos(ref_a[t, m.R_HEADING]), math.sin(ref_a[t, m.R_HEADING])
         cb, sb = math.cos(ref_b[t, m.R_HEADING]), math.sin(ref_b[t, m.R_HEADING])
         found = False
-        for i in range(fore_a.shape[0]):
-            xa, ya = m.slot_xy(ref_a[t, m.R_X], ref_a[t, m.R_Y], ca, sa, fore_a[i], lane_a[i])
-            for j in range(fore_b.shape[0]):
-                xb, yb = m.slot_xy(ref_b[t, m.R_X], ref_b[t, m.R_Y], cb, sb, fore_b[j], lane_b[j])
-                if (xa - xb) ** 2 + (ya - yb) ** 2 < limit2:
-                    found = True
+        for j in range(fore_b.shape[0]):
+            xb, yb = m.slot_xy(ref_b[t, m.R_X], ref_b[t, m.R_Y], cb, sb, fore_b[j], lane_b[j])
+            ex, ey = xb - ref_a[t, m.R_X], yb - ref_a[t, m.R_Y]
+            cf = math.floor((ca * ex + sa * ey - f0) / cell)      # b's slot in a's frame
+            cl = math.floor((-sa * ex + ca * ey - l0) / cell)
+            if cf < -1 or cf > columns or cl < -1 or cl > rows:
+                continue
+            for gf in range(max(cf - 1, 0), min(cf + 2, columns)):
+                for gl in range(max(cl - 1, 0), min(cl + 2, rows)):
+                    k = gf * rows + gl
+                    for q in range(start[k], start[k + 1]):
+                        i = order[q]
+                        xa, ya = m.slot_xy(ref_a[t, m.R_X], ref_a[t, m.R_Y], ca, sa, fore_a[i],
+                                           lane_a[i])
+                        if (xa - xb) ** 2 + (ya - yb) ** 2 < limit2:
+                            found = True
+                            break
+                    if found:
+                        break
+                if found:
                     break
             if found:
                 break
@@ -233,19 +259,30 @@ FLOOR_SLOTS = 400     # the floor samples at most this many slots of a sub-swarm
 def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
     """Fill ref[:, R_FLOOR]: for each tick the highest ground under a slot of the formation
     at that tick or later within `horizon` seconds, less CLIMB_RESERVE x climb (m/s) x the
-    time until then."""
+    time until then. The highest ground under the slots is found once per tick (the max
+    commutes with subtracting the lift, exactly in floating point too)."""
     dt = params[m.P_DT]
     stride = max(1, fore.shape[0] // FLOOR_SLOTS)
+    samples = m.TERRAIN_SAMPLES + 1
+    offset = np.empty(samples, dtype=np.int64)
+    lift = np.empty(samples)
+    for k in range(samples):
+        ahead = horizon * k / m.TERRAIN_SAMPLES
+        offset[k] = int(ahead / dt + 0.5)
+        lift[k] = m.CLIMB_RESERVE * climb * ahead
+    highest = np.empty(ref.shape[0] + offset.max())
+    for t in range(highest.shape[0]):
+        rx, ry, h, _ = m.ref_at(ref, t)
+        ch, sh = math.cos(h), math.sin(h)
+        top = -1e300
+        for i in range(0, fore.shape[0], stride):
+            x, y = m.slot_xy(rx, ry, ch, sh, fore[i], lane[i])
+            top = max(top, m.ground(terrain, params, x, y))
+        highest[t] = top
     for t in range(ref.shape[0]):
         floor = -1e300
-        for k in range(m.TERRAIN_SAMPLES + 1):
-            ahead = horizon * k / m.TERRAIN_SAMPLES
-            rx, ry, h, _ = m.ref_at(ref, t + int(ahead / dt + 0.5))
-            ch, sh = math.cos(h), math.sin(h)
-            lift = m.CLIMB_RESERVE * climb * ahead
-            for i in range(0, fore.shape[0], stride):
-                x, y = m.slot_xy(rx, ry, ch, sh, fore[i], lane[i])
-                floor = max(floor, m.ground(terrain, params, x, y) - lift)
+        for k in range(samples):
+            floor = max(floor, highest[t + offset[k]] - lift[k])
         ref[t, m.R_FLOOR] = floor
 
 

@@ -43,6 +43,21 @@ def message_view(msg: UavState) -> NeighbourState:
     return NeighbourState((p.x, p.y, p.z), ids, pos)
 
 
+def message_defect(msg: UavState, uav: int, num_uavs: int):
+    """state_codec.defect for a state in another writer's layout (deserialized by rclpy)."""
+    p = msg.position
+    if msg.uav_id != uav:
+        return "uav_id is not the topic's"
+    if not all(np.isfinite((p.x, p.y, p.z))):
+        return "position not finite"
+    if len(msg.neighbours) > m.MAX_NEIGHBOURS:
+        return "more than 13 neighbours"
+    view = message_view(msg)
+    if len(view.carried_ids) and (view.carried_ids.max() >= num_uavs or not np.isfinite(view.carried_pos).all()):
+        return "carried neighbour not in the swarm or not finite"
+    return None
+
+
 def state_record(data: bytes):
     """(uav_id, tick, epoch, x, y, z, heading, subswarm_id, waypoint_index, mode) of a
     serialised UavState: our layout read directly (state_codec), any other through rclpy."""

@@ -8,6 +8,7 @@ by swarm_msgs/msg/UavState.msg with frame_id "map"; `read` refuses any other lay
 returns None and the caller falls back to rclpy's deserializer), and test_state_codec.py
 checks both directions against rclpy's own (de)serialisation.
 """
+import math
 import struct
 
 import numpy as np
@@ -20,6 +21,7 @@ NEIGHBOUR = np.dtype([("uav_id", "<u4"), ("pad", "<u4"), ("position", "<f8", 3)]
 HEAD_SIZE = _HEAD.size                      # 128 bytes; the neighbours start 8-aligned
 _TICK = struct.Struct("<QQ")                # tick, epoch at body offset 24
 _POSITION = struct.Struct("<3d")            # at body offset 40
+_UAV_ID = struct.Struct("<I")               # at body offset 16
 
 
 def write(uav_id, tick, epoch, stamp_ns, x, y, z, vx, vy, vz, heading, climb, speed,
@@ -39,6 +41,29 @@ def read_tick(data: bytes):
     if len(data) < 4 + HEAD_SIZE or data[12:20] != b"\x04\x00\x00\x00" + FRAME:
         return None
     return _TICK.unpack_from(data, 4 + 24)
+
+
+MAX_NEIGHBOURS = 13
+
+
+def defect(data: bytes, uav: int, num_uavs: int):
+    """Why a serialized UavState of our layout cannot be UAV `uav`'s state in a swarm of
+    num_uavs, or None: another UAV's id, a position or carried position that is not a finite
+    number, more than 13 carried neighbours, a carried id outside the swarm, a short message.
+    Only what the model reads (position, carried neighbours) and the id are checked."""
+    if _UAV_ID.unpack_from(data, 4 + 16)[0] != uav:
+        return "uav_id is not the topic's"
+    if not all(math.isfinite(v) for v in _POSITION.unpack_from(data, 4 + 40)):
+        return "position not finite"
+    count = struct.unpack_from("<I", data, 4 + 124)[0]
+    if count > MAX_NEIGHBOURS:
+        return "more than 13 neighbours"
+    if len(data) < 4 + HEAD_SIZE + count * NEIGHBOUR.itemsize:
+        return "truncated"
+    nbs = np.frombuffer(data, dtype=NEIGHBOUR, count=count, offset=4 + HEAD_SIZE)
+    if count and (int(nbs["uav_id"].max()) >= num_uavs or not np.isfinite(nbs["position"]).all()):
+        return "carried neighbour not in the swarm or not finite"
+    return None
 
 
 def read_neighbour_view(data: bytes):

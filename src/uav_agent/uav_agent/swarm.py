@@ -10,6 +10,7 @@ import numpy as np
 
 from . import model as m
 from .formation import Formation, Layout, SwarmInputError, layout
+from .grid_index import cell_index
 from .reference import deconflict, formation_floor, share_floors, sub_swarm_reference
 from .timing import TimedRoutes, Timing, time_routes
 
@@ -139,7 +140,8 @@ def build_swarm(formation: Formation, routes_xy, terrain=None, sizes=None, fly_o
     alive = np.ones(n, dtype=np.bool_)
     nb_ids, nb_req, nb_count = oracle_neighbours(states, alive, lay.subswarm,
                                                  formation.sameSubswarmNeighbours, params)
-    carried = gather_positions(states, nb_ids, nb_count)
+    carried = np.zeros((len(states), m.MAX_NEIGHBOURS, 3))
+    gather_positions(states, nb_ids, nb_count, carried)
     return SwarmSetup(formation, params, lay, table, route_len, elevation, states, nb_ids,
                       nb_req, nb_count, carried, refs, ref_len, conflicts, levels, timed_routes)
 
@@ -213,48 +215,64 @@ def _slot_start(formation, params, routes_xy, fly_over, cruise, lay, states, ele
     return refs, ref_len, conflicts, levels
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def oracle_neighbours(states, alive, subswarm, same_subswarm, params):
     """Every UAV's neighbourhood with global knowledge (Kadrovach's model): all live UAVs
-    within range are candidates. Used for the initial neighbourhoods, for the offline metrics
-    of 5.3.1 and as the batch engine's comparison option."""
+    within range are candidates, in ascending id order (a grid of range-sized cells finds
+    them without looking at every pair). Used for the initial neighbourhoods, for the offline
+    metrics of 5.3.1 and as the batch engine's comparison option."""
     n = states.shape[0]
     ids = np.full((n, m.MAX_NEIGHBOURS), -1, dtype=np.int64)
     req = np.zeros((n, m.MAX_NEIGHBOURS))
     count = np.zeros(n, dtype=np.int64)
-    cand_ids = np.empty(n, dtype=np.int64)
-    cand_pos = np.empty((n, 3))
     reach = params[m.P_RANGE]
-    for i in range(n):
-        if not alive[i]:
-            continue
-        c = 0
-        for j in range(n):
-            if j == i or not alive[j] or (same_subswarm and subswarm[j] != subswarm[i]):
+    cell = reach * (1.0 + 1e-9)       # a point within reach is never two cells away
+    x0, y0, columns, rows, start, order = cell_index(states[:, m.X], states[:, m.Y], alive, cell)
+    chunks = 64
+    for c in nb.prange(chunks):
+        found = np.empty(n, dtype=np.int64)
+        cand_ids = np.empty(n, dtype=np.int64)
+        cand_pos = np.empty((n, 3))
+        for i in range(c * n // chunks, (c + 1) * n // chunks):
+            if not alive[i]:
                 continue
-            dx = states[j, m.X] - states[i, m.X]
-            dy = states[j, m.Y] - states[i, m.Y]
-            dz = states[j, m.Z] - states[i, m.Z]
-            if dx * dx + dy * dy + dz * dz > reach * reach:
-                continue
-            cand_ids[c] = j
-            cand_pos[c, 0] = states[j, m.X]
-            cand_pos[c, 1] = states[j, m.Y]
-            cand_pos[c, 2] = states[j, m.Z]
-            c += 1
-        count[i] = m.select_neighbours(states[i], cand_ids, cand_pos, c, params, ids[i], req[i])
+            cx = int((states[i, m.X] - x0) / cell)
+            cy = int((states[i, m.Y] - y0) / cell)
+            f = 0
+            for gx in range(max(cx - 1, 0), min(cx + 2, columns)):
+                for gy in range(max(cy - 1, 0), min(cy + 2, rows)):
+                    k = gx * rows + gy
+                    for q in range(start[k], start[k + 1]):
+                        found[f] = order[q]
+                        f += 1
+            near = np.sort(found[:f])
+            k = 0
+            for j in near:
+                if j == i or (same_subswarm and subswarm[j] != subswarm[i]):
+                    continue
+                dx = states[j, m.X] - states[i, m.X]
+                dy = states[j, m.Y] - states[i, m.Y]
+                dz = states[j, m.Z] - states[i, m.Z]
+                if dx * dx + dy * dy + dz * dz > reach * reach:
+                    continue
+                cand_ids[k] = j
+                cand_pos[k, 0] = states[j, m.X]
+                cand_pos[k, 1] = states[j, m.Y]
+                cand_pos[k, 2] = states[j, m.Z]
+                k += 1
+            count[i] = m.select_neighbours(states[i], cand_ids, cand_pos, k, params, ids[i],
+                                           req[i])
     return ids, req, count
 
 
 @nb.njit(cache=True)
-def gather_positions(states, nb_ids, nb_count):
-    """(n, 13, 3) positions of each UAV's neighbours in `states`."""
+def gather_positions(states, nb_ids, nb_count, out):
+    """out[i, :nb_count[i]] = the positions of UAV i's neighbours in `states` (the carried
+    positions of the states; out is (n, 13, 3))."""
     n = states.shape[0]
-    out = np.zeros((n, m.MAX_NEIGHBOURS, 3))
     for i in range(n):
         for j in range(nb_count[i]):
             u = nb_ids[i, j]
             out[i, j, 0] = states[u, m.X]
             out[i, j, 1] = states[u, m.Y]
             out[i, j, 2] = states[u, m.Z]
-    return out

@@ -1,0 +1,49 @@
+"""`mission --chaos SEED`: faults the launcher injects into its own mission, chosen from the
+seed, each on the mission's own progress (never after a wall-clock sleep):
+- planner: SIGKILL one planner once it has finished a few jobs (while the router plans:
+  the router re-dispatches its goal to the rest of the pool);
+- terrain: SIGKILL the terrain server right after and start it again (it loads its layers
+  from its cache; the agents fetch the terrain from the new one);
+- host: SIGKILL one agent host when the sim clock's tick reaches a chosen tick (the clock
+  declares its UAVs lost; the rest fly on; /mission/result names them).
+The launcher writes what it injected, and when, into stages.json under "chaos"."""
+from dataclasses import dataclass, field
+import random
+
+FAULTS = ("planner", "terrain", "host")
+
+
+class ChaosError(ValueError):
+    pass
+
+
+@dataclass
+class Chaos:
+    planner: int = None            # planner index to kill (None: no planner fault)
+    planner_after_jobs: int = 0    # ... once its log shows this many finished jobs
+    restart_terrain: bool = False
+    host: int = None               # agent host index to kill (None: no host fault)
+    host_at_tick: int = 0          # ... when /swarm/tick reaches this tick
+    injected: list = field(default_factory=list)     # what was done: one dict per fault
+
+    def done(self, fault) -> bool:
+        return any(f["fault"] == fault for f in self.injected)
+
+
+def chaos_plan(seed: int, planners: int, hosts: int, faults=FAULTS) -> Chaos:
+    """The faults of `seed` for a mission with this many planners and agent hosts."""
+    unknown = set(faults) - set(FAULTS)
+    if unknown:
+        raise ChaosError(f"--chaos-faults: unknown fault(s) {sorted(unknown)}; choose from {', '.join(FAULTS)}")
+    if "planner" in faults and planners < 2:
+        raise ChaosError("--chaos planner fault needs --planners 2 or more: killing the only planner leaves no pool")
+    if "host" in faults and hosts < 2:
+        raise ChaosError("--chaos host fault needs --hosts 2 or more: killing the only host loses every UAV")
+    rng = random.Random(seed)
+    chaos = Chaos()
+    if "planner" in faults:
+        chaos.planner, chaos.planner_after_jobs = rng.randrange(planners), rng.randint(1, 3)
+    chaos.restart_terrain = "terrain" in faults
+    if "host" in faults:
+        chaos.host, chaos.host_at_tick = rng.randrange(hosts), rng.randint(60, 240)
+    return chaos

@@ -1,0 +1,101 @@
+"""Soak: short missions one after another from one long-lived process (the launcher run
+in-process, as a mission service would). After each: every process it started is gone, no
+Fast DDS shared-memory segment it made is left in /dev/shm, no participant is left on its
+domain, and its bag reads with rosbags and the mcap library; the launcher process's resident
+memory grows by at most 10 % from the 2nd mission to the last. `make test-faults` flies 20,
+`make test` 3."""
+import os
+import re
+import time
+
+import yaml
+
+from swarm_bringup.bag import open_reader
+from swarm_processes import in_ros_env, isolated_ros_env
+
+SCALE = float(os.environ.get("SWARM_FUZZ_SCALE", "1"))
+MISSIONS = 20 if SCALE >= 1.0 else 3
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+MISSION = {
+    "name": "soak", "depot": {"x": 4000.0, "y": 4000.0},
+    "targets": [{"x": 6500.0, "y": 6000.0}, {"x": 2000.0, "y": 6500.0}],
+    "vehicles": {"capacity": 1}, "subswarm_uavs": [4, 4],
+    "router": {"population": 4, "generations": 2, "seed": 1},
+    "simulation": {"schedule": "warp", "duration_s": 600.0, "formation": {"swarmHeight": 1}},
+}
+
+
+def rss_kb() -> int:
+    with open("/proc/self/status") as handle:
+        return int(re.search(r"VmRSS:\s+(\d+)", handle.read()).group(1))
+
+
+def shm_segments() -> set:
+    return {name for name in os.listdir("/dev/shm") if name.startswith(("fastrtps_", "sem.fastrtps_", "fast_datasharing"))}
+
+
+def alive(pid) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as handle:
+            return handle.read().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def participants_left(domain) -> list:
+    """Nodes still seen on the mission's domain, after discovery had time to hear them."""
+    import rclpy
+    with in_ros_env(isolated_ros_env(domain)):
+        rclpy.init()
+        try:
+            node = rclpy.create_node("soak_probe")
+            end = time.monotonic() + 3.0
+            while time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.1)
+            names = [n for n, _ in node.get_node_names_and_namespaces() if n != "soak_probe"]
+            node.destroy_node()
+            return names
+        finally:
+            rclpy.try_shutdown()
+
+
+def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
+    from mcap.reader import make_reader
+    from swarm_bringup.mission import main as mission_main
+    (tmp_path / "mission.yaml").write_text(yaml.safe_dump(MISSION))
+    (tmp_path / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
+        terrain_source="synthetic", cell_size=250.0, synthetic_rows=32, synthetic_cols=32, synthetic_relief=200.0,
+        synthetic_base=200.0, synthetic_seed=9, threats_file="", clearance=60.0, hideability_radius=800.0,
+        cache_dir=str(tmp_path / "cache"))}}))
+    before = shm_segments()
+    memory = []
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        for k in range(MISSIONS):
+            code = mission_main([str(tmp_path / "mission.yaml"), "--planners", "1", "--hosts", "1",
+                                 "--terrain-config", str(tmp_path / "terrain.yaml"), "--bags", str(tmp_path / f"bags_{k}"),
+                                 "--log-dir", str(tmp_path / f"logs_{k}"), "--timeout", "300"])
+            out = capfd.readouterr().out
+            assert code == 0, f"mission {k + 1}: exit {code}\n{out[-3000:]}"
+            pids = [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", out)]
+            assert len(pids) >= 5 and not [p for p in pids if alive(p)], f"mission {k + 1}: processes left"
+            left = shm_segments() - before
+            assert not left, f"mission {k + 1}: shared memory left in /dev/shm: {sorted(left)}"
+            domain = int(re.search(r"ROS_DOMAIN_ID=(\d+)", out).group(1))
+            assert participants_left(domain) == [], f"mission {k + 1}: nodes left on domain {domain}"
+            bag = next((tmp_path / f"bags_{k}").iterdir())
+            reader = open_reader(str(bag))
+            states = sum(c.msgcount for c in reader.connections if c.topic.endswith("/state"))
+            reader.close()
+            mcap_file = next(p for p in bag.iterdir() if p.suffix == ".mcap")
+            with open(mcap_file, "rb") as handle:
+                assert sum(1 for _ in make_reader(handle).iter_messages()) > states > 0
+            memory.append(rss_kb())
+            print(f"soak: mission {k + 1}/{MISSIONS} clean, launcher RSS {memory[-1] / 1024:.1f} MB")
+    finally:
+        os.chdir(cwd)
+    growth = (memory[-1] - memory[1]) / memory[1]
+    print(f"soak: {MISSIONS} missions, launcher RSS {memory[1] / 1024:.1f} MB after the 2nd, "
+          f"{memory[-1] / 1024:.1f} MB after the last ({100 * growth:+.1f} %)")
+    assert growth <= 0.10
