@@ -91,3 +91,21 @@ def test_swarm_split_across_a_lossy_link_equals_the_batch_engine(tmp_path):
 
 if __name__ == "__main__":
     print(json.dumps(fly_split(*sys.argv[1:5])))
+
+
+def test_a_killed_emulator_leaves_nothing_the_next_one_does_not_clean(tmp_path):
+    import signal
+    from lossy_link import EMULATOR
+    with lossy_link(0.0, 0.0, 0.0):
+        pass                                        # skips here where TAP or namespaces are missing
+    first = subprocess.Popen([sys.executable, EMULATOR, "--loss", "0"], stdout=subprocess.PIPE, text=True)
+    namespace = first.stdout.readline().split()[1]
+    first.send_signal(signal.SIGKILL)               # no clean-up: its namespace stays behind
+    first.wait(timeout=30)
+    listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    assert namespace in listed
+    with lossy_link(0.0, 0.0, 0.0):
+        listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+        assert namespace not in listed              # removed by the next emulator at its start
+    assert not [n for n in subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout.split()
+                if n.startswith("swlink_")]         # and that one cleaned up after itself

@@ -33,4 +33,13 @@ def test_a_rolled_back_pass_does_not_count_and_losses_are_counted():
     assert not result["targets"][0]["reached"] and math.isnan(result["targets"][0]["first_s"])
     assert result["targets"][0]["closest_m"] == 400.0          # not the rolled-back 0 m
     assert result["uavs_lost"] == 1 and result["uavs_home"] == 0 and not result["all_targets_reached"]
-    assert result_line(result) == "INCOMPLETE: 0/1 targets reached (not reached: [0]), 0/1 UAVs home, 1 lost"
+    assert result["lost_uav_ids"] == [0]
+    assert result_line(result) == "INCOMPLETE: 0/1 targets reached (not reached: [0]), 0/1 UAVs home, 1 lost (UAVs 0)"
+
+
+def test_lost_uavs_are_named_as_runs_in_the_result_line():
+    acc = Accounting([(0, [(0, 1000.0, 0.0)])], radius_m=150.0)
+    for uav in (12, 10, 11, 15):
+        acc.observe(uav, 0, 0, 0, 0.0, 0.0, 0)
+        acc.declare_lost(uav)
+    assert result_line(acc.result(step_s=1.0)).endswith("4 lost (UAVs 10-12, 15)")
