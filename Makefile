@@ -6,12 +6,13 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet test-faults clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
 	@echo "make test           run every test (sets itself up first)"
 	@echo "make test-faults    the fault-injection system tests alone (test/faults)"
+	@echo "make test-faults-repeat [N=10]  each fault test N times in a row, idle and under load"
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
 	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
@@ -31,6 +32,11 @@ test: setup
 
 test-faults: setup
 	@$(RUN) python -m pytest -v test/faults
+
+# every fault test N times in a row, idle and then with a CPU hog on every core (hours)
+test-faults-repeat: setup
+	@bash tools/repeat_tests.sh -n $(or $(N),10) test/faults
+	@bash tools/repeat_tests.sh -n $(or $(N),10) --load test/faults
 
 mission: setup
 	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission config/missions/default.yaml $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)

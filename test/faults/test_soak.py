@@ -6,6 +6,7 @@ memory grows by at most 10 % from the 2nd mission to the last. `make test-faults
 `make test` 3."""
 import os
 import re
+import signal
 import time
 
 import yaml
@@ -69,15 +70,16 @@ def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
         cache_dir=str(tmp_path / "cache"))}}))
     before = shm_segments()
     memory = []
-    cwd = os.getcwd()
+    cwd, sigterm = os.getcwd(), signal.getsignal(signal.SIGTERM)     # the launcher sets its own
     os.chdir(ROOT)
     try:
         for k in range(MISSIONS):
             code = mission_main([str(tmp_path / "mission.yaml"), "--planners", "1", "--hosts", "1",
                                  "--terrain-config", str(tmp_path / "terrain.yaml"), "--bags", str(tmp_path / f"bags_{k}"),
                                  "--log-dir", str(tmp_path / f"logs_{k}"), "--timeout", "300"])
-            out = capfd.readouterr().out
-            assert code == 0, f"mission {k + 1}: exit {code}\n{out[-3000:]}"
+            captured = capfd.readouterr()
+            out = captured.out
+            assert code == 0, f"mission {k + 1}: exit {code}\n{out[-3000:]}\n{captured.err[-3000:]}"
             pids = [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", out)]
             assert len(pids) >= 5 and not [p for p in pids if alive(p)], f"mission {k + 1}: processes left"
             left = shm_segments() - before
@@ -95,6 +97,7 @@ def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
             print(f"soak: mission {k + 1}/{MISSIONS} clean, launcher RSS {memory[-1] / 1024:.1f} MB")
     finally:
         os.chdir(cwd)
+        signal.signal(signal.SIGTERM, sigterm)
     growth = (memory[-1] - memory[1]) / memory[1]
     print(f"soak: {MISSIONS} missions, launcher RSS {memory[1] / 1024:.1f} MB after the 2nd, "
           f"{memory[-1] / 1024:.1f} MB after the last ({100 * growth:+.1f} %)")

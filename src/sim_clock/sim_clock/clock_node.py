@@ -38,6 +38,8 @@ PARAMETERS = {
     "duration_s": (300.0, "simulated seconds to run (the run also ends when every UAV is done)"),
     "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
     "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
+    "min_tick_readers": (0, "start only once /swarm/tick has this many readers matched (agent hosts + recorder): "
+                            "a reader matched after a short run ended would miss all of it"),
 }
 
 
@@ -68,6 +70,7 @@ class SimClock(Node):
                                  p["max_window"])
         self.ack_timeout = p["ack_timeout_s"]
         self.start_timeout = p["start_timeout_s"]
+        self.min_tick_readers = p["min_tick_readers"]
         self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
         self.tick_pub = self.create_publisher(Tick, "/swarm/tick", TICK_QOS)
         self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
@@ -93,7 +96,7 @@ class SimClock(Node):
         if self.grant is None:
             if msg.tick == 0 and msg.epoch == 0 and msg.uav_id < self.num_uavs:
                 self.ready[msg.uav_id] = msg
-                if len(self.ready) == self.num_uavs and not self.finished:
+                if self._can_start():
                     self._start()
             return
         g = self.grant
@@ -108,7 +111,9 @@ class SimClock(Node):
         if self.finished:
             return
         if self.grant is None:
-            if self.ready and now - self.started > self.start_timeout:
+            if self._can_start():
+                self._start()
+            elif self.ready and now - self.started > self.start_timeout:
                 for uav in sorted(set(range(self.num_uavs)) - set(self.ready)):
                     self._declare_lost(uav, 0, f"not ready within {self.start_timeout:.0f} s")
                 self._start()
@@ -137,6 +142,11 @@ class SimClock(Node):
         self.get_logger().warning(f"UAV {uav} lost at tick {tick}: {reason}")
 
     # --- the schedule -----------------------------------------------------------------------
+    def _can_start(self) -> bool:
+        """Every agent ready and every expected tick reader matched."""
+        return (not self.finished and self.grant is None and len(self.ready) == self.num_uavs
+                and self.tick_pub.get_subscription_count() >= self.min_tick_readers)
+
     def _start(self):
         for uav, msg in sorted(self.ready.items()):
             self.schedule.add_agent(uav, msg.subswarm_id, msg.turns_passed)

@@ -268,15 +268,18 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     # before the recorder's discovery had subscribed (the agents' ready acks are latched).
     graph.spin_until(lambda: _recording_states(graph.node, num_uavs), "recorder (subscribing to every UAV's state)",
                      120.0, allowed_exits=())
-    clock = graph.start("sim_clock", "sim_clock", common + [
-        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
-        "-p", f"schedule:={schedule}"])
-    finished = [clock] + hosts + [recorder]
     ticks = []
     if chaos is not None and chaos.host is not None:
         from sim_clock.qos import TICK_QOS
         from swarm_msgs.msg import Tick
         graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
+    # every tick reader matched before the first tick: each agent host, the recorder (a short
+    # run could otherwise end before the recorder heard of the clock), this launcher's own
+    readers = len(hosts) + 1 + (1 if chaos is not None and chaos.host is not None else 0)
+    clock = graph.start("sim_clock", "sim_clock", common + [
+        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
+        "-p", f"schedule:={schedule}", "-p", f"min_tick_readers:={readers}"])
+    finished = [clock] + hosts + [recorder]
 
     def flown():
         if ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick and chaos.host < len(hosts):

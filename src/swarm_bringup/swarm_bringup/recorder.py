@@ -24,8 +24,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import ColorRGBA, Float64
-from swarm_msgs.msg import MissionPlan, MissionResult, TargetOutcome, Tick, UavLost, UavState, Waypoint
-from sim_clock.qos import LATCHED_QOS
+from swarm_msgs.msg import MissionPlan, MissionResult, Rollback, TargetOutcome, Tick, UavLost, UavState, Waypoint
+from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
 from uav_agent import state_codec
 from uav_agent.ros_io import state_record
 from visualization_msgs.msg import Marker, MarkerArray
@@ -35,6 +35,10 @@ from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swa
 from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
+# the sim clock's topics, subscribed from the start instead of when discovery shows them: a
+# short run's clock can come and go between two polls, and with it its last tick (the end)
+PROTOCOL_TOPICS = [("/swarm/tick", Tick, TICK_QOS), ("/swarm/lost", UavLost, EVENT_QOS),
+                   ("/swarm/rollback", Rollback, EVENT_QOS)]
 PARAMETERS = {
     "output_dir": ("bags", "directory the bag folder is created in"),
     "bag_name": ("", "bag folder name (default: <UTC timestamp>_<mission_name>)"),
@@ -92,6 +96,8 @@ class Recorder(Node):
         # /mission/result is this node's own: written into the bag directly, not recorded back
         self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
         self.subscriptions_by_topic["/mission/result"] = None
+        for topic, msg_class, offered in PROTOCOL_TOPICS:
+            self._record(topic, msg_class, offered)
         self.create_timer(0.5, self.discover)
         self.create_timer(p["marker_period_s"], self.write_uav_markers)
         self.create_timer(self.flush_period, self.flush)
@@ -116,14 +122,23 @@ class Recorder(Node):
             type_name = types[0]
             try:
                 msg_class = message_class(type_name)
-                self.connections[topic] = self.writer.add_connection(
-                    topic, type_name, typestore=self.store, offered_qos_profiles=[bag_qos(offered)])
             except (KeyError, ImportError, AttributeError, ValueError) as exc:
                 self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
                 self.subscriptions_by_topic[topic] = None
                 continue
-            self.subscriptions_by_topic[topic] = self.create_subscription(
-                msg_class, topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
+            self._record(topic, msg_class, offered, qos)
+
+    def _record(self, topic, msg_class, offered, qos=None):
+        """A bag connection and a raw subscription for `topic`; qos: the subscription's (default:
+        reliable, volatile and deep, which matches any reliable publisher: subscribed from the
+        start, it has nothing to catch up on)."""
+        qos = qos or QoSProfile(depth=5000, durability=DurabilityPolicy.VOLATILE,
+                                reliability=ReliabilityPolicy.RELIABLE)
+        type_name = f"{msg_class.__module__.split('.')[0]}/msg/{msg_class.__name__}"
+        self.connections[topic] = self.writer.add_connection(
+            topic, type_name, typestore=self.store, offered_qos_profiles=[bag_qos(offered)])
+        self.subscriptions_by_topic[topic] = self.create_subscription(
+            msg_class, topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
 
     def on_message(self, topic, data):
         if self.closed:
