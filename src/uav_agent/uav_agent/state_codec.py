@@ -22,6 +22,7 @@ HEAD_SIZE = _HEAD.size                      # 128 bytes; the neighbours start 8-
 _TICK = struct.Struct("<QQ")                # tick, epoch at body offset 24
 _POSITION = struct.Struct("<3d")            # at body offset 40
 _UAV_ID = struct.Struct("<I")               # at body offset 16
+_COUNT = struct.Struct("<I")                # neighbour count at body offset 124
 
 
 def write(uav_id, tick, epoch, stamp_ns, x, y, z, vx, vy, vz, heading, climb, speed,
@@ -44,25 +45,29 @@ def read_tick(data: bytes):
 
 
 MAX_NEIGHBOURS = 13
+_CARRIED = [struct.Struct("<" + "I4x3d" * k) for k in range(MAX_NEIGHBOURS + 1)]   # id, pad, x, y, z
 
 
 def defect(data: bytes, uav: int, num_uavs: int):
     """Why a serialized UavState of our layout cannot be UAV `uav`'s state in a swarm of
     num_uavs, or None: another UAV's id, a position or carried position that is not a finite
-    number, more than 13 carried neighbours, a carried id outside the swarm, a short message.
-    Only what the model reads (position, carried neighbours) and the id are checked."""
+    number (a sum of coordinates beyond 1e308 counts as such), more than 13 carried
+    neighbours, a carried id outside the swarm, a short message. Only what the model reads
+    (position, carried neighbours) and the id are checked; plain struct reads, since every
+    state an agent receives passes here (about 2 us)."""
     if _UAV_ID.unpack_from(data, 4 + 16)[0] != uav:
         return "uav_id is not the topic's"
-    if not all(math.isfinite(v) for v in _POSITION.unpack_from(data, 4 + 40)):
+    if not math.isfinite(sum(_POSITION.unpack_from(data, 4 + 40))):
         return "position not finite"
-    count = struct.unpack_from("<I", data, 4 + 124)[0]
+    count = _COUNT.unpack_from(data, 4 + 124)[0]
     if count > MAX_NEIGHBOURS:
         return "more than 13 neighbours"
     if len(data) < 4 + HEAD_SIZE + count * NEIGHBOUR.itemsize:
         return "truncated"
-    nbs = np.frombuffer(data, dtype=NEIGHBOUR, count=count, offset=4 + HEAD_SIZE)
-    if count and (int(nbs["uav_id"].max()) >= num_uavs or not np.isfinite(nbs["position"]).all()):
-        return "carried neighbour not in the swarm or not finite"
+    if count:
+        values = _CARRIED[count].unpack_from(data, 4 + HEAD_SIZE)
+        if max(values[0::4]) >= num_uavs or not math.isfinite(sum(values) - sum(values[0::4])):
+            return "carried neighbour not in the swarm or not finite"
     return None
 
 
