@@ -22,7 +22,7 @@ import yaml
 from swarm_processes import NodeProcess, isolated_ros_env
 
 from .chaos import FAULTS, ChaosError, chaos_plan
-from .outcome import result_line
+from .outcome import result_line, succeeded
 
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 EXIT_INCOMPLETE = 3
@@ -197,7 +197,7 @@ def run_mission(args):
     result = read_result(bag_path)
     print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),
           flush=True)
-    return 0 if result and result_line(result).startswith("SUCCESS") else EXIT_INCOMPLETE
+    return 0 if result and succeeded(result) else EXIT_INCOMPLETE
 
 
 def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos):
@@ -269,13 +269,14 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     graph.spin_until(lambda: _recording_states(graph.node, num_uavs), "recorder (subscribing to every UAV's state)",
                      120.0, allowed_exits=())
     ticks = []
-    if chaos is not None and chaos.host is not None:
+    host_fault = chaos is not None and chaos.host is not None
+    if host_fault:
         from sim_clock.qos import TICK_QOS
         from swarm_msgs.msg import Tick
         graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
     # every tick reader matched before the first tick: each agent host, the recorder (a short
     # run could otherwise end before the recorder heard of the clock), this launcher's own
-    readers = len(hosts) + 1 + (1 if chaos is not None and chaos.host is not None else 0)
+    readers = len(hosts) + 1 + (1 if host_fault else 0)
     clock = graph.start("sim_clock", "sim_clock", common + [
         "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
         "-p", f"schedule:={schedule}", "-p", f"min_tick_readers:={readers}"])

@@ -111,9 +111,14 @@ def _ranges(ids) -> str:
     return "UAVs " + ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in runs)
 
 
+def succeeded(result) -> bool:
+    """The mission did its job: every target reached and no UAV lost."""
+    return bool(result["all_targets_reached"] and not result["uavs_lost"])
+
+
 def result_line(result) -> str:
     """One line a planner reads first: did the mission do its job."""
-    verdict = "SUCCESS" if result["all_targets_reached"] and not result["uavs_lost"] else "INCOMPLETE"
+    verdict = "SUCCESS" if succeeded(result) else "INCOMPLETE"
     missed = [t["target_id"] for t in result["targets"] if not t["reached"]]
     return (f"{verdict}: {result['targets_reached']}/{result['targets_total']} targets reached"
             + (f" (not reached: {missed})" if missed else "")
