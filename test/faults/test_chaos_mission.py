@@ -93,6 +93,8 @@ def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
     reader.close()
     survivors = sorted(set(ticks) - lost)
     assert survivors and lost
+    recorder_log = open(os.path.join(chaos_run["logs"], "recorder.log")).read()
+    assert "states never recorded: 0," in recorder_log, recorder_log[-3000:]
     for uav in survivors:
         seen = ticks[uav]
         assert seen == set(range(max(seen) + 1)), f"UAV {uav}: ticks missing from the bag"

@@ -41,6 +41,8 @@ def parse_args(argv):
     parser.add_argument("--terrain-config", default="config/terrain.yaml")
     parser.add_argument("--planner-config", default="config/planner.yaml")
     parser.add_argument("--formation", default="config/formation.yaml")
+    parser.add_argument("--fastdds-profile", default="config/fastdds/mission.xml",
+                        help="Fast DDS timing for every process (unless FASTRTPS_DEFAULT_PROFILES_FILE is set; '' for none)")
     parser.add_argument("--bags", default="bags", help="directory for the mission's bag")
     parser.add_argument("--log-dir", default="", help="node logs (default log/mission/<bag name>)")
     parser.add_argument("--schedule", choices=["warp", "lockstep"], help="sim clock schedule (default: the mission's, else warp)")
@@ -165,7 +167,12 @@ def run_mission(args):
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
     env = isolated_ros_env()
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+    if args.fastdds_profile and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
+        if not os.path.isfile(args.fastdds_profile):
+            raise MissionFailed(f"--fastdds-profile {args.fastdds_profile}: no such file")
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(args.fastdds_profile)
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE") + (
+        ("FASTRTPS_DEFAULT_PROFILES_FILE",) if "FASTRTPS_DEFAULT_PROFILES_FILE" in env else ())})
     print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
     graph = Graph(env, log_dir, args.timeout)
@@ -299,6 +306,9 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     match = re.search(r"bag closed: (\S+)", recorder.log_text())
     if not match:
         raise MissionFailed(f"recorder did not close its bag; its log:\n{recorder.log_text()[-4000:]}")
+    unrecorded = re.search(r"states never recorded: (\d+)", recorder.log_text())
+    if unrecorded:          # counted by the recorder: a state its first reader missed and no refetch found
+        stages["states_never_recorded"] = int(unrecorded.group(1))
     return match.group(1)
 
 

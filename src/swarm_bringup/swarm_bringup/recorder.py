@@ -5,8 +5,10 @@ in the graph, with the QoS its publishers offer; embeds every message definition
 Foxglove and rosbags decode swarm_msgs; adds 3-D markers for the planned routes
 (/mission/markers) and the UAVs (/swarm/markers) beside the terrain server's terrain and
 threat markers and /tf_static. Closes a chunk every flush_period_s, so a recorder killed
-with SIGKILL loses at most that much (`reindex BAG` closes such a bag). Ends by itself after
-the sim clock's last tick:
+with SIGKILL loses at most that much (`reindex BAG` closes such a bag). Checks that every
+UAV's states arrive tick after tick (state_gaps), fetches one that never came again from its
+writer's latched history, and counts what stays missing. Ends by itself after the sim
+clock's last tick:
   recorder --ros-args -p output_dir:=bags -p mission_name:=default
 """
 import datetime
@@ -27,12 +29,13 @@ from std_msgs.msg import ColorRGBA, Float64
 from swarm_msgs.msg import MissionPlan, MissionResult, Rollback, TargetOutcome, Tick, UavLost, UavState, Waypoint
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
 from uav_agent import state_codec
-from uav_agent.ros_io import state_record
+from uav_agent.ros_io import state_record, state_topic
 from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
 from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
+from .state_gaps import StateGaps
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
 # the sim clock's topics, subscribed from the start instead of when discovery shows them: a
@@ -50,6 +53,11 @@ PARAMETERS = {
     "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
     "target_radius_m": (TARGET_RADIUS_M, "a target is reached when a UAV of its sub-swarm passes this near, metres"),
 }
+# a state the recorder never got is fetched again from its writer's latched history (a new
+# reader gets all of it); a reader that brought none of the wanted ones is replaced, thrice
+REPAIR_WAIT_S = 3.0
+REPAIR_ATTEMPTS = 3
+REPAIR_QOS = QoSProfile(depth=5000, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 PALETTE = [(0.12, 0.47, 0.71), (1.0, 0.5, 0.05), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16),
            (0.58, 0.4, 0.74), (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.5, 0.5, 0.5)]
 
@@ -93,6 +101,8 @@ class Recorder(Node):
         self.step_s = None
         self.last_tick = 0
         self.gone = set()               # UAVs finished or lost (Tick.removed, /swarm/lost): no marker
+        self.gaps = StateGaps()         # states that never arrived, and those fetched again
+        self.repairs = {}               # uav -> [subscription, started (monotonic s), attempts]
         # /mission/result is this node's own: written into the bag directly, not recorded back
         self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
         self.subscriptions_by_topic["/mission/result"] = None
@@ -147,7 +157,10 @@ class Recorder(Node):
         self._write(topic, data)
         if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
             self.latest_state[topic] = data
-            self._account(data)
+            uav, tick, epoch = self._account(data)
+            self.gaps.observe(uav, tick, epoch)
+            if self.gaps.missing(uav) and uav not in self.repairs:
+                self._repair(uav, topic)
         elif topic == "/mission/plan":
             plan = deserialize_message(data, MissionPlan)
             self.accounting = Accounting(plan_routes(plan), self.target_radius)
@@ -162,14 +175,52 @@ class Recorder(Node):
             tick = deserialize_message(data, Tick)
             self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
             self.gone.update(tick.removed)
+            self.gaps.tick(tick.tick, tick.epoch)
+            for uav in self.gaps.uavs_missing():
+                if uav not in self.repairs:
+                    self._repair(uav, state_topic(uav))
             if tick.window == 0:
                 self.ended_at = time.monotonic()
 
     def _account(self, data):
-        if self.accounting is None:
-            return
         uav, tick, epoch, x, y, _, _, subswarm, _, mode = state_record(data)
-        self.accounting.observe(uav, subswarm, tick, epoch, x, y, mode)
+        if self.accounting is not None:
+            self.accounting.observe(uav, subswarm, tick, epoch, x, y, mode)
+        return uav, tick, epoch
+
+    # --- states that never arrived -------------------------------------------------------------
+    def _repair(self, uav, topic, attempts=0):
+        """A second reader of `topic`: its writer replays its history to it, and the wanted
+        states of that replay go into the bag (the first reader goes on as before)."""
+        sub = self.create_subscription(UavState, topic, lambda data, u=uav: self.on_repaired(u, data),
+                                       REPAIR_QOS, raw=True)
+        self.repairs[uav] = [sub, time.monotonic(), attempts + 1, topic, []]
+
+    def on_repaired(self, uav, data):
+        if self.closed:
+            return
+        _, tick, epoch = state_record(data)[:3]
+        if uav in self.repairs:
+            self.repairs[uav][4].append((tick, epoch))
+        if self.gaps.fill(uav, tick, epoch):
+            self._write(state_topic(uav), data)
+            self._account(data)
+
+    def check_repairs(self):
+        now = time.monotonic()
+        for uav, (sub, started, attempts, topic, replayed) in list(self.repairs.items()):
+            wanted = self.gaps.missing(uav)
+            if wanted and now - started < REPAIR_WAIT_S:
+                continue
+            self.destroy_subscription(sub)
+            del self.repairs[uav]
+            if wanted and attempts < REPAIR_ATTEMPTS:
+                self._repair(uav, topic, attempts)
+            elif wanted:
+                ticks = self.gaps.abandon(uav)
+                brought = f"{len(replayed)} states, ticks {min(replayed)}-{max(replayed)}" if replayed else "nothing"
+                self.get_logger().warning(f"UAV {uav}: {len(ticks)} states never recorded (ticks {ticks[0]}-{ticks[-1]}): "
+                                          f"not in its writer's history any more (its replay brought {brought})")
 
     def publish_result(self):
         """Latch the mission's outcome on /mission/result and write it into the bag."""
@@ -214,8 +265,11 @@ class Recorder(Node):
         if self.closed:
             return
         flush_chunk(self.writer)
-        # after the last tick, close once the other topics' queues have run dry too
-        if self.stop_after_end and self.ended_at and time.monotonic() - self.last_message > 2.0:
+        self.check_repairs()
+        # after the last tick, close once the other topics' queues have run dry too, and
+        # every state that never arrived was fetched again or given up on
+        if (self.stop_after_end and self.ended_at and time.monotonic() - self.last_message > 2.0
+                and not self.repairs):
             self.close()
 
     def close(self):
@@ -226,7 +280,10 @@ class Recorder(Node):
         self.closed = True
         self.writer.close()
         total = sum(self.counts.values())
-        self.get_logger().info(f"bag closed: {self.path} ({total} messages on {len(self.counts)} topics)")
+        g = self.gaps
+        self.get_logger().info(f"bag closed: {self.path} ({total} messages on {len(self.counts)} topics; "
+                               f"states never recorded: {g.missing() + g.abandoned}, "
+                               f"of {g.found} missed at first, {g.filled} fetched again)")
 
 
 def route_markers(plan: MissionPlan) -> MarkerArray:
