@@ -13,6 +13,7 @@ clock's last tick:
 """
 import datetime
 import fnmatch
+from dataclasses import dataclass
 import math
 import os
 import sys
@@ -58,6 +59,20 @@ PARAMETERS = {
 REPAIR_WAIT_S = 3.0
 REPAIR_ATTEMPTS = 3
 REPAIR_QOS = QoSProfile(depth=5000, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+
+
+@dataclass
+class Repair:
+    """A second reader of one UAV's state topic, fetching states its first one missed."""
+    subscription: object
+    topic: str
+    started: float                  # monotonic s
+    attempts: int
+    replayed: int = 0               # states its replay brought, and their tick range
+    lowest: int = -1
+    highest: int = -1
+
+
 PALETTE = [(0.12, 0.47, 0.71), (1.0, 0.5, 0.05), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16),
            (0.58, 0.4, 0.74), (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.5, 0.5, 0.5)]
 
@@ -102,7 +117,7 @@ class Recorder(Node):
         self.last_tick = 0
         self.gone = set()               # UAVs finished or lost (Tick.removed, /swarm/lost): no marker
         self.gaps = StateGaps()         # states that never arrived, and those fetched again
-        self.repairs = {}               # uav -> [subscription, started (monotonic s), attempts]
+        self.repairs = {}               # uav -> Repair (its second reader, while states are wanted)
         # /mission/result is this node's own: written into the bag directly, not recorded back
         self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
         self.subscriptions_by_topic["/mission/result"] = None
@@ -194,31 +209,35 @@ class Recorder(Node):
         states of that replay go into the bag (the first reader goes on as before)."""
         sub = self.create_subscription(UavState, topic, lambda data, u=uav: self.on_repaired(u, data),
                                        REPAIR_QOS, raw=True)
-        self.repairs[uav] = [sub, time.monotonic(), attempts + 1, topic, []]
+        self.repairs[uav] = Repair(sub, topic, time.monotonic(), attempts + 1)
 
     def on_repaired(self, uav, data):
         if self.closed:
             return
         _, tick, epoch = state_record(data)[:3]
-        if uav in self.repairs:
-            self.repairs[uav][4].append((tick, epoch))
+        repair = self.repairs.get(uav)
+        if repair is not None:
+            repair.replayed += 1
+            repair.lowest = tick if repair.lowest < 0 else min(repair.lowest, tick)
+            repair.highest = max(repair.highest, tick)
         if self.gaps.fill(uav, tick, epoch):
-            self._write(state_topic(uav), data)
+            self._write(repair.topic if repair else state_topic(uav), data)
             self._account(data)
 
     def check_repairs(self):
         now = time.monotonic()
-        for uav, (sub, started, attempts, topic, replayed) in list(self.repairs.items()):
+        for uav, repair in list(self.repairs.items()):
             wanted = self.gaps.missing(uav)
-            if wanted and now - started < REPAIR_WAIT_S:
+            if wanted and now - repair.started < REPAIR_WAIT_S:
                 continue
-            self.destroy_subscription(sub)
+            self.destroy_subscription(repair.subscription)
             del self.repairs[uav]
-            if wanted and attempts < REPAIR_ATTEMPTS:
-                self._repair(uav, topic, attempts)
+            if wanted and repair.attempts < REPAIR_ATTEMPTS:
+                self._repair(uav, repair.topic, repair.attempts)
             elif wanted:
                 ticks = self.gaps.abandon(uav)
-                brought = f"{len(replayed)} states, ticks {min(replayed)}-{max(replayed)}" if replayed else "nothing"
+                brought = (f"{repair.replayed} states, ticks {repair.lowest}-{repair.highest}"
+                           if repair.replayed else "nothing")
                 self.get_logger().warning(f"UAV {uav}: {len(ticks)} states never recorded (ticks {ticks[0]}-{ticks[-1]}): "
                                           f"not in its writer's history any more (its replay brought {brought})")
 
