@@ -15,7 +15,7 @@ help:
 	@echo "make test-faults-repeat [N=10]  each fault test N times in a row, idle and under load"
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
-	@echo "make bench-planner  triplet MOEA speed, gap to the exact lattice, pool speed-up (JSON last line)"
+	@echo "make bench-planner  triplet MOEA on 4 terrains: gap to the best known, front hypervolume, pool speed-up (JSON last line)"
 	@echo "make bench-router   GVR on CVRPLIB against best-known costs and PyVRP, 10 s each (JSON last line)"
 	@echo "make bench-router-turns  flown cost of Euclidean vs turn-aware routing on clustered missions"
 	@echo "make bench-swarm-experiments  the thesis' swarm rules experiments 1-5: PNG plots and JSON"
@@ -45,7 +45,7 @@ bench-terrain: setup
 	@$(RUN) python benchmarks/terrain_viewshed --dem $(DEM)
 
 bench-planner: setup
-	@$(RUN) python benchmarks/planner --terrain $(if $(TERRAIN),$(TERRAIN),$(DEM))
+	@$(RUN) python benchmarks/planner $(if $(TERRAIN),--terrain $(TERRAIN),)
 
 INSTANCES ?= ../shared/benchmarks/cvrp
 bench-router: setup

@@ -20,7 +20,10 @@
     polish_passes: 20              # local search after the MOEA (beyond the thesis); 0 = off
     polish_paths: 1
     polish_reach: 2
-    guide_factor: 0                # >1: seed the population with a coarse-grid exact path (off: +5 ms)
+    guide_factor: 1                # seed the population with the lattice path: 1 on this grid, k > 1 on a
+                                   # grid k times coarser, 0 off (the thesis; +6 ms a triplet when on)
+    guide_margin: 14               # the guide's box: the triplet's box + 14 cells
+    guide_reach: 1                 # the guide's moves: 1 = 8 headings (2 = 16: slower, same plans)
     vehicle_speed: 25.0            # m/s
     vehicle_max_bank_deg: 40.0
     turn_limit_deg: 45.0

@@ -27,7 +27,10 @@ PARAMETERS = {
     "polish_passes": (20, "passes of local search on the best weighted paths after the MOEA (0: none)"),
     "polish_paths": (1, "how many of the best weighted archive paths are polished"),
     "polish_reach": (2, "local search moves waypoints by up to this many cells"),
-    "guide_factor": (0, "seed the first population with the exact path on a grid this many times coarser (0: off)"),
+    "guide_factor": (PlannerSettings.guide_factor, "seed the first population with the lattice path on the planning "
+                     "grid (1) or on a grid this many times coarser (0: off)"),
+    "guide_margin": (PlannerSettings.guide_margin, "the guide's search box: the triplet's box + this many cells"),
+    "guide_reach": (PlannerSettings.guide_reach, "the guide's lattice moves: 1 = 8 headings, 2 = 16, 3 = 32"),
     "vehicle_speed": (VehicleModel.speed, "m/s"),
     "vehicle_max_bank_deg": (round(math.degrees(VehicleModel.max_bank), 9), "degrees"),
     "turn_limit_deg": (round(math.degrees(VehicleModel.turn_limit), 9),
@@ -40,7 +43,8 @@ PARAMETERS = {
 }
 SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
                  "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
-                 "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor")
+                 "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor",
+                 "guide_margin", "guide_reach")
 
 
 def planner_config(params: dict):
@@ -63,7 +67,7 @@ def planner_config(params: dict):
 
 # Bump when a change of the planner alters its result for the same settings, goal and seed:
 # routers key their persisted triplet costs by settings_hash.
-ALGORITHM_VERSION = 2
+ALGORITHM_VERSION = 3
 
 
 def settings_hash(settings, vehicle) -> str:

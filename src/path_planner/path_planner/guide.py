@@ -1,7 +1,8 @@
-"""Guide paths for the MOEA's initial population (beyond the thesis): the exact lattice
-solved on a grid `factor` times coarser, its path simplified to its turning points. It
-gives the population the right route class (which side of a threat or ridge to pass)
-from the start; the MOEA and the polish then refine it on the real grid."""
+"""Guide paths for the MOEA's initial population (beyond the thesis): the lattice solved on
+the planning grid (factor 1) or on a grid `factor` times coarser, its path simplified to
+its turning points. It gives the population the right route class (which side of a threat
+or ridge to pass) from the start, which the thesis operators alone find on some triplets
+only; the MOEA and the polish then refine it on the real grid."""
 import numpy as np
 
 from . import lattice
@@ -32,13 +33,13 @@ def turning_points(cells):
     return keep
 
 
-def coarse_guide(surface, s, m, e, weights, turn_limit, factor=3, margin=6):
+def coarse_guide(surface, s, m, e, weights, turn_limit, factor=3, margin=6, reach=2):
     """(cells (n, 2) on the fine grid, index of the mid), or None if there is no guide."""
-    coarse = coarse_surface(surface, factor)
+    coarse = surface if factor == 1 else coarse_surface(surface, factor)
     cs = [np.minimum(np.asarray(p) // factor, [coarse.rows - 1, coarse.cols - 1]) for p in (s, m, e)]
     if len({tuple(c) for c in cs}) < 3:
         return None
-    cost, path = lattice.solve_triplet(coarse, *cs, weights, turn_limit, margin=margin)
+    cost, path = lattice.solve_triplet(coarse, *cs, weights, turn_limit, margin=margin, reach=reach)
     if len(path) == 0 or not np.isfinite(cost):
         return None
     mid_at = int(np.flatnonzero((path == cs[1]).all(axis=1))[0])

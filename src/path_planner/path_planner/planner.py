@@ -33,6 +33,7 @@ class TripletResult:
     generations: int
     solve_time_s: float
     history: list = field(default_factory=list)   # (generation, best cost, best risk, archive size)
+    infeasible_dropped: int = 0  # archived paths that broke a rule (a planner bug), left out of pareto
 
     @property
     def cost(self):
@@ -90,9 +91,9 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     guides = np.zeros((1, cap, 2), np.int64)
     guide_n = np.zeros(0, np.int64)
     guide_mid = np.zeros(0, np.int64)
-    if settings.guide_factor > 1:
+    if settings.guide_factor >= 1:
         found = coarse_guide(Surface(*layers[:4], surface.cell_size, surface.clearance), s, m, e, weights,
-                             limit, settings.guide_factor)
+                             limit, settings.guide_factor, settings.guide_margin, settings.guide_reach)
         if found is not None and len(found[0]) <= cap:
             guides[0, :len(found[0])] = found[0]
             guide_n = np.array([len(found[0])], np.int64)
@@ -127,14 +128,16 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
 
     if settings.polish_passes > 0:
         _polish(archive, window, model, ws, settings)
-    pareto = _pareto(surface, archive, offset, model, rows, cols)
+    pareto, infeasible = _pareto(surface, archive, offset, model, rows, cols)
+    if not pareto:
+        raise PlanningError(f"internal error: all {infeasible} archived paths break the turn or leg rules")
     chosen = choose(pareto, settings.selection_rule)
     half = np.zeros(5)
     path_measures(chosen.cells - offset, chosen.mid_index, len(chosen.cells) - 1, *layers,
                   buf_r, buf_c, buf_l, half)
     hc, hr = cost_risk(half, w)
     return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, hr, pareto,
-                         settings.generations, time.perf_counter() - t0, history)
+                         settings.generations, time.perf_counter() - t0, history, infeasible)
 
 
 def _search_window(surface, cells, margin):
@@ -170,19 +173,21 @@ def _polish(archive, window, model, ws, settings):
 
 
 def _pareto(surface, archive, offset, model, rows, cols):
-    """The archive as ParetoPaths in map cells and metres, cheapest first; every path
-    checked against the turn limit, the shortest leg and the map."""
+    """(the archive as ParetoPaths in map cells and metres, cheapest first; how many archived
+    paths were left out). Every path is checked against the turn limit, the shortest leg
+    and the map: one that breaks a rule is a planner bug, counted (the benchmark's
+    feasible_fraction) and never handed on."""
     AP, AN, AM, AMEAS, AOBJ, acount = archive
-    pareto = []
+    pareto, infeasible = [], 0
     for a in range(int(acount[0])):
-        bad = first_violation(AP[a], AN[a], model.limit, model.min_leg, rows, cols)
+        if first_violation(AP[a], AN[a], model.limit, model.min_leg, rows, cols) >= 0:
+            infeasible += 1
+            continue
         cells = AP[a, :AN[a]] + offset
-        if bad >= 0:   # never returned: a rule-breaking path is a planner bug
-            raise PlanningError(f"internal error: archived path {a} breaks the rules at waypoint {bad}")
         xy = np.array([surface.centre_of(r, c) for r, c in cells])
         pareto.append(ParetoPath(float(AOBJ[a, 0]), float(AOBJ[a, 1]), AMEAS[a].copy(), cells, xy, int(AM[a])))
     pareto.sort(key=lambda p: p.cost)
-    return pareto
+    return pareto, infeasible
 
 
 def choose(pareto, rule):

@@ -124,6 +124,9 @@ class PlannerNode(Node):
             fill_result(result, self.surface, triplet, self.planner_name, with_pareto=not goal.omit_pareto)
             goal_handle.succeed()
             self.goals_done += 1
+            if triplet.infeasible_dropped:
+                self.get_logger().error(f"job {goal.job_id or '-'}: {triplet.infeasible_dropped} archived paths "
+                                        "broke the turn or leg rules and were left out (a planner bug)")
             self.get_logger().info(f"job {goal.job_id or '-'}: {len(result.waypoints)} waypoints, cost "
                                    f"{triplet.cost:.0f} risk {triplet.risk:.0f} in {triplet.solve_time_s * 1e3:.0f} ms")
         except PlanningError as exc:

@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 GRAVITY = 9.80665
+MIN_TURN_LIMIT = math.radians(45.0)   # the repair octagon's exterior angle (repair.py)
 
 
 class PlanningError(ValueError):
@@ -54,6 +55,10 @@ class VehicleModel:
     def validate(self):
         if not (0 < self.turn_limit <= math.pi):
             raise PlanningError(f"turn_limit: must be in (0, pi] rad, got {self.turn_limit}")
+        if self.turn_limit < MIN_TURN_LIMIT - 1e-9:
+            raise PlanningError(
+                f"turn_limit: {math.degrees(self.turn_limit):g} deg is below the 45 deg the planner supports "
+                "(its repair turns a sharp waypoint round an octagon, 45 deg per vertex)")
         if not (self.speed > 0 and 0 < self.max_bank < math.pi / 2):
             raise PlanningError(f"vehicle: speed > 0 and 0 < max_bank < pi/2 needed, "
                                 f"got {self.speed} m/s, {self.max_bank} rad")
@@ -75,7 +80,10 @@ class PlannerSettings:
     explore: str = "segment_replace"         # none | segment_replace (Xiao) | migrants
     explore_rate: float = 0.1                # share of offspring made by the exploratory operator
     max_points: int = 96                     # waypoint capacity of a chromosome
-    guide_factor: int = 0                    # coarse-lattice guide path in the first population (0/1: off)
+    guide_factor: int = 1                    # lattice guide path in the first population: 0 off,
+                                             # 1 on the planning grid, k > 1 on a grid k times coarser
+    guide_margin: int = 14                   # the guide's search box: triplet box + this many (guide) cells
+    guide_reach: int = 1                     # the guide's lattice moves: 1 king moves (8 headings), 2 +knight (16)
     window_margin: int = 20                  # search window: triplet box + max(this, half its size) cells
     polish_passes: int = 20                  # local search after the MOEA (0 = thesis MOEA only)
     polish_paths: int = 1                    # how many of the best weighted archive paths to polish
@@ -96,6 +104,9 @@ class PlannerSettings:
         probs = (self.p_add, self.p_delete, self.p_alter)
         if min(probs) < 0 or sum(probs) <= 0:
             raise PlanningError(f"mutation probabilities must be >= 0 and not all 0, got {probs}")
+        if not (0 <= self.guide_factor <= 16 and 1 <= self.guide_margin <= 200 and 1 <= self.guide_reach <= 5):
+            raise PlanningError(f"guide: factor in [0, 16], margin in [1, 200] and reach in [1, 5] needed, got "
+                                f"{self.guide_factor}, {self.guide_margin}, {self.guide_reach}")
         if len(self.selection_quota) != 5 or min(self.selection_quota) < 0:
             raise PlanningError(f"selection_quota: five counts >= 0 needed, got {self.selection_quota}")
 

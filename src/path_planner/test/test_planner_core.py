@@ -6,6 +6,7 @@ import pytest
 
 from path_planner import lattice
 from path_planner.evaluate import cost_risk, first_violation, heading, new_buffers, path_measures, turn_angle
+from path_planner.config import planner_config
 from path_planner.planner import plan_triplet
 from path_planner.problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
 from path_planner.repair import new_work, repair_path
@@ -103,6 +104,24 @@ def test_the_exact_lattice_cost_is_the_evaluation_of_its_own_path(rough):
     assert moea.full_cost < 1.10 * best
 
 
+def test_more_lattice_headings_never_cost_more(rough):
+    """Reach 4's moves and turns contain reach 2's, which contain reach 1's: the optimum can
+    only fall, and each optimum is the evaluation of its own path."""
+    cells = [np.array(rough.cell_of(*p)) for p in ((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0))]
+    weights = Weights()
+    costs = []
+    for reach in (1, 2, 4):
+        best, path = lattice.solve_triplet(rough, *cells, weights, LIMIT, reach=reach)
+        out = np.zeros(5)
+        path_measures(path, 0, len(path) - 1, rough.elevation, rough.detect, rough.kill, rough.terrain,
+                      rough.cell_size, *new_buffers(rough.rows, rough.cols), out)
+        assert sum(cost_risk(out, weights.as_array())) == pytest.approx(best, rel=1e-12)
+        assert first_violation(path, len(path), LIMIT, 0.0, rough.rows, rough.cols) == -1
+        costs.append(best)
+    assert costs[2] <= costs[1] <= costs[0]
+    assert len(lattice.lattice_moves(1)) == 8 and len(lattice.lattice_moves(4)) == 48
+
+
 def test_lattice_on_flat_ground_is_the_straight_line():
     flat = Surface(*(np.zeros((20, 20)) for _ in range(4)), cell_size=100.0)
     best, path = lattice.solve_triplet(flat, np.array([10, 2]), np.array([10, 10]), np.array([10, 18]),
@@ -143,6 +162,16 @@ def test_bad_settings_are_named(rough):
         plan_triplet(rough, *points, weights=Weights(alpha=-1.0))
     with pytest.raises(PlanningError, match="turn_limit"):
         plan_triplet(rough, *points, vehicle=VehicleModel(turn_limit=0.0))
+
+
+def test_a_turn_limit_below_45_degrees_is_refused_with_the_reason(rough):
+    """The repair's octagon turns 45 deg per vertex: a sharper vehicle limit cannot be met,
+    and saying so beats the misleading 'cannot be repaired within the map'."""
+    points = ((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0))
+    with pytest.raises(PlanningError, match="30 deg is below the 45 deg the planner supports"):
+        plan_triplet(rough, *points, vehicle=VehicleModel(turn_limit=math.radians(30.0)))
+    with pytest.raises(PlanningError, match="turn_limit_deg|below the 45 deg"):
+        planner_config({"turn_limit_deg": 40.0})
 
 
 def test_vehicle_model_derives_the_minimum_leg_from_turn_radius():
