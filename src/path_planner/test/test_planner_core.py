@@ -122,6 +122,24 @@ def test_more_lattice_headings_never_cost_more(rough):
     assert len(lattice.lattice_moves(1)) == 8 and len(lattice.lattice_moves(4)) == 48
 
 
+def test_the_guide_finds_the_gap_in_a_seen_band_that_the_thesis_operators_miss():
+    """A band of seen cells 9 cells wide across the start -> mid leg, with a gap 18 cells
+    off the straight line: the route class the MOEA alone never holds (its paths start
+    within +-5 cells of the legs). The guided default goes through the gap."""
+    n = 60
+    detect = np.zeros((n, n))
+    detect[:, 12:21] = 1.0
+    detect[19:23, 12:21] = 0.0
+    band = Surface(np.zeros((n, n)), detect, np.zeros((n, n)), np.zeros((n, n)), cell_size=100.0)
+    points = [band.centre_of(40, 4), band.centre_of(40, 30), band.centre_of(30, 55)]
+    best, _ = lattice.solve_triplet(band, *[np.array(band.cell_of(*p)) for p in points], Weights(), LIMIT, margin=40)
+    guided = plan_triplet(band, *points, Weights(), seed=1)
+    assert guided.full_cost <= 1.0 * best
+    assert guided.chosen.measures[2] == 0                      # no seen cell crossed
+    alone = plan_triplet(band, *points, Weights(), settings=PlannerSettings(guide_factor=0), seed=1)
+    assert alone.full_cost > 1.5 * best    # proof the scenario needs the guide: unguided it goes straight through
+
+
 def test_lattice_on_flat_ground_is_the_straight_line():
     flat = Surface(*(np.zeros((20, 20)) for _ in range(4)), cell_size=100.0)
     best, path = lattice.solve_triplet(flat, np.array([10, 2]), np.array([10, 10]), np.array([10, 18]),
