@@ -140,13 +140,18 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
                          settings.generations, time.perf_counter() - t0, history, infeasible)
 
 
+def window_growth(cells, margin):
+    """Cells the search window adds around the triplet's box: half its size, at least `margin`."""
+    pts = np.asarray(cells)
+    return max(margin, int(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]))) // 2)
+
+
 def _search_window(surface, cells, margin):
     """The triplet's bounding box grown by half its size (at least `margin` cells): small
     layer windows stay in cache, which makes the evaluation several times faster than on a
     whole 1000 x 1000 DEM. Returns (offset, rows, cols, the window's layers + cell size)."""
     pts = np.array(cells)
-    span = int(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])))
-    grow = max(margin, span // 2)
+    grow = window_growth(pts, margin)
     r0 = max(0, int(pts[:, 0].min()) - grow)
     c0 = max(0, int(pts[:, 1].min()) - grow)
     r1 = min(surface.rows, int(pts[:, 0].max()) + grow + 1)

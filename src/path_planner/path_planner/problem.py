@@ -57,7 +57,8 @@ class VehicleModel:
             raise PlanningError(f"turn_limit: must be in (0, pi] rad, got {self.turn_limit}")
         if self.turn_limit < MIN_TURN_LIMIT - 1e-9:
             raise PlanningError(
-                f"turn_limit: {math.degrees(self.turn_limit):g} deg is below the 45 deg the planner supports "
+                f"turn_limit: {math.degrees(self.turn_limit):g} deg is below the "
+                f"{math.degrees(MIN_TURN_LIMIT):g} deg the planner supports "
                 "(its repair turns a sharp waypoint round an octagon, 45 deg per vertex)")
         if not (self.speed > 0 and 0 < self.max_bank < math.pi / 2):
             raise PlanningError(f"vehicle: speed > 0 and 0 < max_bank < pi/2 needed, "
