@@ -31,6 +31,8 @@ PARAMETERS = {
                      "grid (1) or on a grid this many times coarser (0: off)"),
     "guide_margin": (PlannerSettings.guide_margin, "the guide's search box: the triplet's box + this many cells"),
     "guide_reach": (PlannerSettings.guide_reach, "the guide's lattice moves: 1 = 8 headings, 2 = 16, 3 = 32"),
+    "knee_guide": (PlannerSettings.knee_guide, "> 0: a second guide path, the lattice optimum with the risk "
+                   "weights x this (a better front's low-cost end, ~2 ms a triplet); 0: off"),
     "vehicle_speed": (VehicleModel.speed, "m/s"),
     "vehicle_max_bank_deg": (round(math.degrees(VehicleModel.max_bank), 9), "degrees"),
     "turn_limit_deg": (round(math.degrees(VehicleModel.turn_limit), 9),
@@ -44,7 +46,7 @@ PARAMETERS = {
 SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
                  "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
                  "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor",
-                 "guide_margin", "guide_reach")
+                 "guide_margin", "guide_reach", "knee_guide")
 
 
 def planner_config(params: dict):

@@ -88,16 +88,8 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     tmp = np.zeros((cap, 2), np.int64)
     scratch = np.zeros((cap, 2), np.int64)
     work = new_work()
-    guides = np.zeros((1, cap, 2), np.int64)
-    guide_n = np.zeros(0, np.int64)
-    guide_mid = np.zeros(0, np.int64)
-    if settings.guide_factor >= 1:
-        found = coarse_guide(Surface(*layers[:4], surface.cell_size, surface.clearance), s, m, e, weights,
-                             limit, settings.guide_factor, settings.guide_margin, settings.guide_reach)
-        if found is not None and len(found[0]) <= cap:
-            guides[0, :len(found[0])] = found[0]
-            guide_n = np.array([len(found[0])], np.int64)
-            guide_mid = np.array([found[1]], np.int64)
+    guides, guide_n, guide_mid = _guides(Surface(*layers[:4], surface.cell_size, surface.clearance), s, m, e,
+                                         weights, limit, settings, cap)
     base = np.zeros((cap, 2), np.int64)
     bn, bm = moea.triplet_base(base, s, m, e, limit, min_leg, rows, cols, scale, scratch, work)
     if bn < 0:
@@ -138,6 +130,26 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     hc, hr = cost_risk(half, w)
     return TripletResult(chosen, half, chosen.cost + chosen.risk, hc + hr, hr, pareto,
                          settings.generations, time.perf_counter() - t0, history, infeasible)
+
+
+def _guides(window, s, m, e, weights, limit, settings, cap):
+    """The guide paths of the first population (guide.py), as (cells (g, cap, 2), lengths,
+    mid indices): the lattice optimum for the goal's weights and, with `knee_guide` > 0, for
+    its risk weights scaled by that factor, a path nearer the front's low-cost end."""
+    wanted = []
+    if settings.guide_factor >= 1:
+        wanted.append(weights)
+        if settings.knee_guide > 0:
+            k = settings.knee_guide
+            wanted.append(Weights(weights.alpha, weights.beta, weights.delta * k, weights.lambda_kill * k,
+                                  weights.omega * k))
+    found = [coarse_guide(window, s, m, e, w, limit, settings.guide_factor, settings.guide_margin,
+                          settings.guide_reach) for w in wanted]
+    found = [f for f in found if f is not None and len(f[0]) <= cap]
+    guides = np.zeros((max(1, len(found)), cap, 2), np.int64)
+    for g, (cells, _) in enumerate(found):
+        guides[g, :len(cells)] = cells
+    return (guides, np.array([len(f[0]) for f in found], np.int64), np.array([f[1] for f in found], np.int64))
 
 
 def window_growth(cells, margin):
