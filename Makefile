@@ -17,7 +17,7 @@ help:
 	@echo "make bench-terrain  viewshed agreement and speed against GDAL, hideability time (JSON last line)"
 	@echo "make bench-planner  triplet MOEA on 4 terrains: gap to the best known, front hypervolume, pool speed-up (JSON last line)"
 	@echo "make bench-router   GVR on CVRPLIB against best-known costs and PyVRP, 10 s each (JSON last line)"
-	@echo "make bench-router-turns  flown cost of Euclidean vs turn-aware routing on clustered missions"
+	@echo "make bench-router-turns  flown cost of Euclidean vs turn-aware routing on 24 missions, bootstrap CI (JSON last line)"
 	@echo "make bench-swarm-experiments  the thesis' swarm rules experiments 1-5: PNG plots and JSON"
 	@echo "make bench-swarm-scale  swarm scalability through the ROS graph and the batch engine (JSON last line)"
 	@echo "make bench-formation  slot rules vs the thesis' rules on 5 scenarios: formation measures (JSON last line)"

@@ -24,7 +24,7 @@
                                    # grid k times coarser, 0 off (the thesis; +6 ms a triplet when on)
     guide_margin: 14               # the guide's box: the triplet's box + 14 cells
     guide_reach: 1                 # the guide's moves: 1 = 8 headings (2 = 16: slower, same plans)
-    knee_guide: 0.0                # > 0: a second guide with the risk weights x this (0.1: better front, +2 ms)
+    knee_guides: [0.1, 0.3]        # more guides, risk weights x each (the front's knee, ~1.5 ms each); [0.0]: none
     vehicle_speed: 25.0            # m/s
     vehicle_max_bank_deg: 40.0
     turn_limit_deg: 45.0

@@ -25,9 +25,12 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TargetOutcome.msg"
   "msg/TripletFront.msg"
   "msg/MissionResult.msg"
+  "msg/TripletJob.msg"
+  "msg/TripletSolution.msg"
   "srv/GetTerrain.srv"
   "srv/QueryVisibility.srv"
   "action/PlanTriplet.action"
+  "action/PlanTriplets.action"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
 )
 

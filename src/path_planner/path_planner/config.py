@@ -31,8 +31,8 @@ PARAMETERS = {
                      "grid (1) or on a grid this many times coarser (0: off)"),
     "guide_margin": (PlannerSettings.guide_margin, "the guide's search box: the triplet's box + this many cells"),
     "guide_reach": (PlannerSettings.guide_reach, "the guide's lattice moves: 1 = 8 headings, 2 = 16, 3 = 32"),
-    "knee_guide": (PlannerSettings.knee_guide, "> 0: a second guide path, the lattice optimum with the risk "
-                   "weights x this (a better front's low-cost end, ~2 ms a triplet); 0: off"),
+    "knee_guides": (list(PlannerSettings.knee_guides), "more guide paths: the lattice optimum with the risk weights "
+                    "x each factor (the front's knee, its low-cost side; ~1.5 ms each); [0.0]: none"),
     "vehicle_speed": (VehicleModel.speed, "m/s"),
     "vehicle_max_bank_deg": (round(math.degrees(VehicleModel.max_bank), 9), "degrees"),
     "turn_limit_deg": (round(math.degrees(VehicleModel.turn_limit), 9),
@@ -46,7 +46,7 @@ PARAMETERS = {
 SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
                  "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
                  "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor",
-                 "guide_margin", "guide_reach", "knee_guide")
+                 "guide_margin", "guide_reach")
 
 
 def planner_config(params: dict):
@@ -57,6 +57,7 @@ def planner_config(params: dict):
         raise PlanningError(f"unknown planner parameter(s): {', '.join(sorted(unknown))}")
     p.update(params)
     settings = PlannerSettings(selection_quota=tuple(p["selection_quota"]),
+                               knee_guides=tuple(float(k) for k in p["knee_guides"]),
                                **{k: p[k] for k in SETTINGS_KEYS})
     vehicle = VehicleModel(float(p["vehicle_speed"]), math.radians(p["vehicle_max_bank_deg"]),
                            math.radians(p["turn_limit_deg"]))
@@ -69,7 +70,7 @@ def planner_config(params: dict):
 
 # Bump when a change of the planner alters its result for the same settings, goal and seed:
 # routers key their persisted triplet costs by settings_hash.
-ALGORITHM_VERSION = 3
+ALGORITHM_VERSION = 4
 
 
 def settings_hash(settings, vehicle) -> str:

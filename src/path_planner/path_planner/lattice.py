@@ -166,13 +166,49 @@ def _pop(keys, items, pos, size):
 
 
 @njit(cache=True)
-def _dijkstra(dist, pred, edge, allowed, moves, goal_r, goal_c, goal_states, unit):
+def _cost_to_go(edge, moves, goal_r, goal_c):
+    """h[r, c]: the least cost from cell (r, c) to the goal cell over the same moves without
+    the turn limit (a backward Dijkstra over cells, K times fewer states than the search).
+    Every turn-limited path is one of these paths, so h is a lower bound of what is left and
+    consistent (h(x) <= edge(x, k) + h(x + move k)): an exact A* heuristic; inf where the
+    goal cannot be reached at all."""
+    H, W, K = edge.shape
+    h = np.full(H * W, np.inf)
+    pos = np.full(H * W, -1, np.int64)
+    keys = np.empty(H * W)
+    items = np.empty(H * W, np.int64)
+    goal = goal_r * W + goal_c
+    h[goal] = 0.0
+    size = _push(keys, items, pos, 0, goal, 0.0)
+    while size > 0:
+        y = _pop(keys, items, pos, size)
+        size -= 1
+        r = y // W
+        c = y % W
+        for k in range(K):
+            rr = r - moves[k, 0]
+            cc = c - moves[k, 1]
+            if rr < 0 or rr >= H or cc < 0 or cc >= W:
+                continue
+            step = edge[rr, cc, k]
+            x = rr * W + cc
+            if step == np.inf or pos[x] == -2:
+                continue
+            nd = h[y] + step
+            if nd < h[x]:
+                h[x] = nd
+                size = _push(keys, items, pos, size, x, nd)
+    return h.reshape(H, W)
+
+
+@njit(cache=True)
+def _dijkstra(dist, pred, edge, allowed, moves, goal_r, goal_c, goal_states, heuristic):
     """Relax from every finite state of `dist` (H, W, K) until `goal_states` of the goal
     cell's states are settled (all K when the next phase starts from each of them, 1 when
     the first settled is the answer). pred holds the previous state index (-1 for a source).
-    A*: states are taken in the order of dist + unit x their straight distance to the goal
-    in cells, a lower bound of what is left when unit = alpha x cell size (every other
-    measure is >= 0), so what is settled is still optimal."""
+    A*: states are taken in the order of dist + heuristic[cell] (_cost_to_go, consistent),
+    so what is settled is still optimal; a state whose cell cannot reach the goal is never
+    queued."""
     H, W, K = dist.shape
     flat = dist.reshape(-1)
     back = pred.reshape(-1)
@@ -185,7 +221,8 @@ def _dijkstra(dist, pred, edge, allowed, moves, goal_r, goal_c, goal_states, uni
         if flat[s] < np.inf:
             r = s // (K * W)
             c = (s // K) % W
-            size = _push(keys, items, pos, size, s, flat[s] + unit * math.hypot(r - goal_r, c - goal_c))
+            if heuristic[r, c] < np.inf:
+                size = _push(keys, items, pos, size, s, flat[s] + heuristic[r, c])
     goal_left = goal_states
     while size > 0:
         s = _pop(keys, items, pos, size)
@@ -206,12 +243,14 @@ def _dijkstra(dist, pred, edge, allowed, moves, goal_r, goal_c, goal_states, uni
                 continue
             r2 = r + moves[k2, 0]
             c2 = c + moves[k2, 1]
+            if heuristic[r2, c2] == np.inf:
+                continue
             s2 = (r2 * W + c2) * K + k2
             nd = d + step
             if nd < flat[s2] and pos[s2] != -2:
                 flat[s2] = nd
                 back[s2] = s
-                size = _push(keys, items, pos, size, s2, nd + unit * math.hypot(r2 - goal_r, c2 - goal_c))
+                size = _push(keys, items, pos, size, s2, nd + heuristic[r2, c2])
 
 
 def solve_triplet(surface, s, m, e, weights, turn_limit, margin=12, reach=2):
@@ -242,15 +281,16 @@ def solve_triplet(surface, s, m, e, weights, turn_limit, margin=12, reach=2):
         if 0 <= r2 < H and 0 <= c2 < W and edge[sr, sc, k] < np.inf:
             dist1[r2, c2, k] = edge[sr, sc, k]
             pred1[r2, c2, k] = -2 - k                 # came straight from the start
-    unit = w[0] * surface.cell_size
-    _dijkstra(dist1, pred1, edge, allowed, moves, m[0] - r0, m[1] - c0, K, unit)
+    _dijkstra(dist1, pred1, edge, allowed, moves, m[0] - r0, m[1] - c0, K,
+              _cost_to_go(edge, moves, m[0] - r0, m[1] - c0))
     # phase 2: mid -> end, starting from every arrival state at the mid; the end heading
     # is free, so the first end state settled is the optimum
     dist2 = np.full((H, W, K), np.inf)
     pred2 = np.full((H, W, K), -1, np.int64)
     mr, mc = m[0] - r0, m[1] - c0
     dist2[mr, mc, :] = dist1[mr, mc, :]
-    _dijkstra(dist2, pred2, edge, allowed, moves, e[0] - r0, e[1] - c0, 1, unit)
+    _dijkstra(dist2, pred2, edge, allowed, moves, e[0] - r0, e[1] - c0, 1,
+              _cost_to_go(edge, moves, e[0] - r0, e[1] - c0))
     er, ec = e[0] - r0, e[1] - c0
     k_end = int(np.argmin(dist2[er, ec]))
     best = float(dist2[er, ec, k_end])

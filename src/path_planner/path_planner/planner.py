@@ -134,15 +134,13 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
 
 def _guides(window, s, m, e, weights, limit, settings, cap):
     """The guide paths of the first population (guide.py), as (cells (g, cap, 2), lengths,
-    mid indices): the lattice optimum for the goal's weights and, with `knee_guide` > 0, for
-    its risk weights scaled by that factor, a path nearer the front's low-cost end."""
+    mid indices): the lattice optimum for the goal's weights and, for each of `knee_guides`,
+    for its risk weights scaled by that factor, paths nearer the front's low-cost end."""
     wanted = []
     if settings.guide_factor >= 1:
         wanted.append(weights)
-        if settings.knee_guide > 0:
-            k = settings.knee_guide
-            wanted.append(Weights(weights.alpha, weights.beta, weights.delta * k, weights.lambda_kill * k,
-                                  weights.omega * k))
+        wanted += [Weights(weights.alpha, weights.beta, weights.delta * k, weights.lambda_kill * k, weights.omega * k)
+                   for k in settings.knee_guides if k > 0]
     found = [coarse_guide(window, s, m, e, w, limit, settings.guide_factor, settings.guide_margin,
                           settings.guide_reach) for w in wanted]
     found = [f for f in found if f is not None and len(f[0]) <= cap]
@@ -201,8 +199,8 @@ def _pareto(surface, archive, offset, model, rows, cols):
             infeasible += 1
             continue
         cells = AP[a, :AN[a]] + offset
-        xy = np.array([surface.centre_of(r, c) for r, c in cells])
-        pareto.append(ParetoPath(float(AOBJ[a, 0]), float(AOBJ[a, 1]), AMEAS[a].copy(), cells, xy, int(AM[a])))
+        pareto.append(ParetoPath(float(AOBJ[a, 0]), float(AOBJ[a, 1]), AMEAS[a].copy(), cells,
+                                 surface.centres_of(cells), int(AM[a])))
     pareto.sort(key=lambda p: p.cost)
     return pareto, infeasible
 

@@ -1,6 +1,7 @@
-"""planner node: one PlanTriplet action server of the planner pool.
+"""planner node: one member of the planner pool.
 
-Runs as /planner_pool/<planner_name>, serves ~/plan_triplet, announces itself (and its
+Runs as /planner_pool/<planner_name>, serves ~/plan_triplet (one triplet a goal) and
+~/plan_triplets (a batch a goal, what the router's pool sends), announces itself (and its
 idle/busy state) on /planner_pool/announce (transient local) so routers find the pool at
 run time on any host of the DDS domain. Start several with distinct names:
   planner --ros-args --params-file config/planner.yaml -r __node:=planner_1"""
@@ -19,8 +20,8 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_msgs.action import PlanTriplet
-from swarm_msgs.msg import PlannerAnnounce
+from swarm_msgs.action import PlanTriplet, PlanTriplets
+from swarm_msgs.msg import PlannerAnnounce, TripletSolution
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 
@@ -49,9 +50,13 @@ class PlannerNode(Node):
         group = ReentrantCallbackGroup()
         self.announce_pub = self.create_publisher(PlannerAnnounce, "/planner_pool/announce", ANNOUNCE_QOS)
         self.action_name = f"{self.get_fully_qualified_name()}/plan_triplet"
+        self.batch_action_name = f"{self.action_name}s"
         self.server = ActionServer(self, PlanTriplet, "~/plan_triplet", execute_callback=self.execute,
                                    goal_callback=self.on_goal, cancel_callback=self.on_cancel,
                                    callback_group=group)
+        self.batch_server = ActionServer(self, PlanTriplets, "~/plan_triplets", execute_callback=self.execute_batch,
+                                         goal_callback=self.on_goal, cancel_callback=self.on_cancel,
+                                         callback_group=group)
         self.announce(PlannerAnnounce.STATE_IDLE)
         self.get_logger().info(f"ready: {self.action_name} (vehicle turn limit "
                                f"{math.degrees(self.vehicle.turn_limit):.0f} deg, min leg {self.vehicle.min_leg:.0f} m)")
@@ -79,7 +84,8 @@ class PlannerNode(Node):
         self.get_logger().info(f"kernels ready in {time.perf_counter() - t0:.1f} s")
 
     def announce(self, state):
-        msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name, state=state,
+        msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name,
+                              batch_action_name=self.batch_action_name, state=state,
                               terrain_hash=self.surface.content_hash, settings_hash=self.settings_hash,
                               turn_limit=self.vehicle.turn_limit, min_leg_m=self.vehicle.min_leg,
                               host=socket.gethostname(),
@@ -94,15 +100,82 @@ class PlannerNode(Node):
     def on_cancel(self, goal_handle):
         return CancelResponse.ACCEPT
 
+    def _claim(self, goal_handle, result):
+        """Take the planner for this goal, or abort the goal as busy (one goal at a time)."""
+        if not self.busy.acquire(blocking=False):
+            goal_handle.abort()
+            result.code = result.CODE_BUSY
+            result.message = "planner busy"
+            return False
+        self.announce(PlannerAnnounce.STATE_BUSY)
+        return True
+
+    def execute_batch(self, goal_handle):
+        """Every job of a PlanTriplets goal in turn, one feedback message per job; a job that
+        cannot be planned gets a BAD_GOAL solution and the others go on."""
+        goal = goal_handle.request
+        result = PlanTriplets.Result(planner_name=self.planner_name)
+        if not self._claim(goal_handle, result):
+            return result
+        t0 = time.perf_counter()
+        try:
+            weights, vehicle, settings = goal_problem(goal, self.weights, self.vehicle, self.settings)
+            feedback = PlanTriplets.Feedback(jobs_total=len(goal.jobs))
+            for job in goal.jobs:
+                solution = TripletSolution(job_id=job.job_id)
+                points = [(p.x, p.y) for p in (job.start, job.mid, job.end)]
+                try:
+                    triplet = plan_triplet(self.surface, *points, weights, vehicle, settings, job.seed,
+                                           None, lambda: goal_handle.is_cancel_requested)
+                    fill_result(solution, self.surface, triplet, None, with_pareto=not goal.omit_pareto)
+                    self._log_solved(job.job_id, solution, triplet)
+                except PlanningError as exc:
+                    if goal_handle.is_cancel_requested:
+                        break
+                    solution.success = False
+                    solution.code = TripletSolution.CODE_BAD_GOAL
+                    solution.message = str(exc)
+                    self.get_logger().warn(f"job {job.job_id or '-'} cannot be planned: {exc}")
+                if goal_handle.is_cancel_requested:
+                    break
+                result.solutions.append(solution)
+                feedback.jobs_done = len(result.solutions)
+                feedback.last_job_id = job.job_id
+                goal_handle.publish_feedback(feedback)
+            if goal_handle.is_cancel_requested:
+                goal_handle.canceled()
+                result.code = PlanTriplets.Result.CODE_CANCELED
+                result.message = f"cancelled after {len(result.solutions)} of {len(goal.jobs)} jobs"
+                return result
+            result.success = True
+            goal_handle.succeed()
+            self.goals_done += 1
+            solved = sum(s.success for s in result.solutions)
+            self.get_logger().info(f"batch: {solved} of {len(goal.jobs)} triplets solved in "
+                                   f"{(time.perf_counter() - t0) * 1e3:.0f} ms")
+        except PlanningError as exc:            # the shared weights or settings
+            result.success = False
+            result.code = PlanTriplets.Result.CODE_BAD_GOAL
+            result.message = str(exc)
+            goal_handle.abort()
+            self.get_logger().warn(f"batch of {len(goal.jobs)} aborted: {exc}")
+        finally:
+            self.busy.release()
+            self.announce(PlannerAnnounce.STATE_IDLE)
+        return result
+
+    def _log_solved(self, job_id, answer, triplet):
+        if triplet.infeasible_dropped:
+            self.get_logger().error(f"job {job_id or '-'}: {triplet.infeasible_dropped} archived paths "
+                                    "broke the turn or leg rules and were left out (a planner bug)")
+        self.get_logger().info(f"job {job_id or '-'}: {len(answer.waypoints)} waypoints, cost "
+                               f"{triplet.cost:.0f} risk {triplet.risk:.0f} in {triplet.solve_time_s * 1e3:.0f} ms")
+
     def execute(self, goal_handle):
         goal = goal_handle.request
         result = PlanTriplet.Result(job_id=goal.job_id, planner_name=self.planner_name)
-        if not self.busy.acquire(blocking=False):
-            goal_handle.abort()
-            result.code = PlanTriplet.Result.CODE_BUSY
-            result.message = "planner busy"
+        if not self._claim(goal_handle, result):
             return result
-        self.announce(PlannerAnnounce.STATE_BUSY)
         try:
             weights, vehicle, settings = goal_problem(goal, self.weights, self.vehicle, self.settings)
             points = [(p.x, p.y) for p in (goal.start, goal.mid, goal.end)]
@@ -124,11 +197,7 @@ class PlannerNode(Node):
             fill_result(result, self.surface, triplet, self.planner_name, with_pareto=not goal.omit_pareto)
             goal_handle.succeed()
             self.goals_done += 1
-            if triplet.infeasible_dropped:
-                self.get_logger().error(f"job {goal.job_id or '-'}: {triplet.infeasible_dropped} archived paths "
-                                        "broke the turn or leg rules and were left out (a planner bug)")
-            self.get_logger().info(f"job {goal.job_id or '-'}: {len(result.waypoints)} waypoints, cost "
-                                   f"{triplet.cost:.0f} risk {triplet.risk:.0f} in {triplet.solve_time_s * 1e3:.0f} ms")
+            self._log_solved(goal.job_id, result, triplet)
         except PlanningError as exc:
             result.success = False
             result.message = str(exc)

@@ -85,8 +85,8 @@ class PlannerSettings:
                                              # 1 on the planning grid, k > 1 on a grid k times coarser
     guide_margin: int = 14                   # the guide's search box: triplet box + this many (guide) cells
     guide_reach: int = 1                     # the guide's lattice moves: 1 king moves (8 headings), 2 +knight (16)
-    knee_guide: float = 0.0                  # > 0: a second guide, the lattice optimum with the risk weights
-                                             # x this (nearer the front's low-cost end); 0 off
+    knee_guides: tuple = (0.1, 0.3)          # more guides: the lattice optimum with the risk weights x each
+                                             # (the front's knee, its low-cost side); () or 0s: none
     window_margin: int = 20                  # search window: triplet box + max(this, half its size) cells
     polish_passes: int = 20                  # local search after the MOEA (0 = thesis MOEA only)
     polish_paths: int = 1                    # how many of the best weighted archive paths to polish
@@ -110,8 +110,8 @@ class PlannerSettings:
         if not (0 <= self.guide_factor <= 16 and 1 <= self.guide_margin <= 200 and 1 <= self.guide_reach <= 5):
             raise PlanningError(f"guide: factor in [0, 16], margin in [1, 200] and reach in [1, 5] needed, got "
                                 f"{self.guide_factor}, {self.guide_margin}, {self.guide_reach}")
-        if not 0 <= self.knee_guide <= 1:
-            raise PlanningError(f"knee_guide: must be in [0, 1] (0: off), got {self.knee_guide}")
+        if len(self.knee_guides) > 4 or not all(0 <= k <= 1 for k in self.knee_guides):
+            raise PlanningError(f"knee_guides: at most 4 risk factors in [0, 1] (0: none), got {list(self.knee_guides)}")
         if len(self.selection_quota) != 5 or min(self.selection_quota) < 0:
             raise PlanningError(f"selection_quota: five counts >= 0 needed, got {self.selection_quota}")
 
@@ -167,3 +167,9 @@ class Surface:
     def centre_of(self, row, col):
         return (self.origin_x + (col + 0.5) * self.cell_size,
                 self.origin_y + (self.rows - row - 0.5) * self.cell_size)
+
+    def centres_of(self, cells):
+        """centre_of for an (n, 2) array of (row, col): an (n, 2) array of (x, y)."""
+        cells = np.asarray(cells)
+        return np.column_stack((self.origin_x + (cells[:, 1] + 0.5) * self.cell_size,
+                                self.origin_y + (self.rows - cells[:, 0] - 0.5) * self.cell_size))

@@ -56,6 +56,7 @@ def goal_problem(goal, defaults_weights: Weights, vehicle: VehicleModel, setting
 
 
 def fill_result(result, surface, triplet, name, with_pareto=True):
+    """A PlanTriplet result (or, without the name, a TripletSolution) from a TripletResult."""
     chosen = triplet.chosen
     result.success = True
     result.waypoints = points_msg(surface, chosen.cells, chosen.waypoints)
@@ -73,5 +74,6 @@ def fill_result(result, surface, triplet, name, with_pareto=True):
         result.pareto = [ParetoPoint(cost=p.cost, risk=p.risk, measures=measures_msg(p.measures),
                                      waypoints=points_msg(surface, p.cells, p.waypoints)) for p in triplet.pareto]
     result.solve_time_s = triplet.solve_time_s
-    result.planner_name = name
+    if name is not None:
+        result.planner_name = name
     return result

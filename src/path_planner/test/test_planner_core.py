@@ -182,8 +182,8 @@ def test_bad_settings_are_named(rough):
         plan_triplet(rough, *points, vehicle=VehicleModel(turn_limit=0.0))
     with pytest.raises(PlanningError, match="guide: factor in"):
         plan_triplet(rough, *points, settings=PlannerSettings(guide_reach=0))
-    with pytest.raises(PlanningError, match="knee_guide"):
-        plan_triplet(rough, *points, settings=PlannerSettings(knee_guide=-0.1))
+    with pytest.raises(PlanningError, match="knee_guides"):
+        plan_triplet(rough, *points, settings=PlannerSettings(knee_guides=(0.1, -0.1)))
 
 
 def test_a_turn_limit_below_45_degrees_is_refused_with_the_reason(rough):

@@ -9,8 +9,8 @@ from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
-from swarm_msgs.action import PlanTriplet
-from swarm_msgs.msg import PlannerAnnounce
+from swarm_msgs.action import PlanTriplet, PlanTriplets
+from swarm_msgs.msg import PlannerAnnounce, TripletJob, TripletSolution
 
 TERRAIN = """
 terrain_server:
@@ -50,8 +50,8 @@ def graph(tmp_path_factory):
     assert codes == [0, 0], [p.log_text()[-2000:] for p in procs]
 
 
-def send(node, goal, timeout=120.0, cancel_after=None):
-    client = ActionClient(node, PlanTriplet, "/planner_pool/planner_7/plan_triplet")
+def send(node, goal, timeout=120.0, cancel_after=None, action=PlanTriplet, name="plan_triplet"):
+    client = ActionClient(node, action, f"/planner_pool/planner_7/{name}")
     assert client.wait_for_server(timeout_sec=30)
     feedback = []
     future = client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f.feedback))
@@ -86,6 +86,7 @@ def test_a_goal_is_solved_with_feedback_and_the_planner_announces_itself(graph):
         if announced:
             break
     assert announced and announced[-1].action_name == "/planner_pool/planner_7/plan_triplet"
+    assert announced[-1].batch_action_name == "/planner_pool/planner_7/plan_triplets"
     assert announced[-1].state == PlannerAnnounce.STATE_IDLE
 
     response, feedback = send(node, goal((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0)))
@@ -122,3 +123,34 @@ def test_cancel_is_honoured(graph):
                               cancel_after=2)
     assert not response.result.success and "cancelled" in response.result.message
     assert feedback[-1].generation < 4000
+
+
+def test_a_batch_answers_every_job_in_order_and_a_bad_job_does_not_spoil_the_others(graph):
+    node, procs = graph
+    trips = [((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0)),
+             ((3000.0, 4000.0), (1e9, 5.0), (42000.0, 8000.0)),            # mid off the map
+             ((40000.0, 40000.0), (10000.0, 30000.0), (40000.0, 40000.0))]  # out and back
+    jobs = [TripletJob(start=Point(x=s[0], y=s[1]), mid=Point(x=m[0], y=m[1]), end=Point(x=e[0], y=e[1]),
+                       seed=3, job_id=f"b{k}") for k, (s, m, e) in enumerate(trips)]
+    response, feedback = send(node, PlanTriplets.Goal(jobs=jobs, omit_pareto=True), action=PlanTriplets,
+                              name="plan_triplets")
+    result = response.result
+    assert result.success and result.planner_name == "planner_7"
+    assert [s.job_id for s in result.solutions] == ["b0", "b1", "b2"]
+    first, bad, third = result.solutions
+    assert first.success and third.success and not first.pareto and len(first.pareto_cost) >= 1
+    assert not bad.success and bad.code == TripletSolution.CODE_BAD_GOAL and "off the map" in bad.message
+    single, _ = send(node, goal(*trips[0], omit_pareto=True))       # same job, same seed: same answer
+    assert single.result.full_cost == first.full_cost and len(single.result.waypoints) == len(first.waypoints)
+    assert [f.jobs_done for f in feedback] == sorted(f.jobs_done for f in feedback)
+    assert all(f.jobs_total == 3 for f in feedback) and procs[1].alive()
+
+
+def test_a_batch_with_bad_shared_settings_is_aborted_with_a_clear_message(graph):
+    node, procs = graph
+    jobs = [TripletJob(start=Point(x=3000.0, y=4000.0), mid=Point(x=25000.0, y=40000.0),
+                       end=Point(x=42000.0, y=8000.0), seed=1, job_id="x")]
+    response, _ = send(node, PlanTriplets.Goal(jobs=jobs, population=100000), action=PlanTriplets,
+                       name="plan_triplets")
+    assert not response.result.success and response.result.code == PlanTriplets.Result.CODE_BAD_GOAL
+    assert "population" in response.result.message and procs[1].alive()

@@ -5,6 +5,7 @@ back to the front of the queue, and a planner that would idle while the requeste
 finish gets a prefetch job. pool.py only wires it to the action clients."""
 from dataclasses import dataclass, field
 from enum import Enum
+import math
 
 
 class Outcome(Enum):
@@ -84,6 +85,12 @@ class Dispatcher:
         slot = self.slots.get(name)
         return slot is not None and slot.job == key
 
+    def progressed(self, name, key, now):
+        """Feedback on `key` from planner `name`: it is working, so its time-out starts again
+        (a batch's time-out is then per triplet, not per batch)."""
+        if self.current(name, key):
+            self.slots[name].sent_at = now
+
     def accepted(self, name, key):
         if self.current(name, key):
             self.slots[name].accepted = True
@@ -132,3 +139,15 @@ class Dispatcher:
         slot.job = None
         slot.accepted = False
         self.stats.redispatched += 1
+
+
+def guided_batches(keys, planners, max_batch):
+    """Split `keys` into batches that shrink towards the end (guided self-scheduling): each
+    takes 1/(2 x planners) of what is left, at most `max_batch` and at least one, so the
+    round trip is paid once per batch while no planner idles long on another's last one."""
+    batches, rest = [], list(keys)
+    while rest:
+        size = max(1, min(max_batch, math.ceil(len(rest) / (2 * max(1, planners)))))
+        batches.append(tuple(rest[:size]))
+        rest = rest[size:]
+    return batches

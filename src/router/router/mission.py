@@ -37,7 +37,8 @@ class Mission:
         return np.vstack([np.asarray(self.depot, float)[None, :], self.targets])
 
 
-ROUTER_KEYS = {"population": 2, "generations": 0, "seed": 0}   # each with its least value
+ROUTER_KEYS = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}   # each with its least value
+TURN_MOVES = 3      # default router.turn_moves: turn-search candidates bought per child (0: none)
 
 
 def _num(value, where):
@@ -98,7 +99,7 @@ def load_mission(path) -> Mission:
             raise MissionError(f"{where}: weights.{k}: must be >= 0")
     router = doc.get("router") or {}
     if not isinstance(router, dict):
-        raise MissionError(f"{where}: router: expected a mapping of population, generations, seed")
+        raise MissionError(f"{where}: router: expected a mapping of population, generations, seed, turn_moves")
     for k, v in router.items():
         if k not in ROUTER_KEYS:
             raise MissionError(f"{where}: router.{k}: unknown setting (known: {', '.join(ROUTER_KEYS)})")

@@ -8,8 +8,9 @@ from path_planner.problem import PlanningError, Weights
 from .cvrplib import rounded_distances
 from .gvr import Gvr, GvrSettings
 from .joints import JointRule
+from .mission import TURN_MOVES
 from .oracle_ga import evolve_with_triplets
-from .plan import assemble_plan, goal_seed, unplannable_entry
+from .plan import assemble_plan, goal_seed, joints_check, unplannable_entry
 from .triplets import TripletCache
 
 
@@ -38,9 +39,11 @@ def route_mission(mission, surface, grid, planner_settings, vehicle):
     buy = triplet_buyer(surface, points, Weights(**mission.weights), vehicle, planner_settings, seed, cache)
     gvr = Gvr(rounded_distances(points), mission.demand, mission.capacity,
               GvrSettings(population=int(mission.router.get("population", 12))), seed=seed, **mission.fleet)
-    best, _ = evolve_with_triplets(gvr, cache, buy, int(mission.router.get("generations", 15)))
-    plan = assemble_plan(best.routes, cache, points, mission.subswarm_uavs,
-                         JointRule(grid, vehicle.turn_limit, vehicle.min_leg), mission.tot_targets)
+    rule = JointRule(grid, vehicle.turn_limit, vehicle.min_leg)
+    best, _ = evolve_with_triplets(gvr, cache, buy, int(mission.router.get("generations", 15)), points=points,
+                                   turn_moves=int(mission.router.get("turn_moves", TURN_MOVES)),
+                                   joints_ok=joints_check(cache, points, rule))
+    plan = assemble_plan(best.routes, cache, points, mission.subswarm_uavs, rule, mission.tot_targets)
     return plan, cache
 
 

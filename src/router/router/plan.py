@@ -90,6 +90,26 @@ class Plan:
     joints_repaired: int = 0        # of them, turning too sharply and repaired
 
 
+def joints_check(cache, points, joint_rule):
+    """route -> whether every joint between its triplet paths can be made flyable
+    (joints.repair_joints), memoised per route: what assemble_plan will need, for the GA's
+    fitness. A route through an unplannable triplet passes (its cost already rules it out)."""
+    memo = {}
+
+    def ok(route):
+        key = tuple(route)
+        if key not in memo:
+            memo[key] = True
+            if all(cache.entries[k]["full"] < UNPLANNABLE for k in route_triplets(route)):
+                waypoints, where = route_waypoints(route, cache, points)
+                try:
+                    repair_joints(joint_rule, waypoints, where, route_joints(where))
+                except JointError:
+                    memo[key] = False
+        return memo[key]
+    return ok
+
+
 def assemble_plan(routes, cache, points, subswarm_uavs, joint_rule=None, timed=()) -> Plan:
     """The plan of the GA's routes (lists of node ids): longest route first, sub-swarm i
     flies route i with subswarm_uavs[i] UAVs; with a joints.JointRule, every joint between

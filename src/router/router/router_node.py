@@ -26,10 +26,11 @@ from terrain_server.grid import Grid
 from .cvrplib import rounded_distances
 from .gvr import Gvr, GvrSettings
 from .joints import JointRule
-from .mission import MissionError, load_mission
+from .mission import TURN_MOVES, MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
-from .plan import assemble_plan, cache_key_material, goal_seed, pool_identity, prefetch_key, unplannable_entry
+from .plan import (assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key,
+                   unplannable_entry)
 from .triplets import TripletCache
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -39,7 +40,9 @@ PARAMETERS = {
     "cache_dir": ("cache/triplets", "triplet cache directory; empty disables persistence"),
     "min_planners": (1, "planners to wait for before starting"),
     "planner_wait": (300.0, "seconds to wait for them"),
-    "goal_timeout": (120.0, "seconds before a goal is re-dispatched to another planner"),
+    "goal_timeout": (120.0, "seconds without progress (a triplet of the goal solved) before its goal is "
+                            "re-dispatched to another planner"),
+    "max_batch": (8, "triplets per planner goal at most (PlanTriplets batches; 1: one a goal)"),
     "generations": (-1, "GA generations (-1: the mission's router.generations)"),
     "population": (-1, "GA population (-1: the mission's router.population)"),
     "seed": (-1, "seed (-1: the mission's router.seed)"),
@@ -61,7 +64,9 @@ class RouterNode(Node):
         self.population = self.p["population"] if self.p["population"] > 0 else int(cfg.get("population", 12))
         self.seed = self.p["seed"] if self.p["seed"] >= 0 else int(cfg.get("seed", 1))
         self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED)
-        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"])
+        if self.p["max_batch"] < 1:
+            raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
+        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])
 
     def run(self):
         log = self.get_logger()
@@ -89,7 +94,9 @@ class RouterNode(Node):
         def report(g, best, bought, hit_rate, elapsed):
             log.info(f"generation {g}/{self.generations}: best cost {best:.0f}, bought {bought} triplets, "
                      f"cache {len(self.cache.entries)} (hit rate {100 * hit_rate:.1f} %), {elapsed:.1f} s")
-        best, _ = evolve_with_triplets(gvr, self.cache, self.buy, self.generations, report)
+        best, _ = evolve_with_triplets(gvr, self.cache, self.buy, self.generations, report, points=points,
+                                       turn_moves=int(m.router.get("turn_moves", TURN_MOVES)),
+                                       joints_ok=joints_check(self.cache, points, self.joint_rule))
         self.cache.save()
         plan = self.plan_message(best, terrain_hash)
         self.plan_pub.publish(plan)

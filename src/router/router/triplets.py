@@ -56,19 +56,13 @@ class TripletCache:
 
 
 def missing(routes_list, cache):
-    """Every triplet of every route of every solution not yet in the cache. Each triplet
-    a solution needs counts as one cache lookup, a hit if it was already there."""
-    out = []
-    seen = set()
-    for routes in routes_list:
-        for r in routes:
-            for key in route_triplets(r):
-                cache.lookups += 1
-                if key in cache or key in seen:
-                    cache.hits += 1
-                else:
-                    seen.add(key)
-                    out.append(key)
+    """Every triplet of every route of every solution not yet in the cache, each once. The
+    batch's unique triplets are its cache lookups, a hit if already there: a triplet two
+    solutions (or one twice) need is one purchase, not a hit."""
+    wanted = list(dict.fromkeys(key for routes in routes_list for r in routes for key in route_triplets(r)))
+    out = [key for key in wanted if key not in cache]
+    cache.lookups += len(wanted)
+    cache.hits += len(wanted) - len(out)
     return out
 
 

@@ -1,7 +1,7 @@
 """The pool's dispatch policy without DDS: one goal per planner, the next job to whoever is
 free first, re-dispatch on rejection, busy, loss, departure and time-out, prefetch only while
 requested jobs run, every job answered once."""
-from router.dispatch import Dispatcher, Outcome, Slot
+from router.dispatch import Dispatcher, Outcome, Slot, guided_batches
 
 
 def pool(*names):
@@ -77,3 +77,24 @@ def test_prefetch_only_while_requested_jobs_are_in_flight():
     d.finished("b", "p2", Outcome.SOLVED, "rp2")
     assert d.done and d.extra == ["p1", "p2"] and d.stats.prefetched == 2
     assert set(d.results) == {"j1", "p1", "p2"}
+
+
+def test_feedback_restarts_the_time_out_so_a_long_batch_that_progresses_is_not_reaped():
+    slots = pool("a")
+    d = Dispatcher(["batch"], slots, goal_timeout=5.0)
+    d.assignments(up, 0.0)
+    d.accepted("a", "batch")
+    d.progressed("a", "batch", 4.0)
+    d.progressed("a", "other", 8.0)                         # not its job: ignored
+    assert d.reap(up, 8.0) == []
+    assert d.reap(up, 9.5) == [("a", "batch", "timed out")]
+
+
+def test_guided_batches_cover_every_key_once_and_shrink_towards_the_end():
+    keys = list(range(64))
+    batches = guided_batches(keys, planners=2, max_batch=8)
+    assert [k for b in batches for k in b] == keys
+    sizes = [len(b) for b in batches]
+    assert sizes[0] == 8 and sizes[-1] == 1 and sizes == sorted(sizes, reverse=True)
+    assert guided_batches(keys, planners=2, max_batch=1) == [(k,) for k in keys]
+    assert guided_batches([], planners=3, max_batch=8) == []

@@ -111,6 +111,9 @@ def test_routes_decode_into_overlapping_triplets_charged_full_then_half():
     from router.triplets import missing
     assert missing([[[1, 2, 3]], [[3, 2, 1]]], cache) == [(0, 3, 2), (3, 2, 1), (2, 1, 0)]
     assert (cache.hits, cache.lookups) == (3, 6)
+    # a triplet two solutions of one batch need is one purchase, not a hit
+    assert missing([[[1, 4]], [[1, 4]], [[1, 2, 3]]], cache) == [(0, 1, 4), (1, 4, 0)]
+    assert (cache.hits, cache.lookups) == (3 + 3, 6 + 5)
 
 
 def test_route_waypoints_mark_every_target_by_construction_and_fly_over_it():

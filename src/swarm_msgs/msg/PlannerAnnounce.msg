@@ -7,6 +7,7 @@ uint8 STATE_SHUTDOWN = 3
 builtin_interfaces/Time stamp       # when this announcement was made (wall or sim time)
 string name                         # planner name, e.g. "planner_3"
 string action_name                  # fully qualified action, e.g. /planner_pool/planner_3/plan_triplet
+string batch_action_name            # its PlanTriplets action, e.g. /planner_pool/planner_3/plan_triplets
 uint8 state                         # one of STATE_*
 string terrain_hash                 # content hash of the layers this planner uses
 string settings_hash                # hash of the planner settings, vehicle and algorithm version
