@@ -103,7 +103,7 @@ class PlannerPool:
                                               settings_hash=msg.settings_hash, turn_limit=msg.turn_limit,
                                               min_leg_m=msg.min_leg_m)
             self.slots[msg.name] = Slot(msg.name)
-            self.node.get_logger().info(f"pool: found {msg.name} ({msg.action_name}) on {msg.host}")
+            self.node.get_logger().info(f"pool: found {msg.name} ({msg.batch_action_name}) on {msg.host}")
 
     def _ready(self, name) -> bool:
         return self.planners[name].client.server_is_ready()
