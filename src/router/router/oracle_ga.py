@@ -44,7 +44,8 @@ def evolve_with_triplets(gvr, cache, buy, generations, progress=None, points=Non
             for s in solutions:
                 extra += proposals(s.routes, costs, gvr.nb, gvr.demand, gvr.capacity, gvr.fleet_penalty,
                                    turn_moves)
-            extra = [k for k in dict.fromkeys(extra) if k not in cache and k not in set(need)]
+            asked = set(need)
+            extra = [k for k in dict.fromkeys(extra) if k not in cache and k not in asked]
             cache.lookups += len(extra)         # looked up, not there: bought
             need += extra
         buy(need)

@@ -174,3 +174,16 @@ def test_metrics_of_a_perfect_and_a_disturbed_formation():
     assert metrics.violation_fraction[0] < 0.01
     assert metrics.violation_fraction[1] > metrics.violation_fraction[0] + 0.01
     assert 3.0 < metrics.neighbourhood_size[0] < 5.0
+
+
+def test_closest_passes_count_only_the_live_uavs_of_the_serving_subswarm():
+    from uav_agent.metrics import closest_passes
+    position = np.zeros((3, 3, 2))
+    position[:, 0] = [[0.0, 0.0], [100.0, 0.0], [200.0, 0.0]]      # sub-swarm 0
+    position[:, 1] = [[0.0, 10.0], [300.0, 10.0], [300.0, 10.0]]   # sub-swarm 0, dead after tick 0
+    position[:, 2] = [[300.0, 0.0], [300.0, 0.0], [300.0, 0.0]]    # sub-swarm 1, on the target
+    alive = np.ones((3, 3), dtype=bool)
+    alive[1:, 1] = False
+    subswarm = np.array([0, 0, 1])
+    assert closest_passes(position, alive, subswarm, [(0, 300.0, 0.0), (1, 300.0, 0.0), (2, 0.0, 0.0)]) == [
+        100.0, 0.0, float("inf")]

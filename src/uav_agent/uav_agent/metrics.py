@@ -23,6 +23,18 @@ from .swarm import oracle_neighbours
 THRESHOLD = 0.2
 
 
+def closest_passes(position, alive, subswarm, targets):
+    """For each target (sub-swarm, x, y), the closest horizontal pass of any live UAV of the
+    sub-swarm that serves it, metres (inf if none lived): swarm_bringup.outcome's rule, on a
+    whole recorded track (position (T, n, >= 2), alive (T, n)) at once."""
+    out = []
+    for route, tx, ty in targets:
+        members = subswarm == route
+        d = np.hypot(position[:, members, 0] - tx, position[:, members, 1] - ty)
+        out.append(float(np.where(alive[:, members], d, np.inf).min(initial=np.inf)))
+    return out
+
+
 @nb.njit(cache=True)
 def _errors(states, ids, req, count):
     """Per UAV: (violating neighbours, mean |d - req| over its neighbours)."""
