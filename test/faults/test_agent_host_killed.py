@@ -9,7 +9,7 @@ import time
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 from uav_agent.scenarios import thesis_routes
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -51,7 +51,8 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
     routes = thesis_routes(trunk_m=400.0, leg_m=900.0, legs=8)
     (tmp_path / "routes.yaml").write_text(yaml.safe_dump({"routes": [
         {"waypoints": r.tolist(), "num_uavs": n} for r, n in zip(routes, [8, 3, 3, 3, 3])]}))
-    env = isolated_ros_env()
+    probe_env = isolated_ros_env()
+    env = crash_safe_env(probe_env, ROOT)          # a host is SIGKILLed: no shared memory
     common = ["--ros-args", "--params-file", FORMATION, "-p", "NumInitUavs:=20"]
     recorder = NodeProcess("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=lost"], env=env,
@@ -61,7 +62,7 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
         "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
         "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
         env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
-    watch = TickWatch(env)
+    watch = TickWatch(probe_env)
     clock = NodeProcess("sim_clock", "sim_clock", common + [
         "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
         "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))

@@ -11,7 +11,7 @@ import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import MissionPlan
 
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TERRAIN = """
@@ -47,7 +47,9 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=
     """One planning run; env_local / env_remote adapt the environment of the nodes in this
     namespace and of the planners (run through planner_wrapper, e.g. another netns)."""
     base = isolated_ros_env()
-    env = env_local(base) if env_local else base
+    probe_env = env_local(base) if env_local else base
+    # processes are SIGKILLed in the fault runs: those run with no shared memory
+    env = crash_safe_env(probe_env, ROOT) if kill_after_first_job or restart_terrain else probe_env
     planner_env = env_remote(base) if env_remote else env
     (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
     (tmp / "mission.yaml").write_text(textwrap.dedent(MISSION))
@@ -57,7 +59,7 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=
         procs.append(NodeProcess("path_planner", "planner", [
             "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"],
             env=planner_env, log_path=str(tmp / f"planner_{k}.log"), wrapper=planner_wrapper))
-    with in_ros_env(env):
+    with in_ros_env(probe_env):
         rclpy.init()
         node = rclpy.create_node("fault_test")
         try:

@@ -10,14 +10,16 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.msg import Tick
 
 from swarm_bringup.bag import needs_reindex, open_reader
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def test_killed_recorder_leaves_a_readable_bag(tmp_path):
     env = isolated_ros_env()
-    recorder = NodeProcess("swarm_bringup", "recorder", [
+    recorder = NodeProcess("swarm_bringup", "recorder", [        # SIGKILLed: no shared memory
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=killed",
-        "-p", "flush_period_s:=0.5"], env=env, log_path=str(tmp_path / "recorder.log"))
+        "-p", "flush_period_s:=0.5"], env=crash_safe_env(env, ROOT), log_path=str(tmp_path / "recorder.log"))
     published = 0
     try:
         assert recorder.wait_for_log("recording to", 30.0), recorder.log_text()

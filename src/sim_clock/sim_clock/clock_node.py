@@ -23,7 +23,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import Rollback, Tick, TickAck, UavLost
 
-from .protocol import MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, steps
+from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, lost_at_timeout, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
 
@@ -84,6 +84,7 @@ class SimClock(Node):
         self.started_unix = None                  # wall-clock time of the first tick
         self.run_started = None
         self.grant_started = None
+        self.heard_waiting = {}             # agent -> when it last said it waits for states
         self.wall_per_mode = {name: 0.0 for name in MODE_NAMES.values()}
         self.finished = False
         self.last_report = time.monotonic()
@@ -100,6 +101,10 @@ class SimClock(Node):
                     self._start()
             return
         g = self.grant
+        if msg.flags & FLAG_WAITING:
+            if msg.epoch == g.epoch and msg.uav_id in self.schedule.live:
+                self.heard_waiting[msg.uav_id] = time.monotonic()
+            return
         if (msg.epoch != g.epoch or msg.tick <= g.tick or msg.uav_id not in self.schedule.live):
             return                                  # stale: an older grant or epoch
         self.acks[msg.uav_id] = Ack(int(msg.tick), int(msg.flags), int(msg.turns_passed))
@@ -122,9 +127,10 @@ class SimClock(Node):
                 self.finished = True
             return
         if now - self.grant_started > self.ack_timeout:
-            missing = sorted(self.schedule.live - set(self.acks))
+            missing = lost_at_timeout(sorted(self.schedule.live - set(self.acks)), self.heard_waiting, now,
+                                      self.grant_started, self.ack_timeout)
             for uav in missing:
-                self._declare_lost(uav, self.grant.tick, f"no ack within {self.ack_timeout:.1f} s")
+                self._declare_lost(uav, self.grant.tick, f"no ack within {now - self.grant_started:.1f} s")
                 self.schedule.remove(uav)
             if missing and self.schedule.live:
                 # the survivors may be waiting for a lost neighbour: restart the step without it
@@ -177,6 +183,7 @@ class SimClock(Node):
     def _publish_grant(self, g):
         self.grant = g
         self.grant_started = time.monotonic()
+        self.heard_waiting = {}
         stamp = self._time(g.tick)
         self.clock_pub.publish(Clock(clock=stamp))
         self.tick_pub.publish(Tick(tick=g.tick, sim_time=stamp, step_s=self.step_s, mode=g.mode,

@@ -12,6 +12,9 @@ FLAG_WAYPOINT_REACHED = 2   # passed a turn waypoint of the route
 FLAG_FINISHED = 4           # passed the last waypoint: removed from the simulation
 ALL_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED | FLAG_FINISHED
 STOP_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED   # an agent stops its window there
+# Not a step's flag: an agent that has waited a while for its neighbours' states says so
+# (about once a second), so that the clock does not take it for dead with them.
+FLAG_WAITING = 128
 
 
 MAX_WINDOW_STEPS = 1000     # longest optimistic window the clock grants (its max_window is refused above)
@@ -31,3 +34,19 @@ def ack_flags(events: float) -> int:
 def warp_stops(flags: int) -> bool:
     """Whether an agent ends its optimistic window after a step with these flags."""
     return bool(flags)
+
+
+def lost_at_timeout(missing, heard_waiting, now, grant_started, timeout):
+    """The agents to declare lost among those `missing` from a grant's acks: once `timeout`
+    (s) has passed since the grant, those not heard waiting (FLAG_WAITING; heard_waiting maps
+    an agent to when) within `timeout`. A live agent whose neighbour died waits for that
+    neighbour's state and says so; only the dead fall silent. If every missing agent says it
+    waits (for one that acked and then died before its last state got out), all of them after
+    3 x timeout: a swarm stalled for good is worse than a wrong loss."""
+    elapsed = now - grant_started
+    if elapsed <= timeout:
+        return []
+    silent = [u for u in missing if now - heard_waiting.get(u, float("-inf")) > timeout]
+    if silent:
+        return silent
+    return sorted(missing) if elapsed > 3.0 * timeout else []

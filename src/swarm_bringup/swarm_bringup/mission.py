@@ -19,7 +19,7 @@ import time
 
 import yaml
 
-from swarm_processes import NodeProcess, isolated_ros_env
+from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, isolated_ros_env
 
 from .chaos import FAULTS, ChaosError, chaos_plan
 from .outcome import result_line, succeeded
@@ -49,6 +49,9 @@ def parse_args(argv):
     parser.add_argument("--duration", type=float, help="simulated seconds at most (default: the mission's)")
     parser.add_argument("--no-report", action="store_true")
     parser.add_argument("--timeout", type=float, default=1800.0, help="wall seconds for the whole mission")
+    parser.add_argument("--crash-safe", action="store_true",
+                        help="Fast DDS over UDP on loopback, no shared memory, so that a process that dies cannot stall "
+                             "the others (config/fastdds/crash_safe.xml; slower); always on with --chaos")
     parser.add_argument("--chaos", type=int, metavar="SEED", help="inject faults into the mission, chosen by SEED")
     parser.add_argument("--chaos-faults", default=",".join(FAULTS), help=f"which (default: {','.join(FAULTS)})")
     return parser.parse_args(argv)
@@ -167,7 +170,13 @@ def run_mission(args):
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
     env = isolated_ros_env()
-    if args.fastdds_profile and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
+    if (args.crash_safe or chaos is not None) and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
+        env = crash_safe_env(env)                     # chaos SIGKILLs processes: no shared memory
+        if not os.path.isfile(env["FASTRTPS_DEFAULT_PROFILES_FILE"]):
+            raise MissionFailed(f"--crash-safe needs {CRASH_SAFE_PROFILE} under the current directory "
+                                "(run from the project root)")
+        print(f"mission: crash-safe: Fast DDS over UDP on loopback only, no shared memory ({CRASH_SAFE_PROFILE})", flush=True)
+    elif args.fastdds_profile and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
         if not os.path.isfile(args.fastdds_profile):
             raise MissionFailed(f"--fastdds-profile {args.fastdds_profile}: no such file")
         env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(args.fastdds_profile)

@@ -2,6 +2,7 @@
 uint8 FLAG_SYNC_REQUESTED = 1       # the agent must sync (angular change > pi/8 or period elapsed)
 uint8 FLAG_WAYPOINT_REACHED = 2     # the agent reached a waypoint in this window
 uint8 FLAG_FINISHED = 4             # the agent finished its route and was removed
+uint8 FLAG_WAITING = 128            # not an ack: the agent is alive, waiting for neighbours' states
 
 uint32 uav_id                       # who acknowledges
 uint64 tick                         # last step index this agent has completed

@@ -23,6 +23,20 @@ def isolated_ros_env(domain_id=None, base=None):
     return env
 
 
+CRASH_SAFE_PROFILE = os.path.join("config", "fastdds", "crash_safe.xml")   # under the project root
+
+
+def crash_safe_env(env, root="."):
+    """`env` for processes that may be SIGKILLed: Fast DDS over UDP on loopback, no shared
+    memory, whose locks a killed process could leave held (config/fastdds/crash_safe.xml says
+    why). SYSTEM_DEFAULT: with LOCALHOST rmw_fastrtps would add shared memory back."""
+    env = dict(env)
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(os.path.join(root, CRASH_SAFE_PROFILE))
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SYSTEM_DEFAULT"
+    env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)
+    return env
+
+
 @contextlib.contextmanager
 def in_ros_env(env):
     """Run this process's own rclpy in `env`'s ROS domain, with its discovery and Fast DDS

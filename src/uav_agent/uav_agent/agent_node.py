@@ -25,6 +25,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
+from sim_clock.protocol import FLAG_WAITING
 from sim_clock.qos import LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
@@ -56,6 +57,7 @@ HOST_PARAMETERS = {
 
 DELIVERY_WAIT_S = 10.0   # at the end, at most this long for readers to acknowledge every state
 RESUBSCRIBE_AFTER_S = 2.0  # a step waiting this long for a neighbour's state subscribes to it anew
+WAITING_REPORT_S = 0.5     # a step waiting this long says so to the clock (about once a second)
 
 
 class AgentNode(Node):
@@ -168,6 +170,13 @@ class AgentNode(Node):
             state_qos(self.depth), raw=True)
         self.subscriptions_made += 1
 
+    def report_waiting(self, now):
+        """A step that has waited WAITING_REPORT_S for neighbours' states says so on
+        /swarm/ack (FLAG_WAITING), so that the clock does not declare this live agent lost
+        with the dead neighbour it waits for."""
+        if self.waiting_since is not None and now - self.waiting_since >= WAITING_REPORT_S:
+            self._ack(self.core.tick, FLAG_WAITING)
+
     def resubscribe_stalled(self, now):
         """Safety net: a step that has waited RESUBSCRIBE_AFTER_S for some neighbours' states
         subscribes to them anew (the new reader gets their latched history)."""
@@ -265,6 +274,7 @@ class AgentHost(Node):
     def _check_stalls(self):
         now = time.monotonic()
         for agent in self.agents:
+            agent.report_waiting(now)
             agent.resubscribe_stalled(now)
 
     @property

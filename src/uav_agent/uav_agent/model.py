@@ -96,13 +96,21 @@ PARAM_SIZE = P_GUSTS + 1 + GUST_FIELDS * MAX_GUSTS
 R_X, R_Y, R_HEADING, R_SPEED = 0, 1, 2, 3   # m, m, rad (ground track), m/s
 R_BAND = 4            # m: altitude band of the deconfliction (0 = the set altitude)
 R_FLOOR = 5           # m: the formation's terrain floor (reference.formation_floor)
-REF_SIZE = 6
+R_WAYPOINT = 6        # index (in the sub-swarm's route) of the waypoint the reference flies to
+REF_SIZE = 7
 
 GRAVITY = 9.80665     # m/s^2
 # Waypoint passage: where the unit vectors of the legs before and after a waypoint sum to
 # less than this (a near reversal), the passage plane is normal to the incoming leg instead
 # of the bisector.
 REVERSAL_SUM = 0.1
+# Slot rules: a waypoint the reference left this long ago (s; at the slot's own place along
+# the track) counts as passed, however far the UAV in its slot stayed from it. The reference
+# may cut a corner by more than the capture radius (a fly-by of several sharp turns, a joint's
+# repair loop, homing on a target past the planner's wiggles); the slot follows it and never
+# crosses that waypoint's plane, and the UAV would fly the route's end straight on for ever.
+# Long enough that the UAV's own passage comes first wherever it flies the corner.
+REF_PASSAGE_GRACE_S = 120.0
 
 MAX_NEIGHBOURS = 13
 
@@ -557,17 +565,29 @@ def fly_fixed_wing(own, vx_cmd, vy_cmd, turn_ff, base, tick, params, terrain, ou
 
 
 @nb.njit(cache=True)
-def pass_waypoints(own, route, n_route, params, out):
+def pass_waypoints(own, route, n_route, params, out, ref, tick):
     """Waypoint passage: the UAV crossed the bisector plane of the turn at waypoint k (the
     plane normal to the sum of its two leg directions; normal to the incoming leg at the
     last waypoint or where the route reverses, since a UAV that cuts a sharp corner never
     crosses a plane normal to the incoming leg alone), or came within the capture radius of
     it beyond its lane offset (a turn sharper than the UAV can fly would otherwise leave it
-    orbiting). Updates WAYPOINT, TURNS and STATUS of `out`; returns the EVENT_* raised."""
+    orbiting), or (slot rules) the reference left it REF_PASSAGE_GRACE_S ago. Updates
+    WAYPOINT, TURNS and STATUS of `out`; returns the EVENT_* raised."""
     events = 0
     k = int(own[WAYPOINT])
     nx, ny = out[X], out[Y]
     lane = own[LANE]
+    if params[P_RULES] != RULES_THESIS and ref.shape[0] > 1:
+        last = ref.shape[0] - 1
+        ahead = own[FORE] / (max(ref[min(tick, last), R_SPEED], 1.0) * params[P_DT])
+        t = tick + int(round(ahead)) - int(REF_PASSAGE_GRACE_S / params[P_DT])
+        if t >= 0:
+            left = min(int(ref[min(t, last), R_WAYPOINT]), n_route - 1)
+            while k < left:
+                if route[k, 2] != 0.0:
+                    out[TURNS] += 1.0
+                    events |= EVENT_TURN
+                k += 1
     while k < n_route:
         ax, ay = route[k - 1, 0], route[k - 1, 1]
         bx, by = route[k, 0], route[k, 1]
@@ -635,7 +655,7 @@ def step(own, nb_pos, nb_req, nb_slot, n_nb, mode, route, n_route, ref, tick, pa
         out[REF_HEADING] = out[HEADING]
     elif abs(wrap_angle(out[HEADING] - own[REF_HEADING])) > params[P_SYNC_ANGLE]:
         events |= EVENT_HEADING
-    events |= pass_waypoints(own, route, n_route, params, out)
+    events |= pass_waypoints(own, route, n_route, params, out, ref, tick)
     out[EVENTS] = events
 
 

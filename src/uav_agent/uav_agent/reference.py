@@ -166,6 +166,7 @@ def fly_reference(points, fly_over, flyby_limit, kappa_max, kappa_rate, airspeed
         out[tick, m.R_Y] = y
         out[tick, m.R_HEADING] = heading
         out[tick, m.R_SPEED] = v
+        out[tick, m.R_WAYPOINT] = k
         for _ in range(SUBSTEPS):
             ax, ay, bx, by, ux, uy = _leg(points, k)
             while k < n - 1 and _passed(x, y, heading, bx, by, ux, uy, switch[k], fly_over[k]):
@@ -312,6 +313,8 @@ def sub_swarm_reference(f, route, fly_over, body, cruise):
     table, last_leg = fly_reference(np.ascontiguousarray(points), np.ascontiguousarray(over, dtype=np.bool_),
                                     math.radians(f.flyOverAngle), kappa_max, kappa_rate, cruise, f.windEast,
                                     f.windNorth, dt, beyond, max_ticks)
+    if len(points) > len(route):
+        table[:, m.R_WAYPOINT] -= 1                  # waypoints of `route`, not of `points`
     last = route[-1] - route[-2]
     return table, end_tick(table, last_leg, route[-1], last / np.hypot(*last), fore), fore, lane
 
