@@ -1,5 +1,6 @@
 """The behaviour model: neighbourhood of table 3.1, rules, limits, terrain following, routes."""
 import math
+import os
 
 import numpy as np
 import pytest
@@ -187,3 +188,25 @@ def test_closest_passes_count_only_the_live_uavs_of_the_serving_subswarm():
     subswarm = np.array([0, 0, 1])
     assert closest_passes(position, alive, subswarm, [(0, 300.0, 0.0), (1, 300.0, 0.0), (2, 0.0, 0.0)]) == [
         100.0, 0.0, float("inf")]
+
+
+# A joint's repair loop (750 m legs, 45 deg a vertex) beside a target, from a plan on the SRTM
+# tile N38W115 (router_turns, clustered mission 9): the reference homes on the target and cuts
+# the loop, the slots pass 1.4 km from its vertices.
+REPAIR_LOOP_ROUTE = [[8475, 10875], [42375, 76125], [40125, 73875], [40125, 73125], [40875, 72375], [42375, 70875],
+                     [43125, 70875], [43875, 71625], [43875, 72375], [43125, 73125], [40875, 73125], [41736, 70961],
+                     [41625, 70125], [42375, 66375], [43125, 62625], [43875, 58875], [43875, 52875], [42375, 45375],
+                     [28125, 31125], [28125, 30375], [8625, 10875], [8475, 10875]]
+
+
+def test_a_slot_whose_reference_cut_a_loop_still_passes_its_waypoints_and_finishes():
+    from uav_agent.batch import run_batch
+    from uav_agent.formation import load_formation
+    f = load_formation(os.path.join(os.path.dirname(__file__), "..", "..", "..", "config", "formation.yaml"),
+                       {"NumInitUavs": 3, "swarmHeight": 1, "swarmWidth": 3})
+    route = np.array(REPAIR_LOOP_ROUTE, dtype=float)
+    over = np.zeros(len(route), dtype=bool)
+    over[11] = True                                               # the target
+    setup = build_swarm(f, [route], None, [3], [over])
+    result = run_batch(setup, 14400.0, record=False)
+    assert (result.states[:, m.STATUS] == m.STATUS_FINISHED).all(), result.states[:, m.WAYPOINT]
