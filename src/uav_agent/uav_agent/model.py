@@ -577,17 +577,13 @@ def pass_waypoints(own, route, n_route, params, out, ref, tick):
     k = int(own[WAYPOINT])
     nx, ny = out[X], out[Y]
     lane = own[LANE]
+    left = 0        # slot rules: the waypoints before this one the reference left long ago
     if params[P_RULES] != RULES_THESIS and ref.shape[0] > 1:
         last = ref.shape[0] - 1
         ahead = own[FORE] / (max(ref[min(tick, last), R_SPEED], 1.0) * params[P_DT])
         t = tick + int(round(ahead)) - int(REF_PASSAGE_GRACE_S / params[P_DT])
         if t >= 0:
             left = min(int(ref[min(t, last), R_WAYPOINT]), n_route - 1)
-            while k < left:
-                if route[k, 2] != 0.0:
-                    out[TURNS] += 1.0
-                    events |= EVENT_TURN
-                k += 1
     while k < n_route:
         ax, ay = route[k - 1, 0], route[k - 1, 1]
         bx, by = route[k, 0], route[k, 1]
@@ -601,7 +597,7 @@ def pass_waypoints(own, route, n_route, params, out, ref, tick):
                 if math.hypot(sx2, sy2) > REVERSAL_SUM:
                     ux, uy = sx2, sy2
         near = math.hypot(nx - bx, ny - by) < params[P_CAPTURE] + abs(lane)
-        if (nx - bx) * ux + (ny - by) * uy < 0.0 and not near:
+        if k >= left and (nx - bx) * ux + (ny - by) * uy < 0.0 and not near:
             break
         if route[k, 2] != 0.0:
             out[TURNS] += 1.0
