@@ -63,6 +63,7 @@ class Rogue:
         self.last = {u: -1 for u in VICTIMS}
         self.steps = {u: 0 for u in VICTIMS}
         self.sent = {}
+        self.ours = set()       # what we sent: our own writer's states come back to our reader
 
     def ready(self):
         """Matched with every victim's own writer (the clock may start)."""
@@ -70,15 +71,16 @@ class Rogue:
 
     def on_state(self, uav, data):
         head = state_codec.read_tick(data)
-        if head is None or state_codec.defect(data, uav, NUM_UAVS) or head[0] <= self.last[uav]:
+        if data in self.ours or head is None or head[0] <= self.last[uav]:
             return                               # one of ours, or a step already answered
         self.last[uav] = head[0]
         if self.steps[uav] >= ROGUE_STEPS:
             return
         self.steps[uav] += 1
         kinds = bogus_states(uav, head[0], head[1])
-        for k in range(RATE):
-            kind, bogus = kinds[k % len(kinds)]
+        for k in range(RATE):    # each step starts at another kind: the last kinds sent vary
+            kind, bogus = kinds[(self.steps[uav] * RATE + k) % len(kinds)]
+            self.ours.add(bogus)
             self.pubs[uav].publish(bogus)
             self.sent[kind] = self.sent.get(kind, 0) + 1
 
@@ -97,6 +99,7 @@ def test_rogue_neighbour_states_are_dropped_and_change_nothing(tmp_path):
                           attach=lambda node: rogues.append(Rogue(node)) or rogues[0].ready)
     rogue = rogues[0]
     assert min(rogue.steps.values()) == ROGUE_STEPS and set(rogue.sent) == {kind for kind, _ in bogus_states(0, 0, 0)}
+    assert max(rogue.last.values()) <= max(batch.track.ticks)    # it followed the victims' steps, not its own states
     assert run.clock_summary["lost"] == []
     worst, missing = deviation_from_batch(run.positions, batch.track, NUM_UAVS)
     assert not missing, f"{len(missing)} states never seen, first {missing[:5]}"
