@@ -35,6 +35,24 @@ def shm_segments() -> set:
     return {name for name in os.listdir("/dev/shm") if name.startswith(("fastrtps_", "sem.fastrtps_", "fast_datasharing"))}
 
 
+def segment(name: str) -> str:
+    """The segment a Fast DDS /dev/shm file belongs to (its lock file and mutex with it)."""
+    return name.removeprefix("sem.").removesuffix("_mutex").removesuffix("_el")
+
+
+def in_use(names) -> set:
+    """Those of `names` whose segment a live process maps: another graph's (a test or mission
+    running beside the soak), not one this soak left behind."""
+    mapped = set()
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/maps") as handle:
+                mapped.update(line.split("/dev/shm/", 1)[1].strip() for line in handle if "/dev/shm/" in line)
+        except OSError:
+            continue
+    return {name for name in names if segment(name) in mapped}
+
+
 def alive(pid) -> bool:
     try:
         with open(f"/proc/{pid}/stat") as handle:
@@ -83,6 +101,7 @@ def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
             pids = [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", out)]
             assert len(pids) >= 5 and not [p for p in pids if alive(p)], f"mission {k + 1}: processes left"
             left = shm_segments() - before
+            left -= in_use(left)
             assert not left, f"mission {k + 1}: shared memory left in /dev/shm: {sorted(left)}"
             domain = int(re.search(r"ROS_DOMAIN_ID=(\d+)", out).group(1))
             assert participants_left(domain) == [], f"mission {k + 1}: nodes left on domain {domain}"
