@@ -41,10 +41,13 @@ def segment(name: str) -> str:
 
 
 def in_use(names) -> set:
-    """Those of `names` whose segment a live process maps: another graph's (a test or mission
-    running beside the soak), not one this soak left behind."""
+    """Those of `names` whose segment another live process maps: another graph's (a test or
+    mission running beside the soak), not one this soak left behind. This process is not asked:
+    a participant the long-lived launcher leaks maps its segments here, and must count."""
     mapped = set()
     for pid in filter(str.isdigit, os.listdir("/proc")):
+        if int(pid) == os.getpid():
+            continue
         try:
             with open(f"/proc/{pid}/maps") as handle:
                 mapped.update(line.split("/dev/shm/", 1)[1].strip() for line in handle if "/dev/shm/" in line)
