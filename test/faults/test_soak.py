@@ -12,7 +12,7 @@ import time
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_processes import in_ros_env, isolated_ros_env
+from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, release_domain
 
 SCALE = float(os.environ.get("SWARM_FUZZ_SCALE", "1"))
 MISSIONS = 20 if SCALE >= 1.0 else 3
@@ -65,8 +65,10 @@ def alive(pid) -> bool:
 
 
 def participants_left(domain) -> list:
-    """Nodes still seen on the mission's domain, after discovery had time to hear them."""
+    """Nodes still seen on the mission's domain, after discovery had time to hear them (the
+    domain leased again meanwhile, so that no graph starting beside the soak takes it)."""
     import rclpy
+    lease_domain(domain)
     with in_ros_env(isolated_ros_env(domain)):
         rclpy.init()
         try:
@@ -79,6 +81,7 @@ def participants_left(domain) -> list:
             return names
         finally:
             rclpy.try_shutdown()
+            release_domain(domain)
 
 
 def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):

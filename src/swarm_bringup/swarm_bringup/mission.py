@@ -1,8 +1,8 @@
 """mission: plan, simulate, record and report a whole mission, one OS process per node.
 
-Starts, on a fresh ROS domain with discovery on loopback: the recorder, the terrain server,
-N planners, the router, the sim clock and K agent hosts (the executables `ros2 run` starts),
-each waited for by its topics and services; the agents take the router's latched
+Starts, on a leased ROS domain with discovery on loopback: the recorder, the terrain server
+and N planners at once, the router, then K agent hosts and the sim clock (the executables
+`ros2 run` starts), each waited for by its topics and services; the agents take the router's latched
 MissionPlan; the simulation runs to its end; every process is stopped by PID (SIGINT, then
 SIGTERM); the report is written from the bag. Exit status: 0 when every target was reached
 and no UAV lost (result SUCCESS), 3 when the mission flew but its result is INCOMPLETE, 1 with
@@ -19,11 +19,13 @@ import time
 
 import yaml
 
-from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, isolated_ros_env
+from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, isolated_ros_env, release_domain
 
 from .chaos import FAULTS, ChaosError, chaos_plan
 from .outcome import result_line, succeeded
 
+TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
+POOL_WAIT_S = 300.0          # then the planners' (terrain fetched, kernels loaded)
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 EXIT_INCOMPLETE = 3
 
@@ -154,6 +156,29 @@ def merged_formation_file(base, overrides, path) -> str:
     return os.path.abspath(path)
 
 
+def graph_env(args, chaos):
+    """The environment of every process of the mission (and of this launcher's own node): a
+    leased ROS domain, discovery on loopback, the Fast DDS profile."""
+    env = isolated_ros_env()
+    profile = env.get("FASTRTPS_DEFAULT_PROFILES_FILE")
+    if (args.crash_safe or chaos is not None) and not profile:
+        env = crash_safe_env(env)                     # chaos SIGKILLs processes: no shared memory
+        profile = env["FASTRTPS_DEFAULT_PROFILES_FILE"]
+        if not os.path.isfile(profile):
+            release_domain(env)
+            raise MissionFailed(f"--crash-safe needs {CRASH_SAFE_PROFILE} under the current directory "
+                                "(run from the project root)")
+        print(f"mission: crash-safe: Fast DDS over UDP on loopback only, no shared memory ({CRASH_SAFE_PROFILE})", flush=True)
+    elif args.fastdds_profile and not profile:
+        if not os.path.isfile(args.fastdds_profile):
+            release_domain(env)
+            raise MissionFailed(f"--fastdds-profile {args.fastdds_profile}: no such file")
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(args.fastdds_profile)
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE") + (
+        ("FASTRTPS_DEFAULT_PROFILES_FILE",) if "FASTRTPS_DEFAULT_PROFILES_FILE" in env else ())})
+    return env
+
+
 def run_mission(args):
     mission, doc, sim = read_mission(args.mission_file)
     chaos = None
@@ -169,19 +194,7 @@ def run_mission(args):
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
-    env = isolated_ros_env()
-    if (args.crash_safe or chaos is not None) and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
-        env = crash_safe_env(env)                     # chaos SIGKILLs processes: no shared memory
-        if not os.path.isfile(env["FASTRTPS_DEFAULT_PROFILES_FILE"]):
-            raise MissionFailed(f"--crash-safe needs {CRASH_SAFE_PROFILE} under the current directory "
-                                "(run from the project root)")
-        print(f"mission: crash-safe: Fast DDS over UDP on loopback only, no shared memory ({CRASH_SAFE_PROFILE})", flush=True)
-    elif args.fastdds_profile and not env.get("FASTRTPS_DEFAULT_PROFILES_FILE"):
-        if not os.path.isfile(args.fastdds_profile):
-            raise MissionFailed(f"--fastdds-profile {args.fastdds_profile}: no such file")
-        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(args.fastdds_profile)
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE") + (
-        ("FASTRTPS_DEFAULT_PROFILES_FILE",) if "FASTRTPS_DEFAULT_PROFILES_FILE" in env else ())})
+    env = graph_env(args, chaos)
     print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
     graph = Graph(env, log_dir, args.timeout)
@@ -197,6 +210,7 @@ def run_mission(args):
             graph.node.destroy_node()
         rclpy.try_shutdown()
         graph.stop_all()
+        release_domain(env)           # every process stopped: the domain is free for the next graph
     stages["total_s"] = round(time.monotonic() - t0, 1)
     if chaos is not None:
         stages["chaos"] = dict(seed=args.chaos, injected=chaos.injected)
@@ -227,38 +241,41 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     # mission's simulation.formation overrides (the report rebuilds the slots from it).
     formation_file = merged_formation_file(args.formation, sim.get("formation") or {},
                                            os.path.join(graph.log_dir, "formation.yaml"))
+    # The recorder, the terrain server and the planners start at once (each planner waits for
+    # the terrain server itself); the router once the recorder records, so that the bag has
+    # the pool's announcements from the first.
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
         "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}",
         "-p", f"target_radius_m:={mission.target_radius_m}"])
-    if not recorder.wait_for_log("recording to", 60.0):
-        graph.check()
-        raise MissionFailed(f"recorder did not start; its log:\n{recorder.log_text()}")
-
     terrain_args = ["--ros-args", "--params-file", args.terrain_config]
     if args.terrain:
         terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
     graph.start("terrain_server", "terrain_server", terrain_args)
-    client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
-    graph.spin_until(client.service_is_ready, "terrain_server", 600.0)
-    stages["terrain_s"] = round(time.monotonic() - t0, 1)
-    print(f"mission: terrain ready after {stages['terrain_s']} s", flush=True)
-
     announced = {}
     graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
                                    lambda m: announced.__setitem__(m.name, m), latched)
+    terrain_wait = ["-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]      # a real DEM's layers can take minutes
     for i in range(args.planners):
         graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
-                                                "-r", f"__node:=planner_{i}"], name=f"planner_{i}")
-    graph.spin_until(lambda: len(announced) >= args.planners, "planner pool", 300.0)
-    t_plan = time.monotonic()
+                                                "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
+    graph.spin_until(lambda: "recording to" in recorder.log_text(), "recorder", 120.0)
     plans = []
     graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
     router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
-                   "-p", f"min_planners:={args.planners}"]
+                   "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}"]
     if chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
         router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
     graph.start("router", "router", router_args)
+
+    client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
+    graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
+    stages["terrain_s"] = round(time.monotonic() - t0, 1)
+    print(f"mission: terrain ready after {stages['terrain_s']} s", flush=True)
+    graph.spin_until(lambda: len(announced) >= args.planners, "planner pool", POOL_WAIT_S)
+    t_plan = time.monotonic()
+    stages["pool_s"] = round(t_plan - t0, 1)
+    print(f"mission: {args.planners} planner(s) ready after {stages['pool_s']} s", flush=True)
 
     def planned():
         if chaos is not None:

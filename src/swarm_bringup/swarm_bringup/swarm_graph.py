@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env, release_domain
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
 STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
@@ -153,6 +153,7 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     finally:
         for p in procs:
             p.stop()
+        release_domain(base_env)
     logs = {p.label + str(i): p.log_text() for i, p in enumerate(procs)}
     if clock.proc.returncode != 0:
         raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")

@@ -4,7 +4,8 @@ import sys
 
 import pytest
 
-from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, executable, isolated_ros_env
+from swarm_processes import (CRASH_SAFE_PROFILE, DOMAINS, NodeProcess, crash_safe_env, executable, isolated_ros_env,
+                             lease_domain, release_domain)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
@@ -14,6 +15,34 @@ def test_isolated_env_has_its_own_domain_and_loopback_discovery():
     assert env["ROS_DOMAIN_ID"] == "57"
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     assert "ROS_LOCALHOST_ONLY" not in env
+
+
+def test_a_leased_domain_is_not_handed_out_again_until_released():
+    first = int(isolated_ros_env()["ROS_DOMAIN_ID"])
+    assert first in DOMAINS
+    with pytest.raises(RuntimeError, match=f"ROS_DOMAIN_ID {first} is held"):
+        lease_domain(first)
+    others = [lease_domain() for _ in range(5)]
+    assert first not in others and len(set(others)) == 5
+    release_domain(first)
+    assert lease_domain(first) == first
+    for domain in others + [first]:
+        release_domain(domain)
+
+
+def test_a_domain_leased_by_another_process_is_free_once_it_is_killed():
+    """The lease is an flock: the kernel drops it when its holder dies, even by SIGKILL."""
+    code = "import sys, time; from swarm_processes import lease_domain; print(lease_domain(), flush=True); time.sleep(60)"
+    holder = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        domain = int(holder.stdout.readline())
+        with pytest.raises(RuntimeError, match="held by another running graph"):
+            lease_domain(domain)
+    finally:
+        holder.kill()
+        holder.wait(timeout=10)
+    assert lease_domain(domain) == domain
+    release_domain(domain)
 
 
 def test_crash_safe_env_leaves_loopback_discovery_to_its_profile():

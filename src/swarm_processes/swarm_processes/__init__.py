@@ -4,18 +4,55 @@ Used by the mission launcher and by the system tests: every node runs as its own
 exactly the file `ros2 run <pkg> <exe>` would start, with its output in a log file."""
 import contextlib
 import ctypes
+import fcntl
 import os
 import random
 import shutil
 import signal
 import subprocess
+import tempfile
 import time
 
 
+DOMAINS = range(30, 100)         # ROS_DOMAIN_IDs for isolated graphs (0-29 left to the user's own)
+LEASE_DIR = os.path.join(tempfile.gettempdir(), "swarm_ros_domains")
+_leases = {}                    # domain -> the open lock file that holds it for this process
+
+
+def lease_domain(wanted=None) -> int:
+    """A ROS_DOMAIN_ID no other isolated graph on this machine holds (or `wanted`, if free),
+    held by this process until release_domain() or its exit: an flock on LEASE_DIR/<id>.lock,
+    which the kernel drops when the process dies, even by SIGKILL. Drawn at random so that
+    graphs started at once try different domains first. Two missions or test sessions at once
+    would otherwise draw the same domain now and then and see each other's nodes."""
+    os.makedirs(LEASE_DIR, exist_ok=True)
+    for domain in [wanted] if wanted is not None else random.sample(DOMAINS, len(DOMAINS)):
+        handle = open(os.path.join(LEASE_DIR, f"{domain}.lock"), "a")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:         # held by a live graph, maybe one of this process's own
+            handle.close()
+            continue
+        _leases[domain] = handle
+        return domain
+    if wanted is not None:
+        raise RuntimeError(f"ROS_DOMAIN_ID {wanted} is held by another running graph ({LEASE_DIR}/{wanted}.lock)")
+    raise RuntimeError(f"every ROS_DOMAIN_ID {DOMAINS.start}-{DOMAINS.stop - 1} is held by a running graph "
+                       f"(lock files in {LEASE_DIR}); stop one, or end the processes holding them (`fuser {LEASE_DIR}/*`)")
+
+
+def release_domain(env_or_domain):
+    """Give back a domain from lease_domain() (or an isolated_ros_env's), once its graph is stopped."""
+    domain = env_or_domain["ROS_DOMAIN_ID"] if isinstance(env_or_domain, dict) else env_or_domain
+    handle = _leases.pop(int(domain), None)
+    if handle is not None:
+        handle.close()                  # closing the only descriptor drops the flock
+
+
 def isolated_ros_env(domain_id=None, base=None):
-    """Environment for an isolated ROS graph: its own domain, discovery on loopback."""
+    """Environment for an isolated ROS graph: its own domain (leased, unless given), discovery on loopback."""
     env = dict(base if base is not None else os.environ)
-    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(30, 99))
+    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else lease_domain())
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env.pop("ROS_LOCALHOST_ONLY", None)
     env["PYTHONUNBUFFERED"] = "1"
