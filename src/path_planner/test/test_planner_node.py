@@ -96,8 +96,12 @@ def test_a_goal_is_solved_with_feedback_and_the_planner_announces_itself(graph):
     assert len(result.waypoints) >= 3 and 0 < result.mid_index < len(result.waypoints) - 1
     assert abs(result.waypoints[result.mid_index].x - 25000.0) < 750 and len(result.pareto) >= 1
     assert 0 < result.half_cost < result.full_cost and 0 <= result.half_risk <= result.risk
-    generations = [f.generation for f in feedback]                 # period 1: every generation
-    assert generations[0] == 1 and generations == sorted(set(generations)) and len(generations) >= 25
+    # period 1: a feedback every generation. A reader that falls behind keeps only the last 10
+    # (the action's feedback QoS, KEEP_LAST 10): on a loaded machine the test saw 41..50 only,
+    # or gaps. Progress in order, and consecutive generations wherever none was lost.
+    generations = [f.generation for f in feedback]
+    assert generations == sorted(set(generations)) and 1 <= generations[0] and generations[-1] <= 50
+    assert 1 in {b - a for a, b in zip(generations, generations[1:])}, generations
 
 
 @pytest.mark.parametrize("bad, message", [
