@@ -12,7 +12,7 @@ import time
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, release_domain
+from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, release_domain, shared_memory_mapped
 
 SCALE = float(os.environ.get("SWARM_FUZZ_SCALE", "1"))
 MISSIONS = 20 if SCALE >= 1.0 else 3
@@ -44,15 +44,8 @@ def in_use(names) -> set:
     """Those of `names` whose segment another live process maps: another graph's (a test or
     mission running beside the soak), not one this soak left behind. This process is not asked:
     a participant the long-lived launcher leaks maps its segments here, and must count."""
-    mapped = set()
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        if int(pid) == os.getpid():
-            continue
-        try:
-            with open(f"/proc/{pid}/maps") as handle:
-                mapped.update(line.split("/dev/shm/", 1)[1].strip() for line in handle if "/dev/shm/" in line)
-        except OSError:
-            continue
+    others = (pid for pid in filter(str.isdigit, os.listdir("/proc")) if int(pid) != os.getpid())
+    mapped = set().union(*map(shared_memory_mapped, others))
     return {name for name in names if segment(name) in mapped}
 
 

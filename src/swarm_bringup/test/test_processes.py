@@ -5,7 +5,7 @@ import sys
 import pytest
 
 from swarm_processes import (CRASH_SAFE_PROFILE, DOMAINS, NodeProcess, crash_safe_env, executable, isolated_ros_env,
-                             lease_domain, release_domain)
+                             lease_domain, release_domain, shared_memory_mapped)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
@@ -53,11 +53,6 @@ def test_crash_safe_env_leaves_loopback_discovery_to_its_profile():
     assert "FASTDDS_BUILTIN_TRANSPORTS" not in env
 
 
-def shared_memory_mapped(pid):
-    with open(f"/proc/{pid}/maps") as handle:
-        return sorted({line.split()[-1] for line in handle if "/dev/shm/fastrtps_" in line})
-
-
 @pytest.mark.parametrize("crash_safe", [False, True])
 def test_a_crash_safe_node_maps_no_shared_memory_and_is_found_on_loopback(tmp_path, crash_safe):
     """A SIGKILLed process cannot leave a shared-memory lock held if it never maps one; a
@@ -70,7 +65,7 @@ def test_a_crash_safe_node_maps_no_shared_memory_and_is_found_on_loopback(tmp_pa
                        log_path=str(tmp_path / "node.log"))
     try:
         assert proc.wait_for_log("ready", timeout=60), proc.log_text()
-        mapped = shared_memory_mapped(proc.pid)
+        mapped = sorted(name for name in shared_memory_mapped(proc.pid) if name.startswith("fastrtps_"))
         found = subprocess.run([sys.executable, "-c", FIND_SERVICE], env=probe_env, timeout=60).returncode == 0
     finally:
         proc.stop()

@@ -60,6 +60,15 @@ def isolated_ros_env(domain_id=None, base=None):
     return env
 
 
+def shared_memory_mapped(pid) -> set:
+    """The /dev/shm files (Fast DDS segments among them) process `pid` maps; empty if it is gone."""
+    try:
+        with open(f"/proc/{pid}/maps") as handle:
+            return {line.split("/dev/shm/", 1)[1].strip() for line in handle if "/dev/shm/" in line}
+    except OSError:
+        return set()
+
+
 CRASH_SAFE_PROFILE = os.path.join("config", "fastdds", "crash_safe.xml")   # under the project root
 
 
