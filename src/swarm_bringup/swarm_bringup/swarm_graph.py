@@ -153,7 +153,8 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     finally:
         for p in procs:
             p.stop()
-        release_domain(base_env)
+        if domain_id is None:           # leased here; a given domain is its caller's to keep
+            release_domain(base_env)
     logs = {p.label + str(i): p.log_text() for i, p in enumerate(procs)}
     if clock.proc.returncode != 0:
         raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
