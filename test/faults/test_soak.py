@@ -62,19 +62,21 @@ def participants_left(domain) -> list:
     domain leased again meanwhile, so that no graph starting beside the soak takes it)."""
     import rclpy
     lease_domain(domain)
-    with in_ros_env(isolated_ros_env(domain)):
-        rclpy.init()
-        try:
-            node = rclpy.create_node("soak_probe")
-            end = time.monotonic() + 3.0
-            while time.monotonic() < end:
-                rclpy.spin_once(node, timeout_sec=0.1)
-            names = [n for n, _ in node.get_node_names_and_namespaces() if n != "soak_probe"]
-            node.destroy_node()
-            return names
-        finally:
-            rclpy.try_shutdown()
-            release_domain(domain)
+    try:
+        with in_ros_env(isolated_ros_env(domain)):
+            rclpy.init()
+            try:
+                node = rclpy.create_node("soak_probe")
+                end = time.monotonic() + 3.0
+                while time.monotonic() < end:
+                    rclpy.spin_once(node, timeout_sec=0.1)
+                names = [n for n, _ in node.get_node_names_and_namespaces() if n != "soak_probe"]
+                node.destroy_node()
+                return names
+            finally:
+                rclpy.try_shutdown()
+    finally:
+        release_domain(domain)
 
 
 def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):

@@ -118,14 +118,16 @@ class Graph:
         if time.monotonic() > self.deadline:
             raise MissionFailed("the mission exceeded its --timeout")
 
-    def spin_until(self, done, what, timeout, allowed_exits=()):
+    def spin_until(self, done, what, timeout, allowed_exits=(), proc=None):
+        """Spin until done(); on timeout, fail with `proc`'s log if given (the process waited for)."""
         import rclpy
         end = time.monotonic() + timeout
         while not done():
             rclpy.spin_once(self.node, timeout_sec=0.1)
             self.check(allowed_exits)
             if time.monotonic() > end:
-                raise MissionFailed(f"{what}: not ready after {timeout:.0f} s")
+                log = f"; its log ({proc.log_path}):\n{proc.log_text()[-4000:]}" if proc is not None else ""
+                raise MissionFailed(f"{what}: not ready after {timeout:.0f} s{log}")
 
     def kill(self, proc, why):
         self.killed.add(proc)
@@ -156,24 +158,31 @@ def merged_formation_file(base, overrides, path) -> str:
     return os.path.abspath(path)
 
 
-def graph_env(args, chaos):
-    """The environment of every process of the mission (and of this launcher's own node): a
-    leased ROS domain, discovery on loopback, the Fast DDS profile."""
-    env = isolated_ros_env()
+def _with_fastdds_profile(env, args, chaos):
+    """`env` with the Fast DDS profile the options ask for (crash-safe with --chaos)."""
     profile = env.get("FASTRTPS_DEFAULT_PROFILES_FILE")
     if (args.crash_safe or chaos is not None) and not profile:
         env = crash_safe_env(env)                     # chaos SIGKILLs processes: no shared memory
-        profile = env["FASTRTPS_DEFAULT_PROFILES_FILE"]
-        if not os.path.isfile(profile):
-            release_domain(env)
+        if not os.path.isfile(env["FASTRTPS_DEFAULT_PROFILES_FILE"]):
             raise MissionFailed(f"--crash-safe needs {CRASH_SAFE_PROFILE} under the current directory "
                                 "(run from the project root)")
         print(f"mission: crash-safe: Fast DDS over UDP on loopback only, no shared memory ({CRASH_SAFE_PROFILE})", flush=True)
     elif args.fastdds_profile and not profile:
         if not os.path.isfile(args.fastdds_profile):
-            release_domain(env)
             raise MissionFailed(f"--fastdds-profile {args.fastdds_profile}: no such file")
         env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.abspath(args.fastdds_profile)
+    return env
+
+
+def graph_env(args, chaos):
+    """The environment of every process of the mission (and of this launcher's own node): a
+    leased ROS domain, discovery on loopback, the Fast DDS profile."""
+    env = isolated_ros_env()
+    try:
+        env = _with_fastdds_profile(env, args, chaos)
+    except MissionFailed:
+        release_domain(env)
+        raise
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE") + (
         ("FASTRTPS_DEFAULT_PROFILES_FILE",) if "FASTRTPS_DEFAULT_PROFILES_FILE" in env else ())})
     return env
@@ -259,7 +268,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     for i in range(args.planners):
         graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
                                                 "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
-    graph.spin_until(lambda: "recording to" in recorder.log_text(), "recorder", 120.0)
+    graph.spin_until(lambda: "recording to" in recorder.log_text(), "recorder", 120.0, proc=recorder)
     plans = []
     graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
     router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
