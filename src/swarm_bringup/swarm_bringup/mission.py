@@ -88,6 +88,11 @@ def read_mission(path):
     return mission, doc, sim
 
 
+def log_tail(proc) -> str:
+    """The end of a process's log, for an error that names the process."""
+    return f"its log ({proc.log_path}):\n{proc.log_text()[-4000:]}"
+
+
 class Graph:
     """The mission's processes and a launcher node that watches topics and services."""
 
@@ -113,8 +118,7 @@ class Graph:
         for p in self.procs:
             code = p.proc.poll()
             if code is not None and p not in self.killed and (p not in allowed_exits or code != 0):
-                raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; "
-                                    f"its log ({p.log_path}):\n{p.log_text()[-4000:]}")
+                raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; {log_tail(p)}")
         if time.monotonic() > self.deadline:
             raise MissionFailed("the mission exceeded its --timeout")
 
@@ -126,7 +130,7 @@ class Graph:
             rclpy.spin_once(self.node, timeout_sec=0.1)
             self.check(allowed_exits)
             if time.monotonic() > end:
-                log = f"; its log ({proc.log_path}):\n{proc.log_text()[-4000:]}" if proc is not None else ""
+                log = f"; {log_tail(proc)}" if proc is not None else ""
                 raise MissionFailed(f"{what}: not ready after {timeout:.0f} s{log}")
 
     def kill(self, proc, why):
