@@ -6,7 +6,7 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet test-faults test-faults-repeat clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -23,6 +23,7 @@ help:
 	@echo "make bench-formation  slot rules vs the thesis' rules on 5 scenarios: formation measures (JSON last line)"
 	@echo "make bench-time-on-target  3 sub-swarms timed to their targets through the ROS graph (JSON last line)"
 	@echo "make bench-fleet    routes vs sub-swarms on 300 seeded random missions (JSON last line)"
+	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive vs frozen vs clairvoyant value served (JSON last line)"
 
 setup:
 	@bash tools/setup.sh
@@ -68,6 +69,9 @@ bench-time-on-target: setup
 
 bench-fleet: setup
 	@$(RUN) python benchmarks/fleet
+
+bench-adaptive: setup
+	@$(RUN) python benchmarks/adaptive $(ARGS)
 
 clean:
 	rm -rf build install log cache

@@ -12,6 +12,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>path_planner</exec_depend>
   <exec_depend>terrain_server</exec_depend>
+  <exec_depend>uav_agent</exec_depend>
   <test_depend>swarm_processes</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>

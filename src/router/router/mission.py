@@ -24,6 +24,21 @@ class Mission:
     target_radius_m: float = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
     tot_targets: tuple = ()          # time on target (thesis 7.2): these targets' sub-swarms are timed
     tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
+    value: np.ndarray = None         # (n,) what serving each target is worth (default 1)
+    hidden: np.ndarray = None        # (n,) bool: a target of opportunity, unknown until a UAV senses it
+    endurance_s: float = math.inf    # flight time a UAV has, s
+    duration_s: float = 3600.0       # simulation.duration_s: simulated seconds at most
+    threats: list = field(default_factory=list)   # mission threats (dicts, parsed against the grid later)
+    hidden_threats: tuple = ()       # their names that are hidden (pop-up threats)
+    adaptive: "Adaptive" = None
+    events: list = field(default_factory=list)    # scripted Event entries
+
+    def __post_init__(self):
+        n = len(self.targets)
+        self.value = np.ones(n) if self.value is None else np.asarray(self.value, dtype=float)
+        self.hidden = np.zeros(n, dtype=bool) if self.hidden is None else np.asarray(self.hidden, dtype=bool)
+        if self.adaptive is None:
+            self.adaptive = Adaptive()
 
     @property
     def fleet(self) -> dict:
@@ -31,10 +46,47 @@ class Mission:
         timed targets on different routes (Gvr customer ids are target ids + 1)."""
         return dict(max_routes=len(self.subswarm_uavs), apart=[t + 1 for t in self.tot_targets])
 
+    def in_flight_features(self) -> list:
+        """What of this mission only an adaptive flight serves (hidden targets, mission threats,
+        scripted events, attrition); empty for a mission planned once at take-off."""
+        out = []
+        if self.hidden.any():
+            out.append("hidden targets")
+        if self.threats:
+            out.append("mission threats")
+        if self.events:
+            out.append("events")
+        if self.adaptive.attrition:
+            out.append("adaptive.attrition")
+        return out
+
     @property
     def points(self):
         """(n + 1, 2): the depot, then the targets; index = node id."""
         return np.vstack([np.asarray(self.depot, float)[None, :], self.targets])
+
+
+@dataclass(frozen=True)
+class Adaptive:
+    """The mission's `adaptive:` section: what the swarm senses and does in flight."""
+    replan: bool = True              # re-task on events (false: the take-off plan is frozen)
+    attrition: bool = False          # threats shoot down the UAVs they see inside their kill radius
+    sensor_range_m: float = 2000.0   # a hidden target is found when a sub-swarm passes this near
+    seed: int = 1                    # the attrition draws
+
+
+EVENT_KINDS = {"lose_subswarm": "subswarm", "lose_uavs": "uavs"}
+
+
+@dataclass(frozen=True)
+class Event:
+    """A scripted event of the mission's `events:` list: at sim time `at_s`, or at the first
+    checkpoint after target `after_target` was reached."""
+    kind: str                        # one of EVENT_KINDS
+    at_s: float = math.nan
+    after_target: int = -1
+    subswarm: int = -1
+    uavs: tuple = ()
 
 
 ROUTER_KEYS = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}   # each with its least value
@@ -68,7 +120,7 @@ def load_mission(path) -> Mission:
     targets = doc["targets"]
     if not isinstance(targets, list) or not targets:
         raise MissionError(f"{where}: targets: expected a non-empty list")
-    xy, demand = [], [0]
+    xy, demand, values, hidden = [], [0], [], []
     for i, t in enumerate(targets):
         if not isinstance(t, dict):
             raise MissionError(f"{where}: targets[{i}]: expected a mapping")
@@ -77,6 +129,18 @@ def load_mission(path) -> Mission:
         if isinstance(d, bool) or not isinstance(d, int) or d < 1:
             raise MissionError(f"{where}: targets[{i}].demand: expected an integer >= 1, got {d!r}")
         demand.append(d)
+        v = t.get("value", 1.0)
+        values.append(_num(v, f"{where}: targets[{i}].value"))
+        if values[-1] <= 0:
+            raise MissionError(f"{where}: targets[{i}].value: must be > 0, got {v!r}")
+        h = t.get("hidden", False)
+        if not isinstance(h, bool):
+            raise MissionError(f"{where}: targets[{i}].hidden: expected true or false, got {h!r}")
+        hidden.append(h)
+        unknown = set(t) - {"x", "y", "demand", "value", "hidden"}
+        if unknown:
+            raise MissionError(f"{where}: targets[{i}].{sorted(unknown)[0]}: unknown field "
+                               "(known: x, y, demand, value, hidden)")
     vehicles = doc["vehicles"]
     capacity = vehicles.get("capacity") if isinstance(vehicles, dict) else None
     if isinstance(capacity, bool) or not isinstance(capacity, int) or capacity < 1:
@@ -86,9 +150,20 @@ def load_mission(path) -> Mission:
     uavs = doc["subswarm_uavs"]
     if not isinstance(uavs, list) or not uavs or any(isinstance(u, bool) or not isinstance(u, int) or u < 1 for u in uavs):
         raise MissionError(f"{where}: subswarm_uavs: expected a list of integers >= 1, got {uavs!r}")
-    if sum(demand) > capacity * len(uavs):
-        raise MissionError(f"{where}: the targets' demand {sum(demand)} exceeds what {len(uavs)} sub-swarms "
+    known = sum(d for d, h in zip(demand[1:], hidden) if not h)
+    if known > capacity * len(uavs):
+        raise MissionError(f"{where}: the targets' demand {known} exceeds what {len(uavs)} sub-swarms "
                            f"(subswarm_uavs) x vehicles.capacity {capacity} can serve ({capacity * len(uavs)})")
+    if not any(not h for h in hidden):
+        raise MissionError(f"{where}: targets: every target is hidden; the take-off plan needs one it knows")
+    endurance = vehicles.get("endurance_s", math.inf)
+    if endurance != math.inf:
+        endurance = _num(endurance, f"{where}: vehicles.endurance_s")
+        if endurance <= 0:
+            raise MissionError(f"{where}: vehicles.endurance_s: expected seconds > 0, got {endurance!r}")
+    duration = (doc.get("simulation") or {}).get("duration_s", 3600.0) if isinstance(doc.get("simulation"), dict) \
+        else 3600.0
+    duration = _num(duration, f"{where}: simulation.duration_s")
     weights = doc.get("weights", {})
     if not isinstance(weights, dict):
         raise MissionError(f"{where}: weights: expected a mapping")
@@ -111,8 +186,95 @@ def load_mission(path) -> Mission:
     if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
         raise MissionError(f"{where}: target_radius_m: expected metres > 0, got {radius!r}")
     tot_targets, tot_time = _time_on_target(doc.get("time_on_target"), len(xy), len(uavs), where)
+    threats, hidden_threats = _threats(doc.get("threats"), where)
+    adaptive = _adaptive(doc.get("adaptive"), where)
+    events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   {k: float(v) for k, v in weights.items()}, dict(router), float(radius), tot_targets, tot_time)
+                   {k: float(v) for k, v in weights.items()}, dict(router), float(radius), tot_targets, tot_time,
+                   np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
+                   hidden_threats, adaptive, events)
+
+
+def _list(section, name, where):
+    if section is None:
+        return []
+    if not isinstance(section, list):
+        raise MissionError(f"{where}: {name}: expected a list")
+    return section
+
+
+def _threats(section, where):
+    """Mission threats as dicts for terrain_server.threats.parse_threats (which checks them
+    against the grid), and the names of the hidden ones (pop-up threats)."""
+    entries, hidden = [], []
+    for i, t in enumerate(_list(section, "threats", where)):
+        if not isinstance(t, dict):
+            raise MissionError(f"{where}: threats[{i}]: expected a mapping")
+        entry = dict(t)
+        entry.setdefault("name", f"mission_threat_{i}")
+        h = entry.pop("hidden", False)
+        if not isinstance(h, bool):
+            raise MissionError(f"{where}: threats[{i}].hidden: expected true or false, got {h!r}")
+        if h:
+            hidden.append(str(entry["name"]))
+        entries.append(entry)
+    return entries, tuple(hidden)
+
+
+def _adaptive(section, where):
+    if section is None:
+        return Adaptive()
+    if not isinstance(section, dict):
+        raise MissionError(f"{where}: adaptive: expected a mapping of replan, attrition, sensor_range_m, seed")
+    known = Adaptive.__dataclass_fields__
+    for k in section:
+        if k not in known:
+            raise MissionError(f"{where}: adaptive.{k}: unknown setting (known: {', '.join(known)})")
+    for k in ("replan", "attrition"):
+        if k in section and not isinstance(section[k], bool):
+            raise MissionError(f"{where}: adaptive.{k}: expected true or false, got {section[k]!r}")
+    sensor = _num(section.get("sensor_range_m", Adaptive.sensor_range_m), f"{where}: adaptive.sensor_range_m")
+    if sensor <= 0:
+        raise MissionError(f"{where}: adaptive.sensor_range_m: expected metres > 0, got {sensor!r}")
+    seed = section.get("seed", Adaptive.seed)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise MissionError(f"{where}: adaptive.seed: expected an integer >= 0, got {seed!r}")
+    return Adaptive(section.get("replan", True), section.get("attrition", False), sensor, seed)
+
+
+def _event(entry, i, num_targets, subswarm_uavs, duration, where):
+    label = f"{where}: events[{i}]"
+    if not isinstance(entry, dict):
+        raise MissionError(f"{label}: expected a mapping with kind and at_s or after_target")
+    kind = entry.get("kind")
+    if kind not in EVENT_KINDS:
+        raise MissionError(f"{label}.kind: unknown kind {kind!r} (known: {', '.join(EVENT_KINDS)})")
+    allowed = {"kind", "at_s", "after_target", EVENT_KINDS[kind]}
+    for k in entry:
+        if k not in allowed:
+            raise MissionError(f"{label}.{k}: not a field of a {kind} event (fields: {', '.join(sorted(allowed))})")
+    if ("at_s" in entry) == ("after_target" in entry):
+        raise MissionError(f"{label}: give exactly one of at_s (sim time) or after_target (a target id)")
+    at_s, after = math.nan, -1
+    if "at_s" in entry:
+        at_s = _num(entry["at_s"], f"{label}.at_s")
+        if not 0 < at_s < duration:
+            raise MissionError(f"{label}.at_s: {at_s:g} s is not within the mission's duration (0, {duration:g}) s")
+    else:
+        after = entry["after_target"]
+        if isinstance(after, bool) or not isinstance(after, int) or not 0 <= after < num_targets:
+            raise MissionError(f"{label}.after_target: expected a target id 0..{num_targets - 1}, got {after!r}")
+    if kind == "lose_subswarm":
+        s = entry.get("subswarm")
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s < len(subswarm_uavs):
+            raise MissionError(f"{label}.subswarm: expected a sub-swarm 0..{len(subswarm_uavs) - 1}, got {s!r}")
+        return Event(kind, at_s, after, subswarm=s)
+    uavs = entry.get("uavs")
+    total = sum(subswarm_uavs)
+    if (not isinstance(uavs, list) or not uavs
+            or any(isinstance(u, bool) or not isinstance(u, int) or not 0 <= u < total for u in uavs)):
+        raise MissionError(f"{label}.uavs: expected a list of UAV ids 0..{total - 1}, got {uavs!r}")
+    return Event(kind, at_s, after, uavs=tuple(sorted(set(uavs))))
 
 
 def _time_on_target(section, num_targets, num_subswarms, where):

@@ -32,6 +32,23 @@ def test_the_default_mission_loads():
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\ntime_on_target: {targets: [0], at: soon}"), r"time_on_target.at"),
     (("demand: 1}", "demand: 2}\n  - {x: 9.0, y: 9.0}"), "the targets. demand 3 exceeds what 1 sub-swarms"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\ntarget_radius_m: -5"), "target_radius_m"),
+    (("demand: 1}", "demand: 1, value: 0}"), r"targets\[0\].value: must be > 0"),
+    (("demand: 1}", "demand: 1, hidden: 1}"), r"targets\[0\].hidden: expected true or false"),
+    (("demand: 1}", "demand: 1, hidden: true}"), "every target is hidden"),
+    (("demand: 1}", "demand: 1, colour: red}"), r"targets\[0\].colour: unknown field"),
+    (("vehicles: {capacity: 2}", "vehicles: {capacity: 2, endurance_s: -1}"), "vehicles.endurance_s"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nevents: [{kind: explode, at_s: 5}]"),
+     r"events\[0\].kind: unknown kind 'explode'"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nevents: [{kind: lose_subswarm, subswarm: 0, at_s: 5000}]"),
+     r"events\[0\].at_s: 5000 s is not within the mission's duration \(0, 3600\) s"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nevents: [{kind: lose_subswarm, subswarm: 3, at_s: 50}]"),
+     r"events\[0\].subswarm"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nevents: [{kind: lose_uavs, uavs: [10], at_s: 50}]"),
+     r"events\[0\].uavs"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nevents: [{kind: lose_uavs, uavs: [1], at_s: 5, after_target: 0}]"),
+     "exactly one of at_s"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nadaptive: {attrition: 1}"), "adaptive.attrition"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nadaptive: {radar: 1}"), "adaptive.radar: unknown setting"),
 ])
 def test_bad_missions_name_the_field(tmp_path, change, message):
     path = tmp_path / "m.yaml"
@@ -67,3 +84,17 @@ def test_the_router_node_stops_with_status_2_on_a_bad_mission(tmp_path):
         code = router.stop()
     log = router.log_text()
     assert code == 2 and "vehicles.capacity" in log and "Traceback" not in log
+
+
+def test_an_adaptive_mission_loads(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD.replace("demand: 1}", "demand: 1, value: 2.5}\n  - {x: 3000.0, y: 0.0, hidden: true}")
+                    + "adaptive: {attrition: true, sensor_range_m: 900}\n"
+                    + "events: [{kind: lose_subswarm, subswarm: 0, after_target: 1}, {kind: lose_uavs, uavs: [3, 1], at_s: 60}]\n"
+                    + "threats: [{name: popup, x: 1.0, y: 2.0, antenna_height: 5, detect_radius: 900, kill_radius: 300,"
+                    + " lethality: 0.5, hidden: true}]\n")
+    m = load_mission(path)
+    assert m.value.tolist() == [2.5, 1.0] and m.hidden.tolist() == [False, True]
+    assert m.adaptive.attrition and m.adaptive.sensor_range_m == 900.0 and m.adaptive.replan
+    assert [e.kind for e in m.events] == ["lose_subswarm", "lose_uavs"] and m.events[1].uavs == (1, 3)
+    assert m.hidden_threats == ("popup",) and "hidden" not in m.threats[0]

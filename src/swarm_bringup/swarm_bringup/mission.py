@@ -66,6 +66,11 @@ def read_mission(path):
         mission = load_mission(path)
     except MissionError as exc:
         raise MissionFailed(str(exc)) from None
+    adaptive = mission.in_flight_features()
+    if adaptive:
+        raise MissionFailed(f"mission {path}: {', '.join(adaptive)}: the ROS graph flies take-off plans only so far "
+                            "(plan revisions in the graph are not built yet); the batch engine flies it: "
+                            "swarm_bringup.adaptive, make bench-adaptive")
     with open(path) as handle:
         doc = yaml.safe_load(handle) or {}
     sim = doc.get("simulation") or {}

@@ -111,6 +111,30 @@ class Layers:
             out["exposure_length"].append(float(lengths[exposed].sum()))
         return out
 
+    def known(self, indices) -> "Layers":
+        """The layers as a planner knows them when only the threats `indices` are known (a
+        pop-up threat is added when it reveals itself): detect, kill and masked_agl summed
+        again from the per-threat masks already computed, no viewshed recomputed."""
+        indices = sorted(int(i) for i in indices)
+        grid = self.grid
+        rr, cc = np.mgrid[0:grid.rows, 0:grid.cols]
+        cx, cy = grid.centre_of(rr, cc)
+        detect = np.zeros(self.elevation.shape, np.float32)
+        kill = np.zeros(self.elevation.shape, np.float32)
+        for i in indices:
+            threat = self.threats[i]
+            seen = self.threat_masked_agl[i] <= self.params.clearance
+            tx, ty = grid.centre_of(*(int(v) for v in grid.cell_of(threat.x, threat.y)))
+            detect += seen
+            kill += (seen & (np.hypot(cx - tx, cy - ty) <= threat.kill_radius)) * np.float32(threat.lethality)
+        masked = (self.threat_masked_agl[indices].min(axis=0) if indices
+                  else np.full(self.elevation.shape, np.inf, np.float32))
+        digest = hashlib.sha256(f"{self.content_hash}:known:{indices}".encode()).hexdigest()
+        return Layers(grid, [self.threats[i] for i in indices], self.params,
+                      self.content_hash if len(indices) == len(self.threats) else digest,
+                      self.elevation, detect, kill, self.terrain, masked.astype(np.float32),
+                      self.threat_masked_agl[indices])
+
     def _min_masked(self, rows, cols):
         if len(self.threats) == 0:
             return np.full(len(rows), np.inf)

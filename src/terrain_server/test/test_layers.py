@@ -81,3 +81,20 @@ def test_bad_threats_are_named(terrain, change, message):
 def test_negative_clearance_is_rejected():
     with pytest.raises(TerrainInputError, match="clearance"):
         LayerParams(clearance=-1.0).validate()
+
+
+def test_known_threats_sum_the_layers_again_without_a_viewshed(terrain):
+    """A pop-up threat joins the planner's layers by summing its kept mask: the layers of a
+    subset equal those computed for that subset alone, and all threats give the layers back."""
+    threats = parse_threats(THREATS, terrain.grid)
+    params = LayerParams(clearance=50.0, hideability_radius=2500.0)
+    full = compute_layers(terrain, threats, params)
+    alone = compute_layers(terrain, threats[1:], params)
+    known = full.known([1])
+    for name in ("detect", "kill", "masked_agl", "threat_masked_agl"):
+        assert np.array_equal(getattr(known, name), getattr(alone, name)), name
+    assert [t.name for t in known.threats] == ["b"] and known.content_hash != full.content_hash
+    everything = full.known([0, 1])
+    assert everything.content_hash == full.content_hash
+    assert np.array_equal(everything.detect, full.detect) and np.array_equal(everything.kill, full.kill)
+    assert not full.known([]).detect.any()

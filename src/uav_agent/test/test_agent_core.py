@@ -2,10 +2,10 @@
 fly exactly the batch engine's trajectories, in both schedules."""
 import numpy as np
 import pytest
-from sim_clock.protocol import steps
 
+from uav_agent import bus
 from uav_agent.agent import AgentCore, NeighbourState
-from uav_agent.batch import make_schedule, run_batch
+from uav_agent.batch import run_batch
 from uav_agent.formation import Formation
 from uav_agent.scenarios import thesis_routes
 from uav_agent.swarm import build_swarm
@@ -24,41 +24,7 @@ def setup(request):
 
 
 def fly_agents(setup, optimistic):
-    agents = [AgentCore(i, setup) for i in range(setup.num_uavs)]
-    schedule = make_schedule(setup, steps(DURATION_S, setup.formation.simTimeInterval), optimistic)
-    seen = {}
-    most_wanted = 0
-
-    def deliver(agent, published):
-        view = NeighbourState(tuple(published.state[:3]), published.nb_ids.astype(np.int64),
-                              published.carried_pos)
-        for other in agents:
-            other.receive(agent.uav, published.tick, agent.epoch, view)
-        seen[(agent.uav, published.tick)] = published.state[:3].copy()
-
-    for agent in agents:
-        deliver(agent, agent.current())
-    while not schedule.done:
-        grant = schedule.grant()
-        todo = [a for a in agents if not a.done]
-        for agent in todo:
-            agent.start(grant)
-        todo = [a for a in todo if a.grant is not None]
-        acks = {}
-        while todo:
-            waiting = []
-            for agent in todo:
-                most_wanted = max(most_wanted, len(agent.wanted()))
-                result = agent.advance()
-                if result is None:
-                    waiting.append(agent)
-                    continue
-                for published in result[0]:
-                    deliver(agent, published)
-                acks[agent.uav] = result[1]
-            assert len(waiting) < len(todo), "agents wait for each other"
-            todo = waiting
-        schedule.complete(acks)
+    seen, schedule, most_wanted, _, _ = bus.fly_agents(setup, DURATION_S, optimistic)
     return seen, schedule, most_wanted
 
 

@@ -12,6 +12,7 @@ from sim_clock.protocol import MAX_EPOCHS_AHEAD, MAX_WINDOW_STEPS, ack_flags, wa
 from sim_clock.schedule import Ack, Grant
 
 from . import model as m
+from .revision import switch_state
 from .swarm import SwarmSetup
 
 EMPTY_POS = np.zeros((m.MAX_NEIGHBOURS, 3))
@@ -67,6 +68,7 @@ class AgentCore:
         self._subswarm_all = setup.subswarm.astype(np.int64)
         self.rejected = {}              # reason -> neighbour states dropped as bogus
         self.stale = 0                  # states older than any step or rollback can need
+        self.switched = []              # (revision number, tick) of each plan revision taken
 
     # --- state of this agent -------------------------------------------------------------
     def _snapshot(self):
@@ -174,6 +176,20 @@ class AgentCore:
             del self.history[t]
         for key in [k for k in self.inbox if k[1] < grant.tick]:
             del self.inbox[key]
+
+    def switch(self, setup: SwarmSetup, revision) -> None:
+        """Take a plan revision (revision.Revision, with `setup` = revision.revise of the set-up
+        flown so far) when the grant of its tick starts, before advance(): no window spans a
+        checkpoint tick, so no rollback reaches back past the switch."""
+        if self.tick != revision.tick:
+            raise ValueError(f"uav {self.uav}: revision {revision.number} is for tick {revision.tick}, "
+                             f"the agent is at tick {self.tick}")
+        self.setup = setup
+        self.route, self.n_route = setup.route_of(self.uav)
+        self.ref = setup.ref_of(self.uav)
+        switch_state(self.state, self.subswarm, revision)
+        self.history[self.tick] = self._snapshot()
+        self.switched.append((revision.number, self.tick))
 
     # --- stepping ---------------------------------------------------------------------------
     def advance(self):

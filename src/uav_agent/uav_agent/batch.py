@@ -12,6 +12,7 @@ from sim_clock.protocol import ALL_FLAGS, STOP_FLAGS, TURN_SYNC, WARP, steps
 from sim_clock.schedule import Schedule
 
 from . import model as m
+from .revision import revise, switch_states
 from .swarm import SwarmSetup, gather_positions, oracle_neighbours
 
 
@@ -49,6 +50,16 @@ class BatchResult:
     uav_steps: int              # UAV-steps advanced: each step times the UAVs it stepped
     arrival_ticks: dict         # uav -> ticks at which it passed turn waypoints / finished
     profile_s: dict             # wall time spent in discovery, steps, and the rest (schedule, recording)
+    setup: SwarmSetup = None    # the set-up flown at the end (after every revision)
+    revisions: list = field(default_factory=list)   # revision.Revision applied, in order
+
+
+@dataclass
+class Checkpoint:
+    """What an in-flight monitor decides at a checkpoint tick: UAVs to remove (lost) and a
+    plan revision in force from this tick (or None)."""
+    lost: list = field(default_factory=list)
+    revision: object = None
 
 
 @nb.njit(cache=True)
@@ -129,10 +140,19 @@ def make_schedule(setup: SwarmSetup, end_tick: int, optimistic: bool) -> Schedul
     return schedule
 
 
+def checkpoint_steps(formation) -> int:
+    """Steps between in-flight checkpoints: the scheduled syncs, where every schedule (lock-step
+    or warp windows) starts a grant, so a monitor sees the same states in both."""
+    return steps(formation.syncPeriod, formation.simTimeInterval)
+
+
 def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery="local",
-              record=True, progress=None) -> BatchResult:
+              record=True, progress=None, checkpoint=None) -> BatchResult:
     """Simulate duration_s seconds. optimistic=True runs the warp windows of the optimistic
-    schedule with rollback (whole-swarm snapshots), which must not change any trajectory."""
+    schedule with rollback (whole-swarm snapshots), which must not change any trajectory.
+    checkpoint(tick, states, flying, setup) -> Checkpoint, if given, is asked at every
+    checkpoint tick (checkpoint_steps) after take-off: its lost UAVs are removed from that
+    tick, its revision is applied at that tick (revision.revise, revision.switch_states)."""
     if discovery not in ("local", "oracle"):
         raise ValueError(f"discovery must be 'local' or 'oracle', not {discovery!r}")
     f = setup.formation
@@ -156,7 +176,22 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
     spent = {"discover": 0.0, "step": 0.0}
     stepped = uav_steps = 0
     last_report = started
+    period = checkpoint_steps(f)
+    revisions = []
+    checked = -1
     while not schedule.done:
+        if checkpoint is not None and schedule.tick % period == 0 and schedule.tick > max(checked, 0):
+            checked = schedule.tick
+            flying = ~removed & (states[:, m.STATUS] != m.STATUS_FINISHED)
+            decided = checkpoint(checked, states, flying, setup)
+            for uav in decided.lost:
+                schedule.remove(int(uav))
+            if decided.revision is not None:
+                setup = revise(setup, decided.revision)
+                switch_states(states, setup, decided.revision)
+                revisions.append(decided.revision)
+                args = (setup.routes, setup.route_len, setup.refs, setup.ref_len, subswarm, setup.params,
+                        setup.terrain)
         g = schedule.grant()
         for uav in g.removed:
             removed[uav] = True
@@ -202,7 +237,7 @@ def run_batch(setup: SwarmSetup, duration_s: float, optimistic=False, discovery=
                   nb_count, WARP)
     wall = time.perf_counter() - started
     spent["other"] = wall - spent["discover"] - spent["step"]
-    return BatchResult(states, track, schedule, wall, stepped, uav_steps, arrivals, spent)
+    return BatchResult(states, track, schedule, wall, stepped, uav_steps, arrivals, spent, setup, revisions)
 
 
 def _warp_window(g, states, nxt, active, nb_ids, nb_req, nb_count, args):

@@ -140,16 +140,18 @@ def _passed(x, y, heading, bx, by, ux, uy, switch, over):
 
 @nb.njit(cache=True)
 def fly_reference(points, fly_over, flyby_limit, kappa_max, kappa_rate, airspeed, wind_x, wind_y, dt,
-                  beyond_m, max_ticks):
+                  beyond_m, max_ticks, heading0=math.nan):
     """The reference table (ticks, REF_SIZE) of a lead vehicle flying the polyline `points`
     from its first point, with line-of-sight guidance onto each leg, curvature within
     kappa_max and its change within kappa_rate; it ends beyond_m past the last point. It
-    passes over the waypoints flagged in fly_over (bool per point)."""
+    passes over the waypoints flagged in fly_over (bool per point). It starts heading
+    towards the second point, or along heading0 (rad) when given (a revised route starts
+    where the reference flies, with the heading it has there)."""
     n = points.shape[0]
     switch = _switch_distances(points, fly_over, flyby_limit, kappa_max, kappa_rate)
     out = np.zeros((max_ticks, m.REF_SIZE))
     x, y = points[0, 0], points[0, 1]
-    heading = math.atan2(points[1, 1] - y, points[1, 0] - x)
+    heading = math.atan2(points[1, 1] - y, points[1, 0] - x) if math.isnan(heading0) else heading0
     kappa = 0.0
     k = 1
     lookahead = 1.5 / kappa_max
@@ -287,14 +289,16 @@ def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
         ref[t, m.R_FLOOR] = floor
 
 
-def sub_swarm_reference(f, route, fly_over, body, cruise):
+def sub_swarm_reference(f, route, fly_over, body, cruise, heading0=None):
     """The reference of one sub-swarm (slot rules): (table, end tick, fore, lane). Its
     designed slots are its sausage rows about their centre, and the formation turns about
     that centre row on the route: fore-aft offsets from the middle of the sub-swarm, lateral
     ones as the lattice has them (the sub-swarms' lattices keep meshing where they fly one
     after another). The reference starts as far behind the depot, along the first leg, as
     the centre lies behind the lead row, and flies at airspeed `cruise` (m/s) with the turn
-    limits of the rigid formation at that speed. f: the Formation."""
+    limits of the rigid formation at that speed. f: the Formation. With heading0 (rad; a
+    revised route from where the reference flies) it starts at the route's first point with
+    that heading, not behind the depot."""
     dt = f.simTimeInterval
     low, high = f.airspeed_range()
     margin = f.turn_speed_margin()
@@ -304,7 +308,7 @@ def sub_swarm_reference(f, route, fly_over, body, cruise):
                                         math.radians(f.maxBank), f.maxAccel)
     first = route[1] - route[0]
     first = first / np.hypot(*first)
-    behind = max(-centre, 0.0)
+    behind = max(-centre, 0.0) if heading0 is None else 0.0
     points = route if behind < 1.0 else np.vstack([route[0] - behind * first, route])
     over = fly_over if behind < 1.0 else np.concatenate([[False], fly_over])
     length = float(np.hypot(*np.diff(points, axis=0).T).sum())
@@ -312,7 +316,8 @@ def sub_swarm_reference(f, route, fly_over, body, cruise):
     max_ticks = int((length + beyond) / (0.5 * cruise) / dt) + 10
     table, last_leg = fly_reference(np.ascontiguousarray(points), np.ascontiguousarray(over, dtype=np.bool_),
                                     math.radians(f.flyOverAngle), kappa_max, kappa_rate, cruise, f.windEast,
-                                    f.windNorth, dt, beyond, max_ticks)
+                                    f.windNorth, dt, beyond, max_ticks,
+                                    math.nan if heading0 is None else float(heading0))
     if len(points) > len(route):
         table[:, m.R_WAYPOINT] -= 1                  # waypoints of `route`, not of `points`
     last = route[-1] - route[-2]

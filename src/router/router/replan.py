@@ -1,0 +1,205 @@
+"""From what the swarm knows in flight to a plan revision (no ROS): the sub-swarms still
+flying as vehicles (retask.Vehicle), the open targets assigned (retask.assign), each chosen
+route planned as triplets (the planner core in this process, or the pool through the same
+interface), trimmed to the endurance its flown reference shows, and the routes that changed
+as a uav_agent.revision.Revision.
+
+A route re-planned in flight starts at a pose, where its sub-swarm's reference is at the
+revision's tick and the heading it has there. Its first triplet is (back, start, first
+target) with `back` BACK_CELLS cells behind the start along that heading, and only its part
+from the start on is flown: the planner's turn limit then holds across the switch, as at
+every other waypoint. Every later triplet is charged and flown from its mid (4.2.5).
+"""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from path_planner.planner import plan_triplet
+from path_planner.problem import PlanningError
+from uav_agent import model as m
+from uav_agent.reference import sub_swarm_reference
+from uav_agent.revision import Revision, RouteRevision
+from uav_agent.swarm import subswarm_body
+
+from .plan import goal_seed
+from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_UNREACHABLE, Vehicle, assign, node_matrix
+
+BACK_CELLS = (1.5, 3.0, 6.0)   # a pose's back point lies this many cells behind it (more when the turn needs room)
+ROUTE_STRETCH = 1.25      # estimate: a planned route flies this much more than its straight legs
+COORD_DECIMALS = 1        # triplets are cached by their points rounded to 0.1 m
+
+
+@dataclass
+class Fleet:
+    """One sub-swarm as the re-planner sees it."""
+    subswarm: int
+    start: tuple              # (x, y, heading rad): its reference's pose at the tick (heading NaN: the depot)
+    capacity: int             # demand it can still serve
+    endurance_s: float        # flight time left, s (inf: no limit)
+    cruise: float             # airspeed of its reference, m/s
+    must_return: bool = True
+
+
+class TripletPaths:
+    """Planned triplet paths, solved by the planner core in this process and cached by their
+    points (the router node puts the pool behind the same `paths` call)."""
+
+    def __init__(self, surface, weights, vehicle, settings, seed=1):
+        self.surface, self.weights, self.vehicle, self.settings = surface, weights, vehicle, settings
+        self.seed = seed
+        self.cache = {}
+        self.solved = 0
+
+    def paths(self, triplets):
+        """For each (a, b, c) of points: (waypoints [(x, y)], mid index) or the PlanningError.
+        Points of which two in a row share a cell (a pose right over its next target) are
+        straight legs, not a planner's problem."""
+        out = []
+        for a, b, c in triplets:
+            key = tuple(round(float(v), COORD_DECIMALS) for p in (a, b, c) for v in p[:2])
+            if key in self.cache:
+                out.append(self.cache[key])
+                continue
+            try:
+                cells = [self.surface.cell_of(float(p[0]), float(p[1])) for p in (a, b, c)]
+            except PlanningError as exc:
+                self.cache[key] = exc
+                cells = None
+            if cells is not None and (cells[0] == cells[1] or cells[1] == cells[2]):
+                self.cache[key] = ([tuple(map(float, p[:2])) for p in (a, b, c)], 1)
+            if key not in self.cache:
+                seed = goal_seed(self.seed, tuple(int(abs(v)) % 10007 for v in key[::2]))
+                try:
+                    r = plan_triplet(self.surface, a[:2], b[:2], c[:2], self.weights, self.vehicle, self.settings,
+                                     seed=seed)
+                    self.cache[key] = ([tuple(map(float, w[:2])) for w in r.chosen.waypoints], r.chosen.mid_index)
+                    self.solved += 1
+                except PlanningError as exc:
+                    self.cache[key] = exc
+            out.append(self.cache[key])
+        return out
+
+
+def route_nodes(fleet: Fleet, targets_xy, order, depot, cell_size):
+    """(points of the route's triplets, whether its first triplet is flown from its mid):
+    from a pose, [back, start, targets..., depot]; from the depot, [depot, targets..., depot]."""
+    stops = [tuple(map(float, targets_xy[t])) for t in order]
+    x, y, heading = fleet.start
+    if not math.isfinite(heading):
+        return [tuple(depot)] + stops + [tuple(depot)], False
+    back = (x - BACK_CELLS[0] * cell_size * math.cos(heading), y - BACK_CELLS[0] * cell_size * math.sin(heading))
+    return [back, (x, y)] + stops + [tuple(depot)], True
+
+
+def plan_route(fleet, targets_xy, order, depot, paths, cell_size):
+    """(waypoints (k, 2), fly_over (k,), None), or (None, None, target) naming the target
+    whose triplet no planner could plan. Each part of the route ends at its node, a target's
+    waypoint moved onto the target itself (flown over)."""
+    nodes, from_mid = route_nodes(fleet, targets_xy, order, depot, cell_size)
+    k = len(order)
+    count = k + 1 if from_mid else max(k, 1)
+    triplets = [tuple(nodes[i:i + 3]) for i in range(count)]
+    solved = paths(triplets)
+    for i in range(0 if from_mid else 1, len(triplets)):
+        solved[i] = _with_room(triplets[i], solved[i], paths, cell_size)
+    points, over = [], []
+    for i, (triplet, result) in enumerate(zip(triplets, solved)):
+        if isinstance(result, PlanningError):
+            return None, None, order[min(i, k - 1) if from_mid else min(i + 1, k - 1)]
+        waypoints, mid = result
+        whole = i == 0 and not from_mid
+        piece = [tuple(map(float, w[:2])) for w in waypoints[0 if whole else (mid if i == 0 else mid + 1):]]
+        if i == 0 and from_mid:
+            piece[0] = tuple(map(float, nodes[1]))    # exactly the pose, not its cell's centre
+        if whole and k >= 1:                          # from the depot: the first target is its mid
+            piece[mid] = tuple(map(float, targets_xy[order[0]]))
+        if whole:
+            piece[0] = tuple(map(float, depot))
+        ends = i if from_mid else i + 1
+        over += [whole and j == mid and k >= 1 for j in range(len(piece))]
+        points += piece
+        if ends < k and not (whole and k == 1):       # this part ends at target `ends`
+            points[-1] = tuple(map(float, targets_xy[order[ends]]))
+            over[-1] = True
+    points[-1] = tuple(map(float, depot))
+    over[-1] = False
+    return np.array(points, dtype=float), np.array(over, dtype=bool), None
+
+
+def _with_room(triplet, first, paths, cell_size):
+    """A triplet flown from its mid only needs its start for the direction it comes in from:
+    while the planner cannot turn at the mid (a start too near it, as a pose right before its
+    next target), the start is moved back along that direction (BACK_CELLS); at last the
+    straight leg from the mid (the reference still turns within the formation's limits)."""
+    a, b, c = triplet
+    for back_cells in BACK_CELLS:
+        if not isinstance(first, PlanningError):
+            return first
+        d = max(math.hypot(a[0] - b[0], a[1] - b[1]), 1e-9)
+        back = (b[0] + (a[0] - b[0]) * back_cells * cell_size / d, b[1] + (a[1] - b[1]) * back_cells * cell_size / d)
+        first = paths([(back, b, c)])[0]
+    if isinstance(first, PlanningError):
+        return [b[:2], c[:2]], 0
+    return first
+
+
+@dataclass
+class Replanned:
+    routes: dict = field(default_factory=dict)     # sub-swarm -> target ids in flying order
+    flown: dict = field(default_factory=dict)      # sub-swarm -> (waypoints, fly_over) planned
+    dropped: dict = field(default_factory=dict)    # target id -> reason
+    value: float = 0.0
+
+
+def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, cell_size, turn_radius):
+    """Assign the open targets (ids) to the fleet (list of Fleet), plan each route, and trim
+    every route whose flown reference outlasts its endurance (its least valuable target
+    dropped, then planned again). setup: the uav_agent SwarmSetup flown (formation, layout)."""
+    open_targets = list(open_targets)
+    out = Replanned()
+    if not fleet:
+        out.dropped = {t: DROP_NO_FLEET for t in open_targets}
+        return out
+    length = node_matrix(depot, [f.start for f in fleet], targets_xy[open_targets], turn_radius)
+    vehicles = [Vehicle(f.subswarm, f.capacity, f.endurance_s * f.cruise / ROUTE_STRETCH, f.must_return) for f in fleet]
+    chosen = assign(length, vehicles, demand[open_targets], value[open_targets])
+    out.dropped = {open_targets[t]: why for t, why in chosen.dropped.items()}
+    for f in fleet:
+        order = [open_targets[t] for t in chosen.routes.get(f.subswarm, [])]
+        at_depot = not math.isfinite(f.start[2])
+        while order or not at_depot:                 # at the depot with nothing to serve: stays on the ground
+            xy, over, unreachable = plan_route(f, targets_xy, order, depot, paths, cell_size)
+            if unreachable is not None:
+                out.dropped[unreachable] = DROP_UNREACHABLE
+                order.remove(unreachable)
+                continue
+            if not order or not math.isfinite(f.endurance_s) or flight_s(setup, f, xy, over) <= f.endurance_s:
+                out.routes[f.subswarm] = order
+                out.flown[f.subswarm] = (xy, over)
+                break
+            least = min(order, key=lambda t: (value[t], -order.index(t)))
+            out.dropped[least] = DROP_ENDURANCE
+            order.remove(least)
+    out.value = float(sum(value[t] for r in out.routes.values() for t in r))
+    return out
+
+
+def flight_s(setup, fleet: Fleet, xy, over) -> float:
+    """Seconds the sub-swarm's reference takes to fly this route home (its end tick), or to
+    pass its last target when it need not return."""
+    f = setup.formation
+    heading = fleet.start[2] if math.isfinite(fleet.start[2]) else None
+    xy, over = np.asarray(xy, dtype=float), np.asarray(over, dtype=bool)
+    table, end, _, _ = sub_swarm_reference(f, xy, over, subswarm_body(setup.layout, fleet.subswarm), fleet.cruise,
+                                           heading)
+    if not fleet.must_return and over.any():
+        passed = np.flatnonzero(table[:, m.R_WAYPOINT] > np.flatnonzero(over)[-1])
+        end = int(passed[0]) if len(passed) else len(table)
+    return end * f.simTimeInterval
+
+
+def revision_of(number, tick, cause, replanned: Replanned, changed, gone=()):
+    """The Revision of the re-planned routes of the sub-swarms in `changed`."""
+    routes = tuple(RouteRevision(s, *replanned.flown[s]) for s in sorted(changed))
+    return Revision(number, tick, routes, cause, tuple(sorted(gone)))
