@@ -27,6 +27,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/MissionResult.msg"
   "msg/TripletJob.msg"
   "msg/TripletSolution.msg"
+  "msg/Checkpoint.msg"
+  "msg/CheckpointRequest.msg"
   "srv/GetTerrain.srv"
   "srv/QueryVisibility.srv"
   "action/PlanTriplet.action"

@@ -1,6 +1,6 @@
 """Mission files (config/missions/*.yaml): depot, targets and demands, capacity,
 sub-swarm sizes, planner weights, router settings. Errors name the file and the field."""
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import math
 
 import numpy as np
@@ -59,6 +59,19 @@ class Mission:
         if self.adaptive.attrition:
             out.append("adaptive.attrition")
         return out
+
+    def take_off(self):
+        """(the mission of the targets known at take-off, their ids in this mission): the
+        router plans the take-off plan on it; ids maps its target t back to ids[t]."""
+        ids = np.flatnonzero(~self.hidden)
+        if len(ids) == len(self.targets):
+            return self, ids
+        if any(t not in ids for t in self.tot_targets):
+            raise MissionError(f"mission {self.name}: time_on_target: a timed target is hidden")
+        keep = {int(t): k for k, t in enumerate(ids)}
+        return replace(self, targets=self.targets[ids], demand=np.concatenate([[0], self.demand[1:][ids]]),
+                       value=self.value[ids], hidden=self.hidden[ids], events=[],
+                       tot_targets=tuple(keep[t] for t in self.tot_targets)), ids
 
     @property
     def points(self):

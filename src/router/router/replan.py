@@ -41,44 +41,61 @@ class Fleet:
     must_return: bool = True
 
 
-class TripletPaths:
-    """Planned triplet paths, solved by the planner core in this process and cached by their
-    points (the router node puts the pool behind the same `paths` call)."""
+def triplet_key(a, b, c):
+    """A triplet's cache key: its points rounded to COORD_DECIMALS."""
+    return tuple(round(float(v), COORD_DECIMALS) for p in (a, b, c) for v in p[:2])
 
-    def __init__(self, surface, weights, vehicle, settings, seed=1):
-        self.surface, self.weights, self.vehicle, self.settings = surface, weights, vehicle, settings
-        self.seed = seed
+
+def triplet_seed(router_seed, key):
+    """The planner seed of a triplet given by its points (plan.goal_seed of its rounded metres)."""
+    return goal_seed(router_seed, tuple(int(abs(v)) % 10007 for v in key[::2]))
+
+
+class TripletPaths:
+    """Planned triplet paths by their points, cached. solve({key: (a, b, c, seed)}) returns
+    {key: (waypoints [(x, y)], mid index) or PlanningError}: the planner core in this process
+    (`in_process`), or the planner pool (the router node). Points of which two in a row share
+    a cell (a pose right over its next target) are straight legs, not a planner's problem."""
+
+    def __init__(self, solve, cell_of, seed=1):
+        self.solve, self.cell_of, self.seed = solve, cell_of, seed
         self.cache = {}
         self.solved = 0
 
     def paths(self, triplets):
-        """For each (a, b, c) of points: (waypoints [(x, y)], mid index) or the PlanningError.
-        Points of which two in a row share a cell (a pose right over its next target) are
-        straight legs, not a planner's problem."""
-        out = []
-        for a, b, c in triplets:
-            key = tuple(round(float(v), COORD_DECIMALS) for p in (a, b, c) for v in p[:2])
-            if key in self.cache:
-                out.append(self.cache[key])
+        """For each (a, b, c) of points: (waypoints [(x, y)], mid index) or the PlanningError."""
+        keys = [triplet_key(*t) for t in triplets]
+        jobs = {}
+        for key, (a, b, c) in zip(keys, triplets):
+            if key in self.cache or key in jobs:
                 continue
             try:
-                cells = [self.surface.cell_of(float(p[0]), float(p[1])) for p in (a, b, c)]
+                cells = [self.cell_of(float(p[0]), float(p[1])) for p in (a, b, c)]
             except PlanningError as exc:
                 self.cache[key] = exc
-                cells = None
-            if cells is not None and (cells[0] == cells[1] or cells[1] == cells[2]):
+                continue
+            if cells[0] == cells[1] or cells[1] == cells[2]:
                 self.cache[key] = ([tuple(map(float, p[:2])) for p in (a, b, c)], 1)
-            if key not in self.cache:
-                seed = goal_seed(self.seed, tuple(int(abs(v)) % 10007 for v in key[::2]))
+                continue
+            jobs[key] = (a[:2], b[:2], c[:2], triplet_seed(self.seed, key))
+        if jobs:
+            self.cache.update(self.solve(jobs))
+            self.solved += len(jobs)
+        return [self.cache[key] for key in keys]
+
+    @classmethod
+    def in_process(cls, surface, weights, vehicle, settings, seed=1):
+        """Solved by the planner core in this process, as a planner of the pool solves them."""
+        def solve(jobs):
+            out = {}
+            for key, (a, b, c, goal_seed_) in jobs.items():
                 try:
-                    r = plan_triplet(self.surface, a[:2], b[:2], c[:2], self.weights, self.vehicle, self.settings,
-                                     seed=seed)
-                    self.cache[key] = ([tuple(map(float, w[:2])) for w in r.chosen.waypoints], r.chosen.mid_index)
-                    self.solved += 1
+                    r = plan_triplet(surface, a, b, c, weights, vehicle, settings, seed=goal_seed_)
+                    out[key] = ([tuple(map(float, w[:2])) for w in r.chosen.waypoints], r.chosen.mid_index)
                 except PlanningError as exc:
-                    self.cache[key] = exc
-            out.append(self.cache[key])
-        return out
+                    out[key] = exc
+            return out
+        return cls(solve, surface.cell_of, seed)
 
 
 def route_nodes(fleet: Fleet, targets_xy, order, depot, cell_size):

@@ -24,7 +24,10 @@ from terrain_server.errors import TerrainInputError
 from terrain_server.grid import Grid
 
 from .cvrplib import rounded_distances
+from uav_agent.formation import SwarmInputError
+
 from .gvr import Gvr, GvrSettings
+from .in_flight_node import InFlightRouter
 from .joints import JointRule
 from .mission import TURN_MOVES, MissionError, load_mission
 from .oracle_ga import evolve_with_triplets
@@ -49,6 +52,9 @@ PARAMETERS = {
     "frame_id": ("map", "frame of the plan"),
     "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service: the planning grid of the plan and its joints"),
     "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
+    "in_flight": (False, "re-task in flight: judge the sim clock's checkpoints (/mission/checkpoint_request) with "
+                         "the mission monitor and publish plan revisions on /mission/revisions"),
+    "formation_file": ("config/formation.yaml", "in flight: the formation the agents fly (their references)"),
 }
 
 
@@ -58,7 +64,9 @@ class RouterNode(Node):
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
-        self.mission = load_mission(self.p["mission_file"])
+        self.full_mission = load_mission(self.p["mission_file"])
+        # the take-off plan serves the targets known at take-off; target_ids maps back to the mission's ids
+        self.mission, self.target_ids = self.full_mission.take_off()
         cfg = self.mission.router
         self.generations = self.p["generations"] if self.p["generations"] >= 0 else int(cfg.get("generations", 15))
         self.population = self.p["population"] if self.p["population"] > 0 else int(cfg.get("population", 12))
@@ -158,10 +166,11 @@ class RouterNode(Node):
                                   m.tot_targets)
         self.get_logger().info(f"joints between triplet paths: {assembled.joints} checked, "
                                f"{assembled.joints_repaired} repaired to the turn limit")
+        ids = [int(t) for t in self.target_ids]
         plan = MissionPlan(mission_name=m.name, terrain_hash=terrain_hash, target_radius_m=m.target_radius_m,
-                           tot_targets=list(m.tot_targets), tot_time_s=m.tot_time_s,
+                           tot_targets=[ids[t] for t in m.tot_targets], tot_time_s=m.tot_time_s,
                            depot=Point(x=m.depot[0], y=m.depot[1]),
-                           targets=[Point(x=float(x), y=float(y)) for x, y in m.targets],
+                           targets=[Point(x=float(x), y=float(y)) for x, y in self.full_mission.targets],
                            generations=self.generations, cache_hit_rate=self.cache.hit_rate,
                            total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
@@ -174,10 +183,10 @@ class RouterNode(Node):
                        for key, t in zip(assembled.keys, assembled.triplets)]
         for r in assembled.routes:
             wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]),
-                            target_id=r.target_at.get(k, Waypoint.TARGET_NONE))
+                            target_id=ids[r.target_at[k]] if k in r.target_at else Waypoint.TARGET_NONE)
                    for k, p in enumerate(r.waypoints)]
             plan.routes.append(Route(subswarm_id=r.subswarm_id, num_uavs=r.num_uavs,
-                                     target_ids=r.target_ids, waypoints=wps, cost=r.cost,
+                                     target_ids=[ids[t] for t in r.target_ids], waypoints=wps, cost=r.cost,
                                      risk=r.risk, length_m=r.length_m,
                                      triplet_index=r.triplet_index))
         return plan
@@ -187,8 +196,9 @@ def main(args=None):
     rclpy.init(args=args)
     try:
         node = RouterNode()
-        node.run()
-    except (MissionError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        plan = node.run()
+        flight = InFlightRouter(node, plan) if node.p["in_flight"] else None
+    except (MissionError, SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"router: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         sys.exit(2)
@@ -196,7 +206,10 @@ def main(args=None):
         rclpy.try_shutdown()
         return
     try:
-        rclpy.spin(node)   # keep the latched plan available
+        if flight is not None:
+            flight.spin(rclpy)
+        else:
+            rclpy.spin(node)   # keep the latched plan available
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -21,7 +21,7 @@ TARGETS = np.array([[12000.0, 9000.0], [8000.0, 16000.0], [16000.0, 16000.0]])
 def paths():
     n = 100
     flat = Surface(*(np.zeros((n, n)) for _ in range(4)), cell_size=CELL)
-    return TripletPaths(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=10), seed=3)
+    return TripletPaths.in_process(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=10), seed=3)
 
 
 @pytest.fixture(scope="module")

@@ -21,7 +21,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import Rollback, Tick, TickAck, UavLost
+from swarm_msgs.msg import Checkpoint, CheckpointRequest, Rollback, Tick, TickAck, UavLost
 
 from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, lost_at_timeout, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
@@ -38,6 +38,9 @@ PARAMETERS = {
     "duration_s": (300.0, "simulated seconds to run (the run also ends when every UAV is done)"),
     "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
     "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
+    "checkpoints": (False, "adaptive missions: at every scheduled sync ask the router's monitor "
+                           "(/mission/checkpoint_request) and grant only after its verdict (/mission/checkpoint)"),
+    "checkpoint_timeout_s": (120.0, "wall seconds to wait for a verdict; then the swarm flies on with the plan in force"),
     "min_tick_readers": (0, "start only once /swarm/tick has this many readers matched (agent hosts + recorder): "
                             "a reader matched after a short run ended would miss all of it"),
 }
@@ -56,7 +59,7 @@ class SimClock(Node):
         if p["schedule"] not in ("lockstep", "warp"):
             raise ClockError(f"schedule={p['schedule']!r}: must be 'lockstep' or 'warp'")
         for key in ("simTimeInterval", "syncPeriod", "syncDuration", "duration_s",
-                    "ack_timeout_s", "start_timeout_s"):
+                    "ack_timeout_s", "start_timeout_s", "checkpoint_timeout_s"):
             if p[key] <= 0:
                 raise ClockError(f"{key}={p[key]}: must be positive")
         if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
@@ -76,6 +79,15 @@ class SimClock(Node):
         self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
         self.lost_pub = self.create_publisher(UavLost, "/swarm/lost", EVENT_QOS)
         self.create_subscription(TickAck, "/swarm/ack", self.on_ack, ack_qos(self.num_uavs))
+        # checkpoints (adaptive missions): the grant of a checkpoint tick waits for the router
+        self.checkpoints = p["checkpoints"]
+        self.checkpoint_timeout = p["checkpoint_timeout_s"]
+        self.checked = 0                    # last checkpoint tick judged
+        self.awaiting = None                # (tick, wall time asked) while a verdict is due
+        self.plan_revision = 0
+        if self.checkpoints:
+            self.request_pub = self.create_publisher(CheckpointRequest, "/mission/checkpoint_request", EVENT_QOS)
+            self.create_subscription(Checkpoint, "/mission/checkpoint", self.on_checkpoint, EVENT_QOS)
         self.ready = {}
         self.acks = {}
         self.grant = None
@@ -111,9 +123,27 @@ class SimClock(Node):
         if len(self.acks) == len(self.schedule.live):
             self._complete()
 
+    def on_checkpoint(self, msg: Checkpoint):
+        if self.awaiting is None or msg.tick != self.awaiting[0]:
+            return                                  # a verdict already taken (history replay) or not asked for
+        self.awaiting = None
+        for uav, cause in zip(msg.lost_uavs, msg.lost_causes):
+            if uav in self.schedule.live:
+                self._declare_lost(int(uav), int(msg.tick), cause)
+                self.schedule.remove(int(uav))
+        self.plan_revision = int(msg.plan_revision)
+        self._next()
+
     def on_timer(self):
         now = time.monotonic()
         if self.finished:
+            return
+        if self.awaiting is not None:
+            if now - self.awaiting[1] > self.checkpoint_timeout:
+                self.get_logger().warning(f"no checkpoint verdict for tick {self.awaiting[0]} within "
+                                          f"{self.checkpoint_timeout:.0f} s: the swarm flies on with the plan in force")
+                self.awaiting = None
+                self._next()
             return
         if self.grant is None:
             if self._can_start():
@@ -178,6 +208,13 @@ class SimClock(Node):
         if self.schedule.done:
             self._end()
             return
+        tick = self.schedule.tick
+        if self.checkpoints and tick > self.checked and tick % self.schedule.sync_period_steps == 0:
+            # the same ticks as uav_agent.batch.checkpoint_steps: every schedule starts a grant there
+            self.checked = tick
+            self.awaiting = (tick, time.monotonic())
+            self.request_pub.publish(CheckpointRequest(tick=tick, live=sorted(self.schedule.live)))
+            return
         self._publish_grant(self.schedule.grant())
 
     def _publish_grant(self, g):
@@ -187,7 +224,8 @@ class SimClock(Node):
         stamp = self._time(g.tick)
         self.clock_pub.publish(Clock(clock=stamp))
         self.tick_pub.publish(Tick(tick=g.tick, sim_time=stamp, step_s=self.step_s, mode=g.mode,
-                                   window=g.window, epoch=g.epoch, removed=g.removed))
+                                   window=g.window, epoch=g.epoch, removed=g.removed,
+                                   plan_revision=self.plan_revision))
 
     def _end(self):
         s = self.schedule

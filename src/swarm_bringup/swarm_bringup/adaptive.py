@@ -25,16 +25,14 @@ from path_planner.problem import Surface
 from router.mission import MissionError
 from router.monitor import Monitor, World
 from router.offline import route_mission, swarm_routes
-from router.replan import Fleet, TripletPaths, flight_s, replan, revision_of
-from router.retask import DROP_CAPACITY, DROP_UNREACHABLE
+from router.inflight import InFlight, half_width, turn_radius
+from router.replan import Fleet, TripletPaths, flight_s, replan
+from router.retask import DROP_CAPACITY
 from uav_agent import model as m
 from uav_agent.batch import Checkpoint, checkpoint_steps, run_batch
-from uav_agent.reference import turn_limits
-from uav_agent.revision import reference_pose
-from uav_agent.swarm import build_swarm, subswarm_body
+from uav_agent.swarm import build_swarm
 
 POLICIES = ("adaptive", "frozen", "clairvoyant")
-REPLAN_ON = ("target_found", "threat_revealed")     # and a sub-swarm gone (no UAV left flying)
 
 
 @dataclass
@@ -121,14 +119,13 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     def paths_of(threats):
         key = tuple(sorted(int(k) for k in threats))
         if key not in paths:
-            paths[key] = TripletPaths(surface_of(key), weights, vehicle, settings, mission.router.get("seed", 1))
+            paths[key] = TripletPaths.in_process(surface_of(key), weights, vehicle, settings, mission.router.get("seed", 1))
         return paths[key]
 
     grid = layers.grid
     cell = grid.cell_size
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
-    demand = mission.demand[1:]
     serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
                                                       grid, settings, vehicle)
     flown_ids = list(range(len(routes)))
@@ -150,62 +147,13 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     if everything:
         monitor.known_targets = set(range(len(xy)))
         monitor.known_threats = set(range(len(layers.threats)))
-    history = [(0, {s: list(t) for s, t in serving.items()})]     # (tick, serving) of each plan in force
-    revisions, lost_by = [], {}
-    dropped = {}
-    state = dict(serving={s: list(t) for s, t in serving.items()}, gone=set())
+    say = (lambda text: progress(f"{policy}: {text}")) if progress else None
+    inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
+                        replanning=policy != "frozen" and mission.adaptive.replan, progress=say)
 
     def checkpoint(tick, states, flying, now_setup):
-        happened = monitor.check(tick, now_setup, flying, state["serving"])
-        lost = []
-        for h in happened:
-            if h.kind in ("shot_down", "lost"):
-                cause = "threat" if h.kind == "shot_down" else "scripted"
-                lost += list(h.uavs)
-                lost_by[cause] = lost_by.get(cause, 0) + len(h.uavs)
-        still = flying.copy()
-        still[lost] = False
-        gone = {s for s in state["serving"] if s not in state["gone"]
-                and not np.any(still & (now_setup.layout.subswarm == s))}
-        state["gone"] |= gone
-        causes = sorted({h.kind for h in happened if h.kind in REPLAN_ON} | ({"subswarm_gone"} if gone else set()))
-        if policy == "frozen" or not mission.adaptive.replan or not causes:
-            return Checkpoint(lost)
-        started = time.perf_counter()
-        fleet = []
-        for s in sorted(state["serving"]):
-            if s in state["gone"]:
-                continue
-            served = sum(int(demand[t]) for t, (by, _) in monitor.reached.items() if by == s)
-            cruise = now_setup.timing.cruise[s] if now_setup.timing is not None else f.uavSpeed
-            fleet.append(Fleet(s, reference_pose(now_setup, s, tick), mission.capacity - served,
-                               mission.endurance_s - tick * dt, cruise))
-        open_targets = sorted(monitor.known_targets - set(monitor.reached) - set(dropped_for_good(dropped)))
-        radius = max((_turn_radius(now_setup, fl.subswarm, fl.cruise) for fl in fleet), default=0.0)
-        out = replan(fleet, open_targets, xy, demand, mission.value, depot, paths_of(monitor.known_threats).paths,
-                     now_setup, cell, radius)
-        dropped.clear()
-        dropped.update(out.dropped)
-        revealed = [h.threat for h in happened if h.kind == "threat_revealed"]
-        changed = [fl.subswarm for fl in fleet if out.routes.get(fl.subswarm) != _remaining(state, monitor, fl.subswarm)
-                   or _crosses(_route_ahead(now_setup, fl.subswarm, tick), layers.threats, revealed)]
-        for s in state["gone"]:
-            state["serving"][s] = [t for t in state["serving"][s] if monitor.reached.get(t, (None,))[0] == s]
-        if not changed:
-            return Checkpoint(lost)
-        for s in changed:
-            done = [t for t in state["serving"].get(s, []) if monitor.reached.get(t, (None,))[0] == s]
-            state["serving"][s] = done + out.routes[s]
-        number = len(revisions) + 1
-        revision = revision_of(number, tick, "+".join(causes), out, changed, state["gone"])
-        revisions.append(dict(number=number, tick=tick, cause=revision.cause, changed=changed,
-                              latency_s=round(time.perf_counter() - started, 3),
-                              dropped={int(t): r for t, r in out.dropped.items()}))
-        history.append((tick, {s: list(t) for s, t in state["serving"].items()}))
-        if progress:
-            progress(f"{policy}: revision {number} at {tick * dt:.0f} s ({revision.cause}): sub-swarms {changed}, "
-                     f"dropped {out.dropped}")
-        return Checkpoint(lost, revision)
+        decision = inflight.decide(tick, flying, now_setup)
+        return Checkpoint(decision.lost, decision.revision)
 
     duration = mission.duration_s
     decisions = {}
@@ -215,6 +163,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
         return decisions[tick]
     result = run_batch(setup, duration, optimistic=optimistic, checkpoint=recorded)
     ticks, position, _, alive, _ = result.track.arrays()
+    history, revisions, dropped, lost_by = inflight.history, inflight.revisions, inflight.dropped, inflight.lost_by
     targets = _served(history, ticks, position, alive, result.setup.layout.subswarm, xy, mission.target_radius_m)
     for t in range(len(xy)):
         entry = targets.setdefault(t, dict(served=False, subswarm=-1, reason=""))
@@ -224,18 +173,13 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
                                                                       for s in sv) else DROP_CAPACITY)
     value = float(sum(mission.value[t] for t, e in targets.items() if e["served"]))
     statuses = result.states[:, m.STATUS]
-    reach = max(_half_width(setup, s) for s in range(len(sizes))) + grid.cell_size
+    reach = max(half_width(setup, s) for s in range(len(sizes))) + grid.cell_size
     avoid, unavoidable = _killzone_steps(monitor, layers, ticks, position, alive, revisions,
                                          np.vstack([depot[None, :], xy]), world, reach)
     return Flight(policy, value, float(mission.value.sum()), targets, revisions, lost_by,
                   int(np.sum(statuses == m.STATUS_FINISHED)), setup.num_uavs, avoid, unavoidable,
                   sum(p.solved for p in paths.values()), time.perf_counter() - t0,
                   [h.__dict__ for h in monitor.log], (setup, decisions, duration) if record_decisions else None)
-
-
-def dropped_for_good(dropped):
-    """Targets never re-planned again: those no planner can plan."""
-    return [t for t, why in dropped.items() if why == DROP_UNREACHABLE]
 
 
 def _flown_events(mission, flown_ids, setup):
@@ -262,49 +206,9 @@ def _flown_events(mission, flown_ids, setup):
     return out
 
 
-def _remaining(state, monitor, s):
-    return [t for t in state["serving"].get(s, []) if t not in monitor.reached]
-
-
-def _route_ahead(setup, s, tick):
-    """(k, 2): the waypoints of sub-swarm s's route still ahead of its reference at `tick`."""
-    ref = setup.refs[s, : setup.ref_len[s]]
-    k = int(ref[min(tick, len(ref) - 1), m.R_WAYPOINT])
-    return setup.routes[s, max(k - 1, 0): setup.route_len[s], :2]
-
-
-def _crosses(route_xy, threats, revealed):
-    """Whether a route passes inside the detect ring of a just revealed threat."""
-    for k in revealed:
-        t = threats[k]
-        if np.any(np.hypot(route_xy[:, 0] - t.x, route_xy[:, 1] - t.y) <= t.detect_radius):
-            return True
-    return False
-
-
-def _half_width(setup, s):
-    """Farthest slot of sub-swarm s from its centre, m (horizontal)."""
-    body = subswarm_body(setup.layout, s)
-    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-    return float(np.hypot(body[:, 0] - centre, body[:, 1]).max())
-
-
-def _turn_radius(setup, s, cruise):
-    f = setup.formation
-    body = subswarm_body(setup.layout, s)
-    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-    low, high = f.airspeed_range()
-    margin = f.turn_speed_margin()
-    kappa, _ = turn_limits(body[:, 0] - centre, body[:, 1], cruise, low + margin, high - margin,
-                           math.radians(f.maxBank), f.maxAccel)
-    return 1.0 / kappa
-
-
 def _take_off_plan(mission, surface, grid, settings, vehicle):
     """The router's take-off plan of the targets known at take-off: (serving, routes, sizes, fly_over)."""
-    ids = np.flatnonzero(~mission.hidden)
-    visible = replace(mission, targets=mission.targets[ids], demand=np.concatenate([[0], mission.demand[1:][ids]]),
-                      value=mission.value[ids], hidden=mission.hidden[ids], tot_targets=(), events=[])
+    visible, ids = mission.take_off()
     plan, _ = route_mission(visible, surface, grid, settings, vehicle)
     routes, sizes, fly_over = swarm_routes(plan, mission.depot)
     serving = {s: [int(ids[t]) for t in r.target_ids] for s, r in enumerate(plan.routes)}
@@ -321,7 +225,7 @@ def _clairvoyant_plan(mission, f, paths, cell, subswarms):
     setup = build_swarm(f, [[mission.depot, (mission.depot[0] + 1000.0, mission.depot[1])]] * len(mission.subswarm_uavs),
                         None, mission.subswarm_uavs)
     out = replan(fleet, range(len(mission.targets)), mission.targets, mission.demand[1:], mission.value,
-                 np.asarray(mission.depot, float), paths.paths, setup, cell, _turn_radius(setup, 0, f.uavSpeed))
+                 np.asarray(mission.depot, float), paths.paths, setup, cell, turn_radius(setup, 0, f.uavSpeed))
     flying = [s for s in subswarms if out.routes.get(s)]
     serving = {k: out.routes[s] for k, s in enumerate(flying)}
     routes = [out.flown[s][0] for s in flying]
@@ -373,3 +277,38 @@ def _killzone_steps(monitor, layers, ticks, position, alive, revisions, points, 
         else:
             avoid += count
     return avoid, unavoidable
+
+
+def replay(recording, terrain, optimistic=False):
+    """The batch engine flying a recorded graph run's take-off plan with the revisions and
+    the checkpoint verdicts (losses) the bag holds, at their ticks (report.Recording;
+    terrain: (elevation as the agents had it, Grid)). Graph equals batch when their tracks
+    agree."""
+    from uav_agent.ros_io import revision_from_plan, routes_from_plan
+    from .report import _formation
+    formation = _formation(recording)
+    routes, sizes, fly_over, timing = routes_from_plan(recording.plan)
+    setup = build_swarm(formation, routes, terrain, sizes, fly_over, timing)
+    verdicts = {int(c.tick): [int(u) for u in c.lost_uavs] for c in recording.checkpoints}
+    revisions = {int(r.in_force_tick): revision_from_plan(r) for r in recording.revisions}
+    duration = (int(recording.ticks.max()) + 1) * formation.simTimeInterval if len(recording.ticks) else 0.0
+
+    def checkpoint(tick, states, flying, now_setup):
+        return Checkpoint(verdicts.get(tick, []), revisions.get(tick))
+    return run_batch(setup, duration, optimistic=optimistic, checkpoint=checkpoint)
+
+
+def graph_deviation(recording, batch):
+    """Largest distance (m, any axis) between the bag's states and the batch track at every
+    tick both have, over the UAVs flying in the batch."""
+    index = {int(t): i for i, t in enumerate(recording.ticks)}
+    worst, compared = 0.0, 0
+    for tick, position, alive in zip(batch.track.ticks, batch.track.position, batch.track.alive):
+        i = index.get(int(tick))
+        if i is None:
+            continue
+        got = recording.position[i][alive]
+        ok = np.isfinite(got).all(axis=1)
+        worst = max(worst, float(np.abs(got[ok] - position[alive][ok]).max(initial=0.0)))
+        compared += int(ok.sum())
+    return worst, compared

@@ -66,11 +66,11 @@ def read_mission(path):
         mission = load_mission(path)
     except MissionError as exc:
         raise MissionFailed(str(exc)) from None
-    adaptive = mission.in_flight_features()
-    if adaptive:
-        raise MissionFailed(f"mission {path}: {', '.join(adaptive)}: the ROS graph flies take-off plans only so far "
-                            "(plan revisions in the graph are not built yet); the batch engine flies it: "
-                            "swarm_bringup.adaptive, make bench-adaptive")
+    batch_only = [f for f in mission.in_flight_features() if f in ("mission threats", "adaptive.attrition")]
+    if batch_only:
+        raise MissionFailed(f"mission {path}: {', '.join(batch_only)}: the ROS graph re-tasks on losses and targets "
+                            "of opportunity only so far; pop-up threats and attrition are flown by the batch engine "
+                            "(swarm_bringup.adaptive, make bench-adaptive)")
     with open(path) as handle:
         doc = yaml.safe_load(handle) or {}
     sim = doc.get("simulation") or {}
@@ -222,7 +222,7 @@ def run_mission(args):
     rclpy.init()
     try:
         graph.node = rclpy.create_node("mission_launcher")
-        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos)
+        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc)
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
@@ -248,7 +248,7 @@ def run_mission(args):
     return 0 if result and succeeded(result) else EXIT_INCOMPLETE
 
 
-def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos):
+def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc):
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from swarm_msgs.msg import MissionPlan, PlannerAnnounce
     from swarm_msgs.srv import GetTerrain
@@ -282,6 +282,11 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
     router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
                    "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}"]
+    # in flight, the router re-tasks the swarm at the clock's checkpoints: for a mission with
+    # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
+    in_flight = bool(mission.in_flight_features()) or "adaptive" in doc or chaos is not None
+    if in_flight:
+        router_args += ["-p", "in_flight:=true", "-p", f"formation_file:={formation_file}"]
     if chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
         router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
     graph.start("router", "router", router_args)
@@ -330,7 +335,8 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     readers = len(hosts) + 1 + (1 if host_fault else 0)
     clock = graph.start("sim_clock", "sim_clock", common + [
         "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
-        "-p", f"schedule:={schedule}", "-p", f"min_tick_readers:={readers}"])
+        "-p", f"schedule:={schedule}", "-p", f"min_tick_readers:={readers}",
+        "-p", f"checkpoints:={'true' if in_flight else 'false'}"])
     finished = [clock] + hosts + [recorder]
 
     def flown():

@@ -11,6 +11,7 @@ import math
 
 TARGET_RADIUS_M = 150.0
 MODE_FINISHED = 4               # UavState.MODE_FINISHED
+NO_SUBSWARM = 4294967295        # a target no plan gave a sub-swarm (dropped before any served it)
 
 
 @dataclass
@@ -22,6 +23,7 @@ class TargetOutcome:
     last_s: float               # sim time the last of them did (nan: none)
     uavs: int                   # how many of its UAVs passed within the radius
     closest_m: float            # closest horizontal pass of any of its UAVs (inf: none seen)
+    dropped: str = ""           # why a plan revision dropped it (capacity, endurance, ...)
 
 
 class Accounting:
@@ -30,23 +32,38 @@ class Accounting:
         self.radius = float(radius_m)
         # passes this near are kept tick by tick, so that a later epoch's state replaces them
         self.near = max(5.0 * self.radius, 1000.0)
-        self.served_by = {}                     # subswarm -> [(target, x, y)]
+        self.served_by = {}                     # subswarm -> [(target, x, y, from tick)]
         self.closest = {}
         self.subswarm_of_target = {}
-        for subswarm, targets in routes:
-            for target, x, y in targets:
-                self.served_by.setdefault(int(subswarm), []).append((int(target), float(x), float(y)))
-                self.subswarm_of_target[int(target)] = int(subswarm)
-                self.closest[int(target)] = math.inf
+        self.dropped = {}                       # target -> why the latest revision dropped it
+        self.revise(0, routes)
         self.passes = {}                        # (target, uav) -> {tick: (epoch, distance)}, within near
         self.last = {}                          # uav -> (tick, epoch, mode)
         self.lost = set()
+
+    def revise(self, tick, routes, dropped=None):
+        """A plan revision in force from `tick` (routes as plan_routes gives them): a target a
+        sub-swarm newly serves counts its passes from that tick on; `dropped` (target -> why)
+        replaces the previous revision's."""
+        for subswarm, targets in routes:
+            for target, x, y in targets:
+                served = self.served_by.setdefault(int(subswarm), [])
+                if all(t != int(target) for t, *_ in served):
+                    served.append((int(target), float(x), float(y), int(tick)))
+                self.subswarm_of_target[int(target)] = int(subswarm)
+                self.closest.setdefault(int(target), math.inf)
+        if dropped is not None:
+            self.dropped = {int(t): str(why) for t, why in dropped.items()}
+            for t in self.dropped:
+                self.closest.setdefault(t, math.inf)
 
     def observe(self, uav, subswarm, tick, epoch, x, y, mode):
         latest = self.last.get(uav)
         if latest is None or (tick, epoch) >= latest[:2]:
             self.last[uav] = (tick, epoch, mode)
-        for target, tx, ty in self.served_by.get(int(subswarm), ()):
+        for target, tx, ty, since in self.served_by.get(int(subswarm), ()):
+            if tick < since:
+                continue
             d = math.hypot(x - tx, y - ty)
             self.closest[target] = min(self.closest[target], d)
             seen = self.passes.get((target, uav))
@@ -61,7 +78,7 @@ class Accounting:
 
     def targets(self, step_s):
         out = []
-        for target in sorted(self.subswarm_of_target):
+        for target in sorted(set(self.subswarm_of_target) | set(self.dropped)):
             firsts = []                          # each UAV's first tick within the radius
             near = []
             for (t, uav), seen in self.passes.items():
@@ -73,10 +90,10 @@ class Accounting:
                     firsts.append(min(inside))
             # closest of the final states where any came near, else of every state (farther)
             closest = min(near) if near else self.closest[target]
-            out.append(TargetOutcome(target, self.subswarm_of_target[target], bool(firsts),
+            out.append(TargetOutcome(target, self.subswarm_of_target.get(target, NO_SUBSWARM), bool(firsts),
                                      min(firsts) * step_s if firsts else math.nan,
                                      max(firsts) * step_s if firsts else math.nan,
-                                     len(firsts), closest))
+                                     len(firsts), closest, "" if firsts else self.dropped.get(target, "")))
         return out
 
     def result(self, step_s, tot_targets=(), tot_time_s=math.nan):
@@ -100,6 +117,12 @@ def plan_routes(plan):
     return [(r.subswarm_id, [(t, plan.targets[t].x, plan.targets[t].y) for t in r.target_ids]) for r in plan.routes]
 
 
+def revision_of_plan(plan):
+    """Accounting.revise's (tick, routes, dropped) of a MissionPlan on /mission/revisions."""
+    return (int(plan.in_force_tick), plan_routes(plan),
+            {int(t): why for t, why in zip(plan.dropped_targets, plan.dropped_reasons)})
+
+
 def _ranges(ids) -> str:
     """UAV ids as runs: [10, 11, 12, 15] -> 'UAVs 10-12, 15'."""
     runs, ids = [], sorted(ids)
@@ -119,9 +142,14 @@ def succeeded(result) -> bool:
 def result_line(result) -> str:
     """One line a planner reads first: did the mission do its job."""
     verdict = "SUCCESS" if succeeded(result) else "INCOMPLETE"
-    missed = [t["target_id"] for t in result["targets"] if not t["reached"]]
+    missed = [t["target_id"] for t in result["targets"] if not t["reached"] and not t.get("dropped")]
+    dropped = {}
+    for t in result["targets"]:
+        if not t["reached"] and t.get("dropped"):
+            dropped.setdefault(t["dropped"], []).append(t["target_id"])
     return (f"{verdict}: {result['targets_reached']}/{result['targets_total']} targets reached"
             + (f" (not reached: {missed})" if missed else "")
+            + "".join(f"; dropped for {why}: {ids}" for why, ids in sorted(dropped.items()))
             + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost"
             + (f" ({_ranges(result['lost_uav_ids'])})" if result.get("lost_uav_ids") else "")
             + (f"; time on target: first arrivals within {result['tot_arrival_spread_s']:.1f} s of each other"

@@ -35,7 +35,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
-from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
+from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line, revision_of_plan
 from .state_gaps import StateGaps
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
@@ -181,6 +181,8 @@ class Recorder(Node):
             self.accounting = Accounting(plan_routes(plan), self.target_radius)
             self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
+        elif topic == "/mission/revisions" and self.accounting is not None:
+            self.accounting.revise(*revision_of_plan(deserialize_message(data, MissionPlan)))
         elif topic == "/swarm/lost":
             lost = deserialize_message(data, UavLost).uav_id
             self.gone.add(lost)

@@ -18,7 +18,7 @@ import numpy as np
 import yaml
 
 from .bag import BagError, open_reader
-from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line
+from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line, revision_of_plan
 
 
 def _custom_data(bag_path) -> dict:
@@ -36,7 +36,7 @@ class Recording:
 
     def __init__(self, bag_path):
         from rclpy.serialization import deserialize_message
-        from swarm_msgs.msg import MissionPlan, MissionResult, Tick, UavLost
+        from swarm_msgs.msg import Checkpoint, MissionPlan, MissionResult, Tick, UavLost
         from uav_agent.ros_io import state_record
         from visualization_msgs.msg import MarkerArray
 
@@ -48,6 +48,8 @@ class Recording:
         self.lost = []
         self.result = None              # the recorder's /mission/result, as a dict
         self.grants = []                # (tick, mode, window) of every /swarm/tick
+        self.revisions = []             # MissionPlan of every plan revision (/mission/revisions)
+        self.checkpoints = []           # the router's Checkpoint verdicts (/mission/checkpoint)
         states = {}
         self.topics = {c.topic: c.msgtype for c in reader.connections}
         for conn, stamp, data in reader.messages():
@@ -59,6 +61,10 @@ class Recording:
                     states[key] = rec
             elif topic == "/mission/plan":
                 self.plan = deserialize_message(data, MissionPlan)
+            elif topic == "/mission/revisions":
+                self.revisions.append(deserialize_message(data, MissionPlan))
+            elif topic == "/mission/checkpoint":
+                self.checkpoints.append(deserialize_message(data, Checkpoint))
             elif topic == "/terrain/markers":
                 self.terrain_markers = deserialize_message(data, MarkerArray)
             elif topic == "/swarm/lost":
@@ -81,6 +87,8 @@ class Recording:
     def _account(self, states):
         """A bag recorded without /mission/result: the recorder's rule, run on its states."""
         accounting = Accounting(plan_routes(self.plan), float(self.custom.get("target_radius_m", TARGET_RADIUS_M)))
+        for revision in self.revisions:
+            accounting.revise(*revision_of_plan(revision))
         for (uav, tick), rec in sorted(states.items()):
             accounting.observe(uav, rec[7], tick, rec[2], rec[3], rec[4], rec[9])
         for lost in self.lost:
@@ -428,7 +436,7 @@ def result_dict(msg) -> dict:
     out = {k: getattr(msg, k) for k in fields}
     out["lost_uav_ids"] = [int(u) for u in msg.lost_uav_ids]
     out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",
-                                                  "uavs", "closest_m")} for t in msg.targets]
+                                                  "uavs", "closest_m", "dropped")} for t in msg.targets]
     return out
 
 

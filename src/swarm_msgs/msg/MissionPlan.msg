@@ -18,3 +18,14 @@ float64 target_radius_m             # a target is reached when a UAV of its sub-
 # the same rule (airspeed within the envelope, then a path stretch before the target).
 uint32[] tot_targets                # target ids, at most one per route
 float64 tot_time_s                  # sim time, s, or NaN for a simultaneous arrival
+# Plan revisions in flight (/mission/revisions, every revision kept): revision r > 0 is the
+# whole plan in force from in_force_tick on (routes of the revised sub-swarms start where
+# their references are at that tick); 0 is the take-off plan on /mission/plan.
+uint32 revision
+uint64 in_force_tick
+string cause                        # what made the router re-plan, e.g. "subswarm_gone+target_found"
+uint32[] revised_subswarms          # sub-swarms whose route this revision replaces
+uint32[] gone_subswarms             # sub-swarms with no UAV left flying
+uint32[] dropped_targets            # targets no sub-swarm serves any more ...
+string[] dropped_reasons            # ... and why (capacity, endurance, unreachable, no sub-swarm left)
+float64 replan_latency_s            # wall seconds from the clock's checkpoint request to this revision

@@ -10,3 +10,4 @@ uint8 mode                          # one of MODE_*
 uint32 window                       # number of steps granted (1 in SYNC/TURN_SYNC)
 uint64 epoch                        # incremented at each rollback; acks of older epochs are stale
 uint32[] removed                    # UAVs removed (finished or lost) since the previous tick
+uint32 plan_revision                # the plan revision in force from `tick` (0: the take-off plan)

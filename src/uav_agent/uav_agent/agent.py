@@ -181,6 +181,8 @@ class AgentCore:
         """Take a plan revision (revision.Revision, with `setup` = revision.revise of the set-up
         flown so far) when the grant of its tick starts, before advance(): no window spans a
         checkpoint tick, so no rollback reaches back past the switch."""
+        if any(number == revision.number for number, _ in self.switched):
+            return                          # the same grant again (a new epoch after a loss)
         if self.tick != revision.tick:
             raise ValueError(f"uav {self.uav}: revision {revision.number} is for tick {revision.tick}, "
                              f"the agent is at tick {self.tick}")

@@ -26,7 +26,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sim_clock.protocol import FLAG_WAITING
-from sim_clock.qos import LATCHED_QOS, TICK_QOS, ack_qos, state_qos
+from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
 from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from terrain_server.client import fetch_terrain
@@ -36,8 +36,9 @@ from . import model as m
 from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
 from . import state_codec
+from .revision import revise
 from .ros_io import (elevation_from_response, message_defect, message_view, neighbour_state,
-                     routes_from_plan, state_bytes, state_topic)
+                     revision_from_plan, routes_from_plan, state_bytes, state_topic)
 from .scenarios import load_routes
 from .swarm import build_swarm
 
@@ -50,6 +51,7 @@ HOST_PARAMETERS = {
     "first_uav": (0, "id of the first UAV this host flies"),
     "num_agents": (0, "UAVs this host flies (0: all from first_uav on)"),
     "uav_id": (-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)"),
+    "revisions_topic": ("/mission/revisions", "plan revisions in flight (every revision kept)"),
     "history_depth": (128, "state topic history: at least the longest optimistic window"),
     "exit_at_end": (True, "exit when the clock ends the simulation"),
 }
@@ -94,7 +96,8 @@ class AgentNode(Node):
                                      flags=flags, sync_tick=tick, subswarm_id=self.core.subswarm,
                                      turns_passed=int(self.core.state[m.TURNS])))
 
-    def on_tick(self, msg: Tick):
+    def on_tick(self, msg: Tick, switch=None):
+        """switch: (set-up, revision) when a plan revision is in force from this tick."""
         if msg.window == 0:
             self.ended = True
             return
@@ -102,6 +105,8 @@ class AgentNode(Node):
             return
         self.mode = msg.mode
         self.core.start(Grant(msg.tick, msg.mode, msg.window, msg.epoch, list(msg.removed)))
+        if switch is not None and not self.core.done:
+            self.core.switch(*switch)
         if self.core.done:
             self.ended = True
             self._reconcile()
@@ -232,6 +237,11 @@ class AgentHost(Node):
         # one /swarm/tick subscription per process, handed to each of its agents: 160 agents
         # each taking every tick from DDS cost 160 deliveries per step
         self.create_subscription(Tick, "/swarm/tick", self._on_tick, TICK_QOS)
+        # plan revisions: each taken at its own tick; a tick whose revision has not come yet waits
+        self.revisions = {}                  # number -> MissionPlan
+        self.applied = 0                     # latest revision in the set-up
+        self.held = None                     # a tick waiting for its revision
+        self.create_subscription(MissionPlan, p["revisions_topic"], self._on_revision, EVENT_QOS)
         self.create_timer(1.0, self._check_stalls)
         t = self.setup.timing
         if t is not None and t.planned_s:
@@ -267,9 +277,29 @@ class AgentHost(Node):
         except TerrainInputError as exc:
             raise SwarmInputError(str(exc)) from None
 
+    def _on_revision(self, msg):
+        self.revisions[int(msg.revision)] = msg
+        if self.held is not None:
+            held, self.held = self.held, None
+            self._on_tick(held)
+
     def _on_tick(self, msg):
+        switch = None
+        if msg.window and msg.plan_revision > self.applied:
+            if any(r not in self.revisions for r in range(self.applied + 1, msg.plan_revision + 1)):
+                self.held = msg
+                self.get_logger().info(f"tick {msg.tick}: waiting for plan revision {msg.plan_revision}")
+                return
+            for number in range(self.applied + 1, msg.plan_revision + 1):
+                revision = revision_from_plan(self.revisions[number])
+                self.setup = revise(self.setup, revision)
+                self.applied = number
+                if revision.tick == msg.tick:
+                    switch = (self.setup, revision)
+            self.get_logger().info(f"tick {msg.tick}: plan revision {self.applied} in force "
+                                   f"({self.revisions[self.applied].cause})")
         for agent in self.agents:
-            agent.on_tick(msg)
+            agent.on_tick(msg, switch)
 
     def _check_stalls(self):
         now = time.monotonic()

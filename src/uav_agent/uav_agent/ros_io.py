@@ -101,6 +101,26 @@ def routes_from_plan(plan):
     return routes, sizes, fly_over, timing
 
 
+def revision_from_plan(plan):
+    """The revision.Revision of a MissionPlan on /mission/revisions: the routes of its revised
+    sub-swarms as they are (they start at their references' poses, not at the depot), flown
+    over at their targets."""
+    from .revision import Revision, RouteRevision
+    revised = set(plan.revised_subswarms)
+    routes = []
+    for r in plan.routes:
+        if r.subswarm_id not in revised:
+            continue
+        xy = np.array([(w.position.x, w.position.y) for w in r.waypoints], dtype=float).reshape(-1, 2)
+        over = np.array([w.target_id != Waypoint.TARGET_NONE for w in r.waypoints], dtype=bool)
+        routes.append(RouteRevision(int(r.subswarm_id), xy, over))
+    if len(routes) != len(revised):
+        raise SwarmInputError(f"plan revision {plan.revision}: routes of sub-swarms {sorted(revised)} expected, "
+                              f"{len(routes)} found")
+    return Revision(int(plan.revision), int(plan.in_force_tick), tuple(routes), plan.cause,
+                    tuple(int(s) for s in plan.gone_subswarms))
+
+
 def elevation_from_response(response):
     """(elevation array, Grid) of a GetTerrain response (include_layers=True)."""
     from terrain_server.grid import Grid

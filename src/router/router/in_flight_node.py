@@ -1,0 +1,150 @@
+"""The router node in flight: the glue between the ROS graph and router.inflight.InFlight.
+
+At every checkpoint tick the sim clock asks (/mission/checkpoint_request, with the UAVs still
+live); the router judges the interval with the mission monitor over the references every agent
+flies (the same SwarmSetup, built from the plan, the formation and the terrain), re-plans when
+a sub-swarm is gone or a target of opportunity is found (triplets bought from the planner
+pool, the 45 degree limit held from each sub-swarm's pose), publishes the revision on
+/mission/revisions (every revision kept) and then its verdict (/mission/checkpoint: the
+revision in force, the UAVs lost). The clock grants the tick only after the verdict."""
+import math
+import time
+
+import numpy as np
+from geometry_msgs.msg import Point
+from sim_clock.qos import EVENT_QOS
+from swarm_msgs.action import PlanTriplet
+from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
+from terrain_server.client import fetch_terrain
+from terrain_server.errors import TerrainInputError
+from uav_agent.batch import checkpoint_steps
+from uav_agent.formation import load_formation
+from uav_agent.revision import revise
+from uav_agent.ros_io import elevation_from_response, routes_from_plan
+from uav_agent.swarm import build_swarm
+
+from path_planner.problem import PlanningError
+from .inflight import InFlight
+from .mission import MissionError
+from .monitor import Monitor, World
+from .replan import TripletPaths
+
+
+class InFlightRouter:
+    def __init__(self, node, plan: MissionPlan):
+        self.node = node
+        self.plan = plan
+        p = node.p
+        mission = node.full_mission
+        if mission.threats or mission.adaptive.attrition:
+            raise MissionError("in flight, the graph re-tasks on losses and targets of opportunity; mission threats "
+                               "(pop-up) and attrition are flown by the batch engine only (swarm_bringup.adaptive)")
+        try:
+            response = fetch_terrain(node, p["terrain_service"], p["terrain_timeout"], include_layers=True)
+        except TerrainInputError as exc:
+            raise MissionError(str(exc)) from None
+        elevation, grid = elevation_from_response(response)
+        formation = load_formation(p["formation_file"], {"NumInitUavs": int(sum(r.num_uavs for r in plan.routes))})
+        routes, sizes, fly_over, timing = routes_from_plan(plan)
+        self.setup = build_swarm(formation, routes, (elevation, grid), sizes, fly_over, timing)
+        world = World(mission.targets, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m, [],
+                      np.zeros(0, dtype=bool), np.zeros((0, grid.rows, grid.cols), np.float32), grid,
+                      float(response.clearance), False, mission.adaptive.seed,
+                      [e for e in mission.events if e.kind != "lose_subswarm" or e.subswarm < len(plan.routes)])
+        monitor = Monitor(world, checkpoint_steps(formation), formation.simTimeInterval)
+        serving = {int(r.subswarm_id): list(r.target_ids) for r in plan.routes}
+        self.paths = TripletPaths(self._solve, lambda x, y: _cell(grid, x, y), node.seed)
+        self.inflight = InFlight(mission, monitor, serving, lambda known: self.paths.paths, grid.cell_size,
+                                 replanning=mission.adaptive.replan, progress=node.get_logger().info)
+        self.revision_pub = node.create_publisher(MissionPlan, "/mission/revisions", EVENT_QOS)
+        self.verdict_pub = node.create_publisher(Checkpoint, "/mission/checkpoint", EVENT_QOS)
+        self.requests = []
+        self.declared = []
+        node.create_subscription(CheckpointRequest, "/mission/checkpoint_request", self.requests.append, EVENT_QOS)
+        node.create_subscription(UavLost, "/swarm/lost", lambda msg: self.declared.append(int(msg.uav_id)), EVENT_QOS)
+        self.judged = 0
+        node.get_logger().info(f"in flight: judging checkpoints every {formation.syncPeriod:g} s of sim time")
+
+    def spin(self, rclpy):
+        """Serve checkpoint requests until shut down (the pool spins the node while it buys)."""
+        while rclpy.ok():
+            rclpy.spin_once(self.node, timeout_sec=0.2)
+            while self.requests:
+                self.judge(self.requests.pop(0))
+
+    def judge(self, request: CheckpointRequest):
+        tick = int(request.tick)
+        if tick <= self.judged:
+            return                                  # a request already answered (history replay)
+        self.judged = tick
+        started = time.monotonic()
+        flying = np.zeros(self.setup.num_uavs, dtype=bool)
+        flying[[u for u in request.live if u < len(flying)]] = True
+        declared, self.declared = self.declared, []
+        decision = self.inflight.decide(tick, flying, self.setup, declared)
+        number = len(self.inflight.revisions)
+        if decision.revision is not None:
+            self.setup = revise(self.setup, decision.revision)
+            msg = self.revision_message(decision.revision)
+            msg.replan_latency_s = time.monotonic() - started
+            self.revision_pub.publish(msg)
+            self.node.get_logger().info(f"plan revision {number} published for tick {tick} "
+                                        f"({time.monotonic() - started:.2f} s after the request)")
+        lost_causes = []
+        for uav in decision.lost:
+            kind = next((h.kind for h in decision.happened if uav in h.uavs), "lost")
+            lost_causes.append("shot down by a threat" if kind == "shot_down" else "lost (mission event)")
+        self.verdict_pub.publish(Checkpoint(tick=tick, plan_revision=number, lost_uavs=[int(u) for u in decision.lost],
+                                            lost_causes=lost_causes))
+
+    def revision_message(self, revision) -> MissionPlan:
+        """The plan in force from the revision's tick: the take-off plan's fields, every route,
+        the revised ones replaced (starting at their references' poses)."""
+        base = self.plan
+        msg = MissionPlan(mission_name=base.mission_name, terrain_hash=base.terrain_hash, grid=base.grid,
+                          depot=base.depot, targets=base.targets, target_radius_m=base.target_radius_m,
+                          revision=revision.number, in_force_tick=revision.tick, cause=revision.cause,
+                          revised_subswarms=[r.subswarm for r in revision.routes],
+                          gone_subswarms=list(revision.gone),
+                          dropped_targets=[int(t) for t in self.inflight.dropped],
+                          dropped_reasons=list(self.inflight.dropped.values()))
+        msg.header = base.header
+        new = {r.subswarm: r for r in revision.routes}
+        for route in base.routes:
+            s = int(route.subswarm_id)
+            targets = self.inflight.serving.get(s, list(route.target_ids))
+            if s in new:
+                r = new[s]
+                order = iter(t for t in targets if t not in self.inflight.monitor.reached
+                             or self.inflight.monitor.reached[t][0] != s)
+                wps = [Waypoint(position=Point(x=float(x), y=float(y)),
+                                target_id=next(order, Waypoint.TARGET_NONE) if over else Waypoint.TARGET_NONE)
+                       for (x, y), over in zip(r.waypoints, r.fly_over)]
+                msg.routes.append(Route(subswarm_id=s, num_uavs=route.num_uavs, target_ids=targets, waypoints=wps,
+                                        length_m=float(np.hypot(*np.diff(r.waypoints, axis=0).T).sum())))
+            else:
+                msg.routes.append(Route(subswarm_id=s, num_uavs=route.num_uavs, target_ids=targets,
+                                        waypoints=route.waypoints, length_m=route.length_m))
+        self.plan = msg
+        return msg
+
+    def _solve(self, jobs):
+        """TripletPaths' solve through the planner pool."""
+        w = self.node.mission.weights
+        goals = {key: PlanTriplet.Goal(start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
+                                       alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
+                                       lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0), seed=seed,
+                                       job_id=str(key), feedback_period=10, omit_pareto=True)
+                 for key, (a, b, c, seed) in jobs.items()}
+        results, errors = self.node.pool.solve(goals)
+        out = {key: ([(p.x, p.y) for p in r.waypoints], int(r.mid_index)) for key, r in results.items()}
+        out.update({key: PlanningError(message) for key, message in errors.items()})
+        return out
+
+
+def _cell(grid, x, y):
+    """The planning grid's cell of (x, y), a PlanningError off the map (Surface.cell_of's rule)."""
+    if not (math.isfinite(x) and math.isfinite(y)) or not bool(grid.contains(x, y)):
+        raise PlanningError(f"point ({x:.1f}, {y:.1f}) m is off the map")
+    row, col = grid.cell_of(x, y)
+    return int(row), int(col)

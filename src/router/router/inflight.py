@@ -1,0 +1,144 @@
+"""The router in flight (no ROS): at each checkpoint, the monitor's events (router.monitor)
+turned into the UAVs to remove and, when the mission needs it, a plan revision re-planned
+from the sub-swarms still flying (router.replan). One rule for the batch engine
+(swarm_bringup.adaptive) and the router node, so that both decide the same at the same tick.
+
+Re-planning is triggered by a sub-swarm gone (no UAV of it left flying: lost, shot down, its
+host killed), a target of opportunity found, or a pop-up threat revealed (the routes that
+would cross its detect ring are re-planned even when their targets stay)."""
+from dataclasses import dataclass, field
+import math
+import time
+
+import numpy as np
+
+from uav_agent import model as m
+from uav_agent.reference import turn_limits
+from uav_agent.revision import reference_pose
+from uav_agent.swarm import subswarm_body
+
+from .replan import Fleet, replan, revision_of
+from .retask import DROP_UNREACHABLE
+
+REPLAN_ON = ("target_found", "threat_revealed")     # and a sub-swarm gone
+LOSS_CAUSE = {"shot_down": "threat", "lost": "scripted", "host": "host"}
+
+
+@dataclass
+class Decision:
+    lost: list = field(default_factory=list)     # UAVs to remove at this tick
+    revision: object = None                      # uav_agent.revision.Revision in force from this tick
+    happened: list = field(default_factory=list)  # the monitor's events
+
+
+class InFlight:
+    """paths_for(known threat indices) -> the `paths` function of router.replan for the
+    layers with those threats known (the planner core in process, or the pool)."""
+
+    def __init__(self, mission, monitor, serving, paths_for, cell_size, replanning=True, progress=None):
+        self.mission = mission
+        self.monitor = monitor
+        self.serving = {s: list(t) for s, t in serving.items()}   # sub-swarm -> targets, in the plan in force
+        self.history = [(0, {s: list(t) for s, t in serving.items()})]
+        self.paths_for = paths_for
+        self.cell_size = cell_size
+        self.replanning = replanning
+        self.progress = progress
+        self.gone = set()
+        self.dropped = {}            # target -> reason, of the latest re-plan
+        self.revisions = []          # a record per revision
+        self.lost_by = {}            # cause -> UAVs
+
+    def decide(self, tick, flying, setup, declared=()) -> Decision:
+        """flying: (n,) bool, the UAVs flying at `tick`; declared: UAVs the clock declared lost
+        since the last checkpoint (a host killed), already out of `flying`."""
+        mission, monitor = self.mission, self.monitor
+        happened = monitor.check(tick, setup, flying, self.serving)
+        lost = []
+        for h in happened:
+            if h.kind in ("shot_down", "lost"):
+                lost += [u for u in h.uavs if u not in lost]
+                self._count(LOSS_CAUSE[h.kind], len(h.uavs))
+        if len(declared):
+            self._count("host", len(declared))
+        still = flying.copy()
+        still[lost] = False
+        gone = {s for s in self.serving if s not in self.gone and not np.any(still & (setup.layout.subswarm == s))}
+        self.gone |= gone
+        for s in gone:
+            self.serving[s] = [t for t in self.serving[s] if monitor.reached.get(t, (None,))[0] == s]
+        causes = sorted({h.kind for h in happened if h.kind in REPLAN_ON} | ({"subswarm_gone"} if gone else set()))
+        if not self.replanning or not causes:
+            return Decision(lost, None, happened)
+        started = time.perf_counter()
+        f = setup.formation
+        demand = mission.demand[1:]
+        fleet = []
+        for s in sorted(self.serving):
+            if s in self.gone:
+                continue
+            served = sum(int(demand[t]) for t, (by, _) in monitor.reached.items() if by == s)
+            cruise = setup.timing.cruise[s] if setup.timing is not None else f.uavSpeed
+            fleet.append(Fleet(s, reference_pose(setup, s, tick), mission.capacity - served,
+                               mission.endurance_s - tick * f.simTimeInterval, cruise))
+        never = {t for t, why in self.dropped.items() if why == DROP_UNREACHABLE}
+        open_targets = sorted(monitor.known_targets - set(monitor.reached) - never)
+        radius = max((turn_radius(setup, fl.subswarm, fl.cruise) for fl in fleet), default=0.0)
+        out = replan(fleet, open_targets, mission.targets, demand, mission.value, np.asarray(mission.depot, float),
+                     self.paths_for(monitor.known_threats), setup, self.cell_size, radius)
+        self.dropped = dict(out.dropped)
+        revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
+        changed = [fl.subswarm for fl in fleet if out.routes.get(fl.subswarm) != self._remaining(fl.subswarm)
+                   or crosses(route_ahead(setup, fl.subswarm, tick), revealed)]
+        if not changed:
+            return Decision(lost, None, happened)
+        for s in changed:
+            done = [t for t in self.serving.get(s, []) if monitor.reached.get(t, (None,))[0] == s]
+            self.serving[s] = done + out.routes[s]
+        number = len(self.revisions) + 1
+        revision = revision_of(number, tick, "+".join(causes), out, changed, self.gone)
+        self.revisions.append(dict(number=number, tick=tick, cause=revision.cause, changed=changed,
+                                   latency_s=round(time.perf_counter() - started, 3),
+                                   dropped={int(t): r for t, r in out.dropped.items()}))
+        self.history.append((tick, {s: list(t) for s, t in self.serving.items()}))
+        if self.progress:
+            self.progress(f"revision {number} at {tick * f.simTimeInterval:.0f} s ({revision.cause}): sub-swarms "
+                          f"{changed} re-planned, dropped {self.dropped or 'none'}")
+        return Decision(lost, revision, happened)
+
+    def _count(self, cause, count):
+        self.lost_by[cause] = self.lost_by.get(cause, 0) + count
+
+    def _remaining(self, s):
+        return [t for t in self.serving.get(s, []) if t not in self.monitor.reached]
+
+
+def route_ahead(setup, s, tick):
+    """(k, 2): the waypoints of sub-swarm s's route still ahead of its reference at `tick`."""
+    ref = setup.refs[s, : setup.ref_len[s]]
+    k = int(ref[min(tick, len(ref) - 1), m.R_WAYPOINT])
+    return setup.routes[s, max(k - 1, 0): setup.route_len[s], :2]
+
+
+def crosses(route_xy, threats):
+    """Whether a route passes inside the detect ring of one of `threats`."""
+    return any(np.any(np.hypot(route_xy[:, 0] - t.x, route_xy[:, 1] - t.y) <= t.detect_radius) for t in threats)
+
+
+def half_width(setup, s):
+    """Farthest slot of sub-swarm s from its centre, m (horizontal)."""
+    body = subswarm_body(setup.layout, s)
+    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+    return float(np.hypot(body[:, 0] - centre, body[:, 1]).max())
+
+
+def turn_radius(setup, s, cruise):
+    """The turn radius of sub-swarm s's rigid formation at airspeed `cruise` (reference.turn_limits)."""
+    f = setup.formation
+    body = subswarm_body(setup.layout, s)
+    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+    low, high = f.airspeed_range()
+    margin = f.turn_speed_margin()
+    kappa, _ = turn_limits(body[:, 0] - centre, body[:, 1], cruise, low + margin, high - margin,
+                           math.radians(f.maxBank), f.maxAccel)
+    return 1.0 / kappa
