@@ -17,6 +17,7 @@ from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
+from uav_agent import model as m
 from uav_agent.batch import checkpoint_steps
 from uav_agent.formation import load_formation
 from uav_agent.revision import revise
@@ -44,6 +45,7 @@ class InFlightRouter:
         except TerrainInputError as exc:
             raise MissionError(str(exc)) from None
         elevation, grid = elevation_from_response(response)
+        self.clearance = float(response.clearance)
         formation = load_formation(p["formation_file"], {"NumInitUavs": int(sum(r.num_uavs for r in plan.routes))})
         routes, sizes, fly_over, timing = routes_from_plan(plan)
         self.setup = build_swarm(formation, routes, (elevation, grid), sizes, fly_over, timing)
@@ -117,7 +119,7 @@ class InFlightRouter:
                 r = new[s]
                 order = iter(t for t in targets if t not in self.inflight.monitor.reached
                              or self.inflight.monitor.reached[t][0] != s)
-                wps = [Waypoint(position=Point(x=float(x), y=float(y)),
+                wps = [Waypoint(position=Point(x=float(x), y=float(y), z=self._altitude(x, y)), clearance=self.clearance,
                                 target_id=next(order, Waypoint.TARGET_NONE) if over else Waypoint.TARGET_NONE)
                        for (x, y), over in zip(r.waypoints, r.fly_over)]
                 msg.routes.append(Route(subswarm_id=s, num_uavs=route.num_uavs, target_ids=targets, waypoints=wps,
@@ -127,6 +129,11 @@ class InFlightRouter:
                                         waypoints=route.waypoints, length_m=route.length_m))
         self.plan = msg
         return msg
+
+    def _altitude(self, x, y):
+        """A revised waypoint's z: the ground under it plus the layers' clearance (as the
+        planner's waypoints have it), so that Foxglove draws the route in force above the terrain."""
+        return float(m.ground(self.setup.terrain, self.setup.params, float(x), float(y))) + self.clearance
 
     def _solve(self, jobs):
         """TripletPaths' solve through the planner pool."""

@@ -182,7 +182,9 @@ class Recorder(Node):
             self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
         elif topic == "/mission/revisions" and self.accounting is not None:
-            self.accounting.revise(*revision_of_plan(deserialize_message(data, MissionPlan)))
+            revision = deserialize_message(data, MissionPlan)
+            self.accounting.revise(*revision_of_plan(revision))
+            self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
         elif topic == "/swarm/lost":
             lost = deserialize_message(data, UavLost).uav_id
             self.gone.add(lost)

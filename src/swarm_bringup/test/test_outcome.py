@@ -43,3 +43,20 @@ def test_lost_uavs_are_named_as_runs_in_the_result_line():
         acc.observe(uav, 0, 0, 0, 0.0, 0.0, 0)
         acc.declare_lost(uav)
     assert result_line(acc.result(step_s=1.0)).endswith("4 lost (UAVs 10-12, 15)")
+
+
+def test_a_revision_moves_a_target_and_the_result_names_what_was_dropped():
+    """Target 1 moves from sub-swarm 0 to sub-swarm 1 at tick 100: a pass by sub-swarm 1
+    before that tick does not count, one after does; target 2 is dropped for capacity."""
+    from swarm_bringup.outcome import Accounting, result_line
+    acc = Accounting([(0, [(0, 0.0, 0.0), (1, 1000.0, 0.0)]), (1, [(2, 5000.0, 0.0)])], radius_m=150.0)
+    acc.observe(7, 1, 50, 0, 1000.0, 0.0, 0)          # sub-swarm 1 over target 1 before it serves it
+    acc.revise(100, [(0, [(0, 0.0, 0.0)]), (1, [(1, 1000.0, 0.0)])], {2: "capacity"})
+    acc.observe(3, 0, 120, 0, 0.0, 10.0, 0)
+    outcome = {t.target_id: t for t in acc.targets(0.5)}
+    assert outcome[0].reached and not outcome[1].reached and outcome[2].dropped == "capacity"
+    acc.observe(7, 1, 140, 0, 1000.0, 20.0, 0)
+    result = acc.result(0.5)
+    assert [t["reached"] for t in result["targets"]] == [True, True, False]
+    assert result["targets"][1]["subswarm_id"] == 1 and result["targets"][1]["first_s"] == 70.0
+    assert "2/3 targets reached; dropped for capacity: [2]" in result_line(result)
