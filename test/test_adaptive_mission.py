@@ -3,6 +3,7 @@ finds a target of opportunity and loses a sub-swarm, re-tasked in flight by the 
 the clock's checkpoints (plan revisions on /mission/revisions), in both clock schedules. The
 batch engine, given the bag's take-off plan, revisions and losses at their ticks, flies the
 same trajectories (every UAV, every recorded step), and the result names what was dropped."""
+import json
 import os
 import subprocess
 import sys
@@ -72,6 +73,8 @@ def test_the_swarm_is_re_tasked_in_flight(flight):
     assert result["uavs_lost"] == MISSION["subswarm_uavs"][1]
     last = proc.stdout.strip().splitlines()[-1]
     assert last.startswith("mission: result: ")
+    with open(os.path.join(flight["bag"], "stages.json")) as handle:
+        assert json.load(handle)["states_never_recorded"] == 0     # every state across the revisions
 
 
 def test_the_batch_engine_given_the_same_revisions_flies_the_same_trajectories(flight, terrain_file):

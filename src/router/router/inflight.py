@@ -33,14 +33,17 @@ class Decision:
 
 class InFlight:
     """paths_for(known threat indices) -> the `paths` function of router.replan for the
-    layers with those threats known (the planner core in process, or the pool)."""
+    layers with those threats known (the planner core in process, or the pool);
+    exposure_for(known threat indices), if given, -> replan's `exposure`."""
 
-    def __init__(self, mission, monitor, serving, paths_for, cell_size, replanning=True, progress=None):
+    def __init__(self, mission, monitor, serving, paths_for, cell_size, replanning=True, progress=None,
+                 exposure_for=None):
         self.mission = mission
         self.monitor = monitor
         self.serving = {s: list(t) for s, t in serving.items()}   # sub-swarm -> targets, in the plan in force
         self.history = [(0, {s: list(t) for s, t in serving.items()})]
         self.paths_for = paths_for
+        self.exposure_for = exposure_for      # known threats -> replan's exposure(points), or None
         self.cell_size = cell_size
         self.replanning = replanning
         self.progress = progress
@@ -85,7 +88,8 @@ class InFlight:
         open_targets = sorted(monitor.known_targets - set(monitor.reached) - never)
         radius = max((turn_radius(setup, fl.subswarm, fl.cruise) for fl in fleet), default=0.0)
         out = replan(fleet, open_targets, mission.targets, demand, mission.value, np.asarray(mission.depot, float),
-                     self.paths_for(monitor.known_threats), setup, self.cell_size, radius)
+                     self.paths_for(monitor.known_threats), setup, self.cell_size, radius,
+                     self.exposure_for(monitor.known_threats) if self.exposure_for else None)
         self.dropped = dict(out.dropped)
         revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
         changed = [fl.subswarm for fl in fleet if out.routes.get(fl.subswarm) != self._remaining(fl.subswarm)

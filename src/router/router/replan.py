@@ -28,6 +28,7 @@ from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_UNREACHABLE, Vehicle, as
 BACK_CELLS = (1.5, 3.0, 6.0)   # a pose's back point lies this many cells behind it (more when the turn needs room)
 ROUTE_STRETCH = 1.25      # estimate: a planned route flies this much more than its straight legs
 COORD_DECIMALS = 1        # triplets are cached by their points rounded to 0.1 m
+EXPOSURE_WEIGHT = 3.0     # a metre of straight leg over a known kill zone counts as this many more
 
 
 @dataclass
@@ -169,16 +170,23 @@ class Replanned:
     value: float = 0.0
 
 
-def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, cell_size, turn_radius):
+def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, cell_size, turn_radius,
+           exposure=None):
     """Assign the open targets (ids) to the fleet (list of Fleet), plan each route, and trim
     every route whose flown reference outlasts its endurance (its least valuable target
-    dropped, then planned again). setup: the uav_agent SwarmSetup flown (formation, layout)."""
+    dropped, then planned again). setup: the uav_agent SwarmSetup flown (formation, layout);
+    exposure(points) -> (k, k) metres of each straight leg in a known kill zone, weighed
+    EXPOSURE_WEIGHT times in the assignment's estimate."""
     open_targets = list(open_targets)
     out = Replanned()
     if not fleet:
         out.dropped = {t: DROP_NO_FLEET for t in open_targets}
         return out
     length = node_matrix(depot, [f.start for f in fleet], targets_xy[open_targets], turn_radius)
+    if exposure is not None:
+        nodes = np.vstack([np.asarray(depot, float).reshape(1, 2), [f.start[:2] for f in fleet],
+                           np.asarray(targets_xy, float)[open_targets].reshape(-1, 2)])
+        length = length + EXPOSURE_WEIGHT * exposure(nodes)
     vehicles = [Vehicle(f.subswarm, f.capacity, f.endurance_s * f.cruise / ROUTE_STRETCH, f.must_return) for f in fleet]
     chosen = assign(length, vehicles, demand[open_targets], value[open_targets])
     out.dropped = {open_targets[t]: why for t, why in chosen.dropped.items()}

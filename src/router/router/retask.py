@@ -201,3 +201,23 @@ def node_matrix(depot_xy, starts, targets_xy, turn_radius=0.0):
             d[i] += turn * turn_radius
     np.fill_diagonal(d, 0.0)
     return d
+
+
+def exposure_matrix(points, kill, cell_size, origin=(0.0, 0.0)):
+    """(k, k) metres of each straight leg between `points` (k, 2) that lie over a cell of the
+    `kill` layer (rows x cols, row 0 north) > 0: an estimate of the risk a leg takes that the
+    router weighs beside its length (the planner's paths then go round where they can)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    rows, cols = kill.shape
+    out = np.zeros((len(points), len(points)))
+    for a in range(len(points)):
+        for b in range(a + 1, len(points)):
+            length = float(np.hypot(*(points[b] - points[a])))
+            samples = max(2, int(length / cell_size) + 1)
+            f = np.linspace(0.0, 1.0, samples)
+            x = points[a, 0] + f * (points[b, 0] - points[a, 0])
+            y = points[a, 1] + f * (points[b, 1] - points[a, 1])
+            c = np.clip(np.floor((x - origin[0]) / cell_size).astype(int), 0, cols - 1)
+            r = np.clip(rows - 1 - np.floor((y - origin[1]) / cell_size).astype(int), 0, rows - 1)
+            out[a, b] = out[b, a] = length * float(np.mean(kill[r, c] > 0))
+    return out

@@ -27,12 +27,13 @@ from router.monitor import Monitor, World
 from router.offline import route_mission, swarm_routes
 from router.inflight import InFlight, half_width, turn_radius
 from router.replan import Fleet, TripletPaths, flight_s, replan
-from router.retask import DROP_CAPACITY
+from router.retask import DROP_CAPACITY, exposure_matrix
 from uav_agent import model as m
 from uav_agent.batch import Checkpoint, checkpoint_steps, run_batch
 from uav_agent.swarm import build_swarm
 
 POLICIES = ("adaptive", "frozen", "clairvoyant")
+POPUP_AVOID_WEIGHT = 20.0   # a revealed pop-up threat: its kill zone is avoided, not traded against path length
 
 
 @dataclass
@@ -109,9 +110,12 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     surfaces = {}
 
     def surface_of(threats):
+        """The planner's layers with these threats known; a pop-up threat's kill zone weighs
+        POPUP_AVOID_WEIGHT times its lethality once known (to the clairvoyant from take-off)."""
         key = tuple(sorted(int(k) for k in threats))
         if key not in surfaces:
-            surfaces[key] = Surface.from_layers(layers.known(key))
+            revealed = [k for k in key if inputs.hidden_threats[k]]
+            surfaces[key] = Surface.from_layers(layers.known(key, revealed, POPUP_AVOID_WEIGHT, avoid_margin))
         return surfaces[key]
 
     paths = {}
@@ -124,6 +128,10 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
 
     grid = layers.grid
     cell = grid.cell_size
+    sizes_all = mission.subswarm_uavs
+    probe = build_swarm(f, [[mission.depot, (mission.depot[0] + 1000.0, mission.depot[1])]] * len(sizes_all), None,
+                        sizes_all)
+    avoid_margin = max(half_width(probe, s) for s in range(len(sizes_all))) + cell
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
     serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
@@ -148,8 +156,12 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
         monitor.known_targets = set(range(len(xy)))
         monitor.known_threats = set(range(len(layers.threats)))
     say = (lambda text: progress(f"{policy}: {text}")) if progress else None
+    def exposure_of(known):
+        surface = surface_of(known)
+        return lambda points: exposure_matrix(points, surface.kill, cell, (surface.origin_x, surface.origin_y))
     inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
-                        replanning=policy != "frozen" and mission.adaptive.replan, progress=say)
+                        replanning=policy != "frozen" and mission.adaptive.replan, progress=say,
+                        exposure_for=exposure_of)
 
     def checkpoint(tick, states, flying, now_setup):
         decision = inflight.decide(tick, flying, now_setup)

@@ -537,10 +537,21 @@ def write_report(bag_path) -> str:
         def seconds(value):
             return "-" if not math.isfinite(value) else f"{value:.0f} s"
         closest = "-" if not math.isfinite(a["closest_m"]) else f"{a['closest_m']:.0f} m"
-        values = (t, a["subswarm_id"], "yes" if a["reached"] else "NOT REACHED", seconds(a["first_s"]),
+        verdict = "yes" if a["reached"] else (f"dropped: {a['dropped']}" if a.get("dropped") else "NOT REACHED")
+        values = (t, a["subswarm_id"], verdict, seconds(a["first_s"]),
                   seconds(a["last_s"]), a["uavs"], closest)
         return "<tr>" + "".join(f"<td>{v}</td>" for v in values) + "</tr>"
     target_rows = "".join(cells(t, a) for t, a in sorted(reached.items()))
+    revision_rows = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in (
+            r.revision, f"{r.in_force_tick * step_s:.0f} s", r.cause, list(r.revised_subswarms),
+            list(r.gone_subswarms) or "-",
+            ", ".join(f"{t} ({why})" for t, why in zip(r.dropped_targets, r.dropped_reasons)) or "-",
+            f"{r.replan_latency_s:.2f} s")) + "</tr>" for r in rec.revisions)
+    revisions = ("<h2>Plan revisions</h2><p>Each in force from its sim time on; every agent switched at that "
+                 "tick.</p><table><tr><th>revision</th><th>in force from</th><th>cause</th><th>re-planned "
+                 "sub-swarms</th><th>gone</th><th>dropped targets</th><th>re-plan latency (wall)</th></tr>"
+                 + revision_rows + "</table>") if rec.revisions else ""
     page = os.path.join(out_dir, "report.html")
     with open(page, "w") as handle:
         handle.write(
@@ -559,7 +570,7 @@ def write_report(bag_path) -> str:
             + f"{result.get('target_radius_m', TARGET_RADIUS_M):.0f} m (horizontally)."
             + "</p><table><tr><th>target</th><th>sub-swarm</th><th>reached</th><th>first UAV</th>"
             "<th>last UAV</th><th>UAVs within</th><th>closest pass</th></tr>"
-            + target_rows + "</table>"
+            + target_rows + "</table>" + revisions
             + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)
             + "</body></html>")
     with open(os.path.join(out_dir, "summary.json"), "w") as handle:

@@ -111,11 +111,15 @@ class Layers:
             out["exposure_length"].append(float(lengths[exposed].sum()))
         return out
 
-    def known(self, indices) -> "Layers":
+    def known(self, indices, avoid=(), avoid_weight=1.0, avoid_margin_m=0.0) -> "Layers":
         """The layers as a planner knows them when only the threats `indices` are known (a
         pop-up threat is added when it reveals itself): detect, kill and masked_agl summed
-        again from the per-threat masks already computed, no viewshed recomputed."""
+        again from the per-threat masks already computed, no viewshed recomputed. The kill
+        rings of the threats in `avoid`, widened by avoid_margin_m (a formation's half-width:
+        its outer slots must stay out too), weigh avoid_weight times their lethality over
+        every cell, seen or masked."""
         indices = sorted(int(i) for i in indices)
+        avoid = {int(i) for i in avoid}
         grid = self.grid
         rr, cc = np.mgrid[0:grid.rows, 0:grid.cols]
         cx, cy = grid.centre_of(rr, cc)
@@ -126,12 +130,18 @@ class Layers:
             seen = self.threat_masked_agl[i] <= self.params.clearance
             tx, ty = grid.centre_of(*(int(v) for v in grid.cell_of(threat.x, threat.y)))
             detect += seen
-            kill += (seen & (np.hypot(cx - tx, cy - ty) <= threat.kill_radius)) * np.float32(threat.lethality)
+            inside = np.hypot(cx - tx, cy - ty) <= threat.kill_radius
+            if i in avoid:       # the whole widened ring: a formation threading masked cells still has slots seen
+                ring = np.hypot(cx - tx, cy - ty) <= threat.kill_radius + avoid_margin_m
+                kill += ring * np.float32(threat.lethality * avoid_weight)
+            else:
+                kill += (seen & inside) * np.float32(threat.lethality)
         masked = (self.threat_masked_agl[indices].min(axis=0) if indices
                   else np.full(self.elevation.shape, np.inf, np.float32))
-        digest = hashlib.sha256(f"{self.content_hash}:known:{indices}".encode()).hexdigest()
-        return Layers(grid, [self.threats[i] for i in indices], self.params,
-                      self.content_hash if len(indices) == len(self.threats) else digest,
+        recipe = f"{self.content_hash}:known:{indices}:avoid:{sorted(avoid)}x{avoid_weight}+{avoid_margin_m}"
+        digest = hashlib.sha256(recipe.encode()).hexdigest()
+        same = len(indices) == len(self.threats) and not (avoid and avoid_weight != 1.0)
+        return Layers(grid, [self.threats[i] for i in indices], self.params, self.content_hash if same else digest,
                       self.elevation, detect, kill, self.terrain, masked.astype(np.float32),
                       self.threat_masked_agl[indices])
 

@@ -98,3 +98,15 @@ def test_known_threats_sum_the_layers_again_without_a_viewshed(terrain):
     assert everything.content_hash == full.content_hash
     assert np.array_equal(everything.detect, full.detect) and np.array_equal(everything.kill, full.kill)
     assert not full.known([]).detect.any()
+
+
+def test_an_avoided_threat_weighs_its_whole_widened_ring(terrain):
+    threats = parse_threats(THREATS, terrain.grid)
+    full = compute_layers(terrain, threats, LayerParams(clearance=50.0, hideability_radius=2500.0))
+    avoided = full.known([0, 1], avoid=[1], avoid_weight=10.0, avoid_margin_m=500.0)
+    cx, cy = terrain.grid.centre_of(*np.mgrid[0:40, 0:40])
+    bx, by = terrain.grid.centre_of(*terrain.grid.cell_of(threats[1].x, threats[1].y))
+    ring = np.hypot(cx - bx, cy - by) <= threats[1].kill_radius + 500.0
+    assert np.all(avoided.kill[ring] >= 10.0 * threats[1].lethality - 1e-6)     # masked cells too
+    assert np.array_equal(avoided.kill[~ring], full.known([0]).kill[~ring])
+    assert avoided.content_hash != full.content_hash
