@@ -90,12 +90,13 @@ class InFlight:
         out = replan(fleet, open_targets, mission.targets, demand, mission.value, np.asarray(mission.depot, float),
                      self.paths_for(monitor.known_threats), setup, self.cell_size, radius,
                      self.exposure_for(monitor.known_threats) if self.exposure_for else None)
-        self.dropped = dict(out.dropped)
+        before, self.dropped = self.dropped, dict(out.dropped)
         revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
         changed = [fl.subswarm for fl in fleet if out.routes.get(fl.subswarm) != self._remaining(fl.subswarm)
                    or crosses(route_ahead(setup, fl.subswarm, tick), revealed)]
-        if not changed:
+        if not changed and not gone and self.dropped == before:
             return Decision(lost, None, happened)
+        # a revision with no route changed still says what is gone and dropped (the record's)
         for s in changed:
             done = [t for t in self.serving.get(s, []) if monitor.reached.get(t, (None,))[0] == s]
             self.serving[s] = done + out.routes[s]

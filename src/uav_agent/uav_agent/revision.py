@@ -50,6 +50,8 @@ def reference_pose(setup: SwarmSetup, subswarm: int, tick: int):
 def revise(setup: SwarmSetup, revision: Revision) -> SwarmSetup:
     """The set-up flown from revision.tick on (a new SwarmSetup; `setup` is not changed)."""
     f = setup.formation
+    if not revision.routes:
+        return setup             # only what is gone and dropped changed: every sub-swarm flies on as it was
     if not f.slot_rules:
         raise SwarmInputError("plan revisions need rules: slot (the thesis rules fly no reference)")
     tick = int(revision.tick)
