@@ -32,23 +32,25 @@ def test_killed_recorder_leaves_a_readable_bag(tmp_path):
             while not node.get_subscriptions_info_by_topic("/swarm/tick") and time.monotonic() < deadline:
                 rclpy.spin_once(node, timeout_sec=0.1)
             assert node.get_subscriptions_info_by_topic("/swarm/tick"), "recorder never subscribed"
+            mcap = next(p for p in (tmp_path / "killed").iterdir() if p.suffix == ".mcap")
+            size = mcap.stat().st_size
             for tick in range(400):
                 pub.publish(Tick(tick=tick, step_s=0.5, window=1))
                 published += 1
                 rclpy.spin_once(node, timeout_sec=0.01)
-            # kill on the recorder's own progress: once its bag has grown after the last tick
-            # (a chunk flushed), not after a wall-clock sleep
-            mcap = next(p for p in (tmp_path / "killed").iterdir() if p.suffix == ".mcap")
-            size = mcap.stat().st_size
+            # kill on the recorder's own progress: once its bag has grown since the ticks began
+            # (a chunk of them flushed; under load it may have flushed them all while they were
+            # sent), not after a wall-clock sleep
             deadline = time.monotonic() + 30.0
             while mcap.stat().st_size <= size and time.monotonic() < deadline:
                 rclpy.spin_once(node, timeout_sec=0.05)
-            assert mcap.stat().st_size > size, "the recorder flushed nothing after the last tick"
+            assert mcap.stat().st_size > size, "the recorder flushed none of the ticks"
             recorder.kill()                               # SIGKILL: no close, no metadata.yaml
             node.destroy_node()
             rclpy.try_shutdown()
     finally:
         recorder.stop()
+        rclpy.try_shutdown()      # a failed check must not leave this process's context to the next test
     bag = str(tmp_path / "killed")
     assert needs_reindex(bag)
     tool = subprocess.run([sys.executable, "-m", "swarm_bringup.bag", bag], capture_output=True, text=True)
