@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from uav_agent import model as m
-from uav_agent.reference import turn_limits
+from uav_agent.reference import centred_slots, turn_limits
 from uav_agent.revision import reference_pose
 from uav_agent.swarm import subswarm_body
 
@@ -132,18 +132,16 @@ def crosses(route_xy, threats):
 
 def half_width(setup, s):
     """Farthest slot of sub-swarm s from its centre, m (horizontal)."""
-    body = subswarm_body(setup.layout, s)
-    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-    return float(np.hypot(body[:, 0] - centre, body[:, 1]).max())
+    fore, lane, _ = centred_slots(subswarm_body(setup.layout, s))
+    return float(np.hypot(fore, lane).max())
 
 
 def turn_radius(setup, s, cruise):
     """The turn radius of sub-swarm s's rigid formation at airspeed `cruise` (reference.turn_limits)."""
     f = setup.formation
-    body = subswarm_body(setup.layout, s)
-    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+    fore, lane, _ = centred_slots(subswarm_body(setup.layout, s))
     low, high = f.airspeed_range()
     margin = f.turn_speed_margin()
-    kappa, _ = turn_limits(body[:, 0] - centre, body[:, 1], cruise, low + margin, high - margin,
+    kappa, _ = turn_limits(fore, lane, cruise, low + margin, high - margin,
                            math.radians(f.maxBank), f.maxAccel)
     return 1.0 / kappa

@@ -129,6 +129,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     grid = layers.grid
     cell = grid.cell_size
     sizes_all = mission.subswarm_uavs
+    # every sub-swarm of the mission laid out (slots only; the routes are placeholders)
     probe = build_swarm(f, [[mission.depot, (mission.depot[0] + 1000.0, mission.depot[1])]] * len(sizes_all), None,
                         sizes_all)
     avoid_margin = max(half_width(probe, s) for s in range(len(sizes_all))) + cell
@@ -138,7 +139,8 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
                                                       grid, settings, vehicle)
     flown_ids = list(range(len(routes)))
     if everything:      # the same sub-swarms take off, with every knowable event known
-        serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids)
+        serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids,
+                                                                        probe)
     setup = build_swarm(f, routes, (layers.elevation.astype(np.float64), grid), sizes, fly_over)
     dt = f.simTimeInterval
     for s in range(len(sizes)):
@@ -227,17 +229,17 @@ def _take_off_plan(mission, surface, grid, settings, vehicle):
     return serving, routes, sizes, fly_over
 
 
-def _clairvoyant_plan(mission, f, paths, cell, subswarms):
+def _clairvoyant_plan(mission, f, paths, cell, subswarms, layout_setup):
     """One plan from the depot for the sub-swarms `subswarms` with every target and threat
     known and each scripted sub-swarm loss foreseen (that sub-swarm serves only what it
-    reaches before it, and need not return)."""
+    reaches before it, and need not return). layout_setup: a SwarmSetup of every sub-swarm of
+    the mission (its layout gives each one's slots)."""
     doomed = {e.subswarm: e.at_s for e in mission.events if e.kind == "lose_subswarm" and not math.isnan(e.at_s)}
     fleet = [Fleet(s, (*mission.depot, math.nan), mission.capacity, min(doomed.get(s, math.inf), mission.endurance_s),
                    f.uavSpeed, s not in doomed) for s in subswarms]
-    setup = build_swarm(f, [[mission.depot, (mission.depot[0] + 1000.0, mission.depot[1])]] * len(mission.subswarm_uavs),
-                        None, mission.subswarm_uavs)
     out = replan(fleet, range(len(mission.targets)), mission.targets, mission.demand[1:], mission.value,
-                 np.asarray(mission.depot, float), paths.paths, setup, cell, turn_radius(setup, 0, f.uavSpeed))
+                 np.asarray(mission.depot, float), paths.paths, layout_setup, cell,
+                 turn_radius(layout_setup, 0, f.uavSpeed))
     flying = [s for s in subswarms if out.routes.get(s)]
     serving = {k: out.routes[s] for k, s in enumerate(flying)}
     routes = [out.flown[s][0] for s in flying]

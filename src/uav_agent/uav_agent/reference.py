@@ -289,6 +289,14 @@ def formation_floor(ref, fore, lane, terrain, params, horizon, climb):
         ref[t, m.R_FLOOR] = floor
 
 
+def centred_slots(body):
+    """(fore, lane, centre) of a sub-swarm's designed slots about the centre row it turns
+    about: fore-aft offsets from the middle of the sub-swarm, lateral ones as the lattice has
+    them, and that middle's offset in the body frame (m)."""
+    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
+    return body[:, 0] - centre, body[:, 1].copy(), centre
+
+
 def sub_swarm_reference(f, route, fly_over, body, cruise, heading0=None):
     """The reference of one sub-swarm (slot rules): (table, end tick, fore, lane). Its
     designed slots are its sausage rows about their centre, and the formation turns about
@@ -302,8 +310,7 @@ def sub_swarm_reference(f, route, fly_over, body, cruise, heading0=None):
     dt = f.simTimeInterval
     low, high = f.airspeed_range()
     margin = f.turn_speed_margin()
-    centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-    fore, lane = body[:, 0] - centre, body[:, 1].copy()
+    fore, lane, centre = centred_slots(body)
     kappa_max, kappa_rate = turn_limits(fore, lane, cruise, low + margin, high - margin,
                                         math.radians(f.maxBank), f.maxAccel)
     first = route[1] - route[0]

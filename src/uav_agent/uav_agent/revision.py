@@ -20,7 +20,7 @@ import numpy as np
 
 from . import model as m
 from .formation import SwarmInputError
-from .reference import deconflict, formation_floor, share_floors, sub_swarm_reference
+from .reference import centred_slots, deconflict, formation_floor, share_floors, sub_swarm_reference
 from .swarm import SwarmSetup, clean_route, subswarm_body
 
 
@@ -71,8 +71,7 @@ def revise(setup: SwarmSetup, revision: Revision) -> SwarmSetup:
     for s in range(count):
         old = setup.refs[s, : setup.ref_len[s]].copy()
         body = subswarm_body(setup.layout, s)
-        centre = 0.5 * (body[:, 0].max() + body[:, 0].min())
-        fore, lane = body[:, 0] - centre, body[:, 1].copy()
+        fore, lane, _ = centred_slots(body)
         if s in new_routes:
             xy, over, heading = new_routes[s]
             cruise = setup.timing.cruise[s] if setup.timing is not None else f.uavSpeed
