@@ -2,14 +2,16 @@
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 TERRAIN ?=
+MISSION ?= config/missions/default.yaml
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive test-faults test-faults-repeat clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
+	@echo "                    [MISSION=config/missions/FILE.yaml|.geojson] [TERRAIN=DEM] [ARGS='--hosts 3 ...']"
 	@echo "make test           run every test (sets itself up first)"
 	@echo "make test-faults    the fault-injection system tests alone (test/faults)"
 	@echo "make test-faults-repeat [N=10]  each fault test N times in a row, idle and under load"
@@ -23,6 +25,7 @@ help:
 	@echo "make bench-formation  slot rules vs the thesis' rules on 5 scenarios: formation measures (JSON last line)"
 	@echo "make bench-time-on-target  3 sub-swarms timed to their targets through the ROS graph (JSON last line)"
 	@echo "make bench-fleet    routes vs sub-swarms on 300 seeded random missions (JSON last line)"
+	@echo "make bench-geo      lat/lon round trips on 6 grids; 3 lat/lon missions on 3 real DEMs: exports read back, bag timing (JSON last line)"
 	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive vs frozen vs clairvoyant value served (JSON last line)"
 
 setup:
@@ -40,7 +43,7 @@ test-faults-repeat: setup
 	@bash tools/repeat_tests.sh -n $(or $(N),10) --load test/faults
 
 mission: setup
-	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission config/missions/default.yaml $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)
+	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission $(MISSION) $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)
 
 bench-terrain: setup
 	@$(RUN) python benchmarks/terrain_viewshed --dem $(DEM)
@@ -72,6 +75,9 @@ bench-fleet: setup
 
 bench-adaptive: setup
 	@$(RUN) python benchmarks/adaptive $(ARGS)
+
+bench-geo: setup
+	@$(RUN) python benchmarks/geo $(ARGS)
 
 clean:
 	rm -rf build install log cache

@@ -15,44 +15,33 @@ from swarm_bringup.bag import open_reader
 from swarm_processes import NodeProcess, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-MISSION = {
-    "name": "short", "depot": {"x": 6000.0, "y": 5000.0},
-    "targets": [{"x": 9000.0, "y": 8000.0, "demand": 1}, {"x": 4000.0, "y": 8500.0, "demand": 1},
-                {"x": 9500.0, "y": 4000.0, "demand": 1}, {"x": 3000.0, "y": 4000.0, "demand": 1}],
-    "vehicles": {"capacity": 2}, "subswarm_uavs": [8, 6],
-    "weights": {"alpha": 1.0, "beta": 1.0, "delta": 1000.0, "lambda_kill": 3000.0, "omega": 1.0},
-    "router": {"population": 6, "generations": 3, "seed": 1},
-    "simulation": {"schedule": "warp", "duration_s": 900.0, "formation": {"swarmHeight": 1}},
-}
-THREATS = {"threats": [{"name": "t1", "x": 7000.0, "y": 9000.0, "antenna_height": 5.0,
-                        "detect_radius": 3000.0, "kill_radius": 1200.0, "lethality": 0.5}]}
+SHARED = os.environ.get("SWARM_SHARED", os.path.join(ROOT, "..", "shared"))
+# the real-terrain mission shipped with the project: lat/lon targets on SRTM tile N38W115
+MISSION_FILE = os.path.join(ROOT, "config", "missions", "nevada.yaml")
+MISSION = yaml.safe_load(open(MISSION_FILE))
+DEM = os.path.join(SHARED, "terrain", "srtm3", "N38W115.hgt")
 
 
 @pytest.fixture(scope="module")
 def mission_run(tmp_path_factory):
+    """`make mission MISSION=config/missions/nevada.yaml TERRAIN=<the SRTM tile>`, into a
+    temporary bag folder."""
     tmp = tmp_path_factory.mktemp("mission")
-    (tmp / "threats.yaml").write_text(yaml.safe_dump(THREATS))
-    (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
-        terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
-        synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5,
-        threats_file=str(tmp / "threats.yaml"), clearance=60.0, hideability_radius=1000.0,
-        cache_dir=str(tmp / "cache"))}}))
-    (tmp / "mission.yaml").write_text(yaml.safe_dump(MISSION))
+    assert os.path.isfile(DEM), f"the SRTM tile {DEM} is not there (set SWARM_SHARED)"
     started = time.monotonic()
     proc = subprocess.run(
-        [sys.executable, "-m", "swarm_bringup.mission", str(tmp / "mission.yaml"), "--planners", "2",
-         "--hosts", "2", "--terrain-config", str(tmp / "terrain.yaml"), "--bags", str(tmp / "bags"),
-         "--log-dir", str(tmp / "logs"), "--timeout", "170"],
-        cwd=ROOT, capture_output=True, text=True, timeout=200)
+        [sys.executable, "-m", "swarm_bringup.mission", MISSION_FILE, "--terrain", DEM, "--planners", "2",
+         "--hosts", "2", "--bags", str(tmp / "bags"), "--log-dir", str(tmp / "logs"), "--timeout", "200"],
+        cwd=ROOT, capture_output=True, text=True, timeout=230)
     wall = time.monotonic() - started
-    bags = sorted((tmp / "bags").glob("*_short")) if (tmp / "bags").exists() else []
+    bags = sorted((tmp / "bags").glob(f"*_{MISSION['name']}")) if (tmp / "bags").exists() else []
     return dict(tmp=tmp, proc=proc, wall=wall, bag=str(bags[0]) if bags else None)
 
 
 def test_short_mission_end_to_end(mission_run):
     proc = mission_run["proc"]
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    assert mission_run["wall"] < 180.0
+    assert mission_run["wall"] < 200.0
     assert "mission: report" in proc.stdout and mission_run["bag"]
     assert os.path.exists(os.path.join(mission_run["bag"], "report", "report.html"))
 
@@ -68,7 +57,8 @@ def test_every_target_is_reached_and_the_result_is_recorded_and_printed_last(mis
     for t in result["targets"]:
         assert 0 < t["first_s"] <= t["last_s"] and t["uavs"] >= 1 and t["closest_m"] <= result["target_radius_m"]
     last = mission_run["proc"].stdout.strip().splitlines()[-1]
-    assert last.startswith("mission: result: SUCCESS: 4/4 targets reached, 14/14 UAVs home, 0 lost"), last
+    n, uavs = len(MISSION["targets"]), sum(MISSION["subswarm_uavs"])
+    assert last.startswith(f"mission: result: SUCCESS: {n}/{n} targets reached, {uavs}/{uavs} UAVs home, 0 lost"), last
 
 
 def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
@@ -109,7 +99,7 @@ def test_the_bag_in_foxglove_one_time_base_markers_above_ground_no_stale_uavs(mi
             ground = min(m.pose.position.z for m in msg.markers if m.ns in ("targets", "depot"))
     reader.close()
     assert not wall_stamped, f"wall-clock stamps on {sorted(set(wall_stamped))}"
-    assert ground > 200.0           # the synthetic terrain's base: markers sit above it, not at z = 0
+    assert ground > 1400.0          # the tile's lowest ground: markers sit above it, not at z = 0
     assert arrays and all(a.markers[0].action == a.markers[0].DELETEALL for a in arrays)
     flying = [sum(len(m.points) for m in a.markers[1:]) for a in arrays]
     assert max(flying) == sum(MISSION["subswarm_uavs"]) and flying[-1] == 0, flying   # all home: none left
@@ -138,7 +128,7 @@ def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
     try:
         assert recorder.wait_for_log("recording to", 30.0)
         player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
-                                 "--rate", "20", "--delay", "3"], env=env, capture_output=True,
+                                 "--rate", "100", "--delay", "3"], env=env, capture_output=True,
                                 text=True, timeout=300)
         assert player.returncode == 0, player.stderr
         assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
@@ -197,3 +187,73 @@ def test_the_animation_plays_offline_and_moves(mission_run, tmp_path):
     assert not console_a and not console_b, console_a + console_b
     assert float(np.std(first)) > 0.02, "blank animation"
     assert float(np.abs(first - later).mean()) > 1e-4, "the frames at 0 s and 300 s are the same"
+
+
+def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(mission_run):
+    """Log time is sim time: the bag lasts the simulated time; /swarm/markers every 2 s of
+    flight at most; a NavSatFix for every sub-swarm at every marker step it flies; the plan
+    as GeoJSON for the Map panel of the shipped layout."""
+    import json
+    from rclpy.serialization import deserialize_message
+    from swarm_bringup.bag import message_class
+    bag = mission_run["bag"]
+    stages = json.load(open(os.path.join(bag, "stages.json")))
+    sim_s, step = stages["clock"]["sim_time_s"], stages["clock"]["step_s"]
+    reader = open_reader(bag)
+    assert abs((reader.end_time - reader.start_time) / 1e9 - sim_s) <= step
+    markers, fixes, geojson = [], {}, None
+    for conn, stamp, data in reader.messages():
+        if conn.topic == "/swarm/markers":
+            msg = deserialize_message(data, message_class(conn.msgtype))
+            markers.append((stamp / 1e9, {m.id for m in msg.markers[1:] if m.points}))
+        elif conn.topic.endswith("/fix"):
+            fix = deserialize_message(data, message_class(conn.msgtype))
+            assert 38.0 < fix.latitude < 39.0 and -115.0 < fix.longitude < -114.0 and fix.altitude > 1400.0
+            fixes.setdefault(stamp, set()).add(int(conn.topic.split("_")[1].split("/")[0]))
+        elif conn.topic == "/mission/geojson":
+            geojson = json.loads(deserialize_message(data, message_class(conn.msgtype)).geojson)
+    types = {c.topic: c.msgtype for c in reader.connections}
+    reader.close()
+    times = [t for t, _ in markers]
+    flying = [t for t, subs in markers if subs]
+    assert flying and max(np.diff(times)) <= 2.0 + 1e-9, max(np.diff(times))
+    assert times[0] == 0.0 and times[-1] >= flying[-1]
+    missing = [(t, subs - fixes.get(round(t * 1e9), set())) for t, subs in markers if subs - fixes.get(round(t * 1e9), set())]
+    assert not missing, missing[:5]
+    assert {f["properties"]["kind"] for f in geojson["features"]} >= {"route", "target", "depot", "threat_kill"}
+    assert types["/swarm/subswarm_0/fix"] == "sensor_msgs/msg/NavSatFix"
+    assert types["/mission/geojson"] == "foxglove_msgs/msg/GeoJSON"
+    layout = json.load(open(os.path.join(ROOT, "config", "foxglove", "mission_layout.json")))
+    panel = next(v for k, v in layout["configById"].items() if k.startswith("Map!"))
+    assert panel["followTopic"] in types
+
+
+def test_the_exports_give_the_plans_waypoints_to_a_ground_station_and_a_gis(mission_run):
+    import json
+    from lxml import etree
+    from pymavlink import mavwp
+    from swarm_bringup.report import Recording
+    from terrain_server.geo import MapFrame
+    bag = mission_run["bag"]
+    assert "mission: exports: 9 files" in mission_run["proc"].stdout, mission_run["proc"].stdout[-2000:]
+    plan = Recording(bag).plan
+    frame = MapFrame.of(plan.grid)
+    out = os.path.join(bag, "export")
+    routes = json.load(open(os.path.join(out, "routes.geojson")))["features"]
+    kml = etree.parse(os.path.join(out, "routes.kml"))
+    for route in plan.routes:
+        xyz = np.array([(w.position.x, w.position.y, w.position.z) for w in route.waypoints])
+        loader = mavwp.MAVWPLoader()
+        loader.load(os.path.join(out, f"subswarm_{route.subswarm_id}.waypoints"))
+        wps = [loader.wp(i) for i in range(2, loader.count() - 1)]
+        x, y = frame.to_map(np.array([w.y for w in wps]), np.array([w.x for w in wps]))
+        assert np.max(np.hypot(x - xyz[:, 0], y - xyz[:, 1])) <= 1.0
+        assert [w.z for w in wps] == xyz[:, 2].tolist() and {w.frame for w in wps} == {0}
+        qgc = json.load(open(os.path.join(out, f"subswarm_{route.subswarm_id}.plan")))
+        assert [i["params"][6] for i in qgc["mission"]["items"][1:-1]] == xyz[:, 2].tolist()
+        feature = next(f for f in routes if f["properties"].get("subswarm_id") == route.subswarm_id
+                       and f["properties"]["kind"] == "route")
+        coords = np.array(feature["geometry"]["coordinates"])
+        x, y = frame.to_map(coords[:, 0], coords[:, 1])
+        assert np.max(np.hypot(x - xyz[:, 0], y - xyz[:, 1])) <= 1.0 and coords[:, 2].tolist() == xyz[:, 2].tolist()
+    assert len([p for p in kml.iter("{http://www.opengis.net/kml/2.2}Placemark")]) > len(plan.routes)

@@ -45,8 +45,10 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   echo "setup: colcon build"
   set +e
   skip=()
-  # The vendored tf2_msgs is only for installs that lack it (the PyPI wheels).
-  [[ $SYSTEM_ROS == 1 ]] && python3 -c "import tf2_msgs" 2>/dev/null && skip=(--packages-skip tf2_msgs)
+  # The vendored tf2_msgs and foxglove_msgs are only for installs that lack them (the PyPI wheels).
+  for pkg in tf2_msgs foxglove_msgs; do
+    [[ $SYSTEM_ROS == 1 ]] && python3 -c "import $pkg" 2>/dev/null && skip+=(--packages-skip "$pkg")
+  done
   colcon --log-base log build "${skip[@]}" --event-handlers console_cohesion- status- \
     --cmake-args -DBUILD_TESTING=ON -DPython3_EXECUTABLE="$(command -v $PY)" \
     2>&1 | grep -v -E "has no local_setup|doesn.t exist in the current|from the environment variable|byte-compiling is disabled|^$"

@@ -23,5 +23,6 @@ setup(
         "play = swarm_bringup.player:main",
         "report = swarm_bringup.report:main",
         "reindex = swarm_bringup.bag:main",
+        "export = swarm_bringup.export_bag:main",
     ]},
 )

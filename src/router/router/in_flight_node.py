@@ -37,9 +37,9 @@ class InFlightRouter:
         self.plan = plan
         p = node.p
         mission = node.full_mission
-        if mission.threats or mission.adaptive.attrition:
-            raise MissionError("in flight, the graph re-tasks on losses and targets of opportunity; mission threats "
-                               "(pop-up) and attrition are flown by the batch engine only (swarm_bringup.adaptive)")
+        if mission.hidden_threats or mission.adaptive.attrition:
+            raise MissionError("in flight, the graph re-tasks on losses and targets of opportunity; pop-up "
+                               "threats and attrition are flown by the batch engine only (swarm_bringup.adaptive)")
         try:
             response = fetch_terrain(node, p["terrain_service"], p["terrain_timeout"], include_layers=True)
         except TerrainInputError as exc:
@@ -103,7 +103,7 @@ class InFlightRouter:
         """The plan in force from the revision's tick: the take-off plan's fields, every route,
         the revised ones replaced (starting at their references' poses)."""
         base = self.plan
-        msg = MissionPlan(mission_name=base.mission_name, terrain_hash=base.terrain_hash, grid=base.grid,
+        msg = MissionPlan(mission_name=base.mission_name, terrain_hash=base.terrain_hash, grid=base.grid, threats=base.threats,
                           depot=base.depot, targets=base.targets, target_radius_m=base.target_radius_m,
                           revision=revision.number, in_force_tick=revision.tick, cause=revision.cause,
                           revised_subswarms=[r.subswarm for r in revision.routes],

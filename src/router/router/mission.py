@@ -6,6 +6,10 @@ import math
 import numpy as np
 import yaml
 
+from terrain_server.geo import POSITION_KEYS, WGS84, GeoError, MapFrame, position_of
+
+from .mission_geojson import SOURCE_KEY, mission_from_geojson
+
 
 class MissionError(ValueError):
     pass
@@ -47,13 +51,14 @@ class Mission:
         return dict(max_routes=len(self.subswarm_uavs), apart=[t + 1 for t in self.tot_targets])
 
     def in_flight_features(self) -> list:
-        """What of this mission only an adaptive flight serves (hidden targets, mission threats,
-        scripted events, attrition); empty for a mission planned once at take-off."""
+        """What of this mission only an adaptive flight serves (hidden targets, pop-up threats,
+        scripted events, attrition); empty for a mission planned once at take-off (its known
+        threats are the terrain's, known at take-off)."""
         out = []
         if self.hidden.any():
             out.append("hidden targets")
-        if self.threats:
-            out.append("mission threats")
+        if self.hidden_threats:
+            out.append("pop-up threats")
         if self.events:
             out.append("events")
         if self.adaptive.attrition:
@@ -112,24 +117,56 @@ def _num(value, where):
     return float(value)
 
 
-def load_mission(path) -> Mission:
+def load_mission_doc(path) -> dict:
+    """The mission file as a mapping: YAML, or a GeoJSON FeatureCollection (mission_geojson)."""
     try:
         with open(path) as handle:
             doc = yaml.safe_load(handle)
     except OSError as exc:
         raise MissionError(f"mission {path}: {exc.strerror}") from None
     except yaml.YAMLError as exc:
-        raise MissionError(f"mission {path}: not valid YAML ({exc})") from None
+        raise MissionError(f"mission {path}: not valid YAML or JSON ({exc})") from None
+    if isinstance(doc, dict) and (doc.get("type") == "FeatureCollection" or str(path).endswith((".geojson", ".json"))):
+        doc = mission_from_geojson(doc, f"mission {path}")
     if not isinstance(doc, dict):
         raise MissionError(f"mission {path}: expected a mapping at the top level")
+    return doc
+
+
+def check_mission(path) -> None:
+    """Everything of a mission file that needs no terrain (a process's early refusal, before
+    it has the planning grid); MissionError naming the field."""
+    load_mission(path, unplaced=True)
+
+
+def load_mission(path, grid=None, unplaced=False) -> Mission:
+    """The mission of a file. grid: the terrain's planning Grid (terrain_server.grid), which
+    places lat/lon positions (on a georeferenced terrain) and refuses positions off the map;
+    without it, positions must be map x/y metres and are not checked against a map
+    (unplaced: lat/lon positions are checked as degrees and left NaN, for check_mission)."""
+    doc = load_mission_doc(path)
     where = f"mission {path}"
+    frame = MapFrame.of(grid) if grid is not None else None
+
+    def position(entry, label):
+        placed = {k: entry[k] for k in POSITION_KEYS if k in entry}
+        try:
+            if grid is None and ("lat" in entry or "lon" in entry):
+                if not unplaced:
+                    raise GeoError(f"{label}: lat/lon given, but the mission is read without its terrain "
+                                   "(pass the planning grid) to place it")
+                position_of(placed, label, MapFrame(WGS84, 0.0, 0.0))     # the degrees' own checks
+                return math.nan, math.nan
+            return position_of(placed, label, frame, grid)
+        except GeoError as exc:
+            raise MissionError(f"{where}: {exc}") from None
     for key in ("name", "depot", "targets", "vehicles", "subswarm_uavs"):
         if key not in doc:
             raise MissionError(f"{where}: missing '{key}'")
     depot = doc["depot"]
     if not isinstance(depot, dict):
-        raise MissionError(f"{where}: depot: expected {{x: .., y: ..}}")
-    depot_xy = (_num(depot.get("x"), f"{where}: depot.x"), _num(depot.get("y"), f"{where}: depot.y"))
+        raise MissionError(f"{where}: depot: expected {{x: .., y: ..}} or {{lat: .., lon: ..}}")
+    depot_xy = position(depot, depot.get(SOURCE_KEY, "depot"))
     targets = doc["targets"]
     if not isinstance(targets, list) or not targets:
         raise MissionError(f"{where}: targets: expected a non-empty list")
@@ -137,7 +174,8 @@ def load_mission(path) -> Mission:
     for i, t in enumerate(targets):
         if not isinstance(t, dict):
             raise MissionError(f"{where}: targets[{i}]: expected a mapping")
-        xy.append((_num(t.get("x"), f"{where}: targets[{i}].x"), _num(t.get("y"), f"{where}: targets[{i}].y")))
+        t = dict(t)
+        xy.append(position(t, t.pop(SOURCE_KEY, f"targets[{i}]")))
         d = t.get("demand", 1)
         if isinstance(d, bool) or not isinstance(d, int) or d < 1:
             raise MissionError(f"{where}: targets[{i}].demand: expected an integer >= 1, got {d!r}")
@@ -150,10 +188,10 @@ def load_mission(path) -> Mission:
         if not isinstance(h, bool):
             raise MissionError(f"{where}: targets[{i}].hidden: expected true or false, got {h!r}")
         hidden.append(h)
-        unknown = set(t) - {"x", "y", "demand", "value", "hidden"}
+        unknown = set(t) - set(POSITION_KEYS) - {"demand", "value", "hidden"}
         if unknown:
             raise MissionError(f"{where}: targets[{i}].{sorted(unknown)[0]}: unknown field "
-                               "(known: x, y, demand, value, hidden)")
+                               "(known: x, y or lat, lon; demand, value, hidden)")
     vehicles = doc["vehicles"]
     capacity = vehicles.get("capacity") if isinstance(vehicles, dict) else None
     if isinstance(capacity, bool) or not isinstance(capacity, int) or capacity < 1:
@@ -206,6 +244,21 @@ def load_mission(path) -> Mission:
                    {k: float(v) for k, v in weights.items()}, dict(router), float(radius), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
                    hidden_threats, adaptive, events)
+
+
+def mission_threats(mission: Mission, grid, terrain_threats) -> list:
+    """The mission's own threats (terrain_server Threats) placed on the grid, none named like
+    one of the terrain's; MissionError naming the entry at fault."""
+    from terrain_server.errors import TerrainInputError
+    from terrain_server.threats import parse_threats
+    try:
+        own = parse_threats(mission.threats, grid, where=f"mission {mission.name}: threats")
+    except TerrainInputError as exc:
+        raise MissionError(str(exc)) from None
+    clash = sorted({t.name for t in own} & {t.name for t in terrain_threats})
+    if clash:
+        raise MissionError(f"mission {mission.name}: threats: {clash} already named by the terrain's threats")
+    return own
 
 
 def _list(section, name, where):

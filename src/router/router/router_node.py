@@ -29,7 +29,7 @@ from uav_agent.formation import SwarmInputError
 from .gvr import Gvr, GvrSettings
 from .in_flight_node import InFlightRouter
 from .joints import JointRule
-from .mission import TURN_MOVES, MissionError, load_mission
+from .mission import TURN_MOVES, MissionError, check_mission, load_mission
 from .oracle_ga import evolve_with_triplets
 from .pool import PlannerPool
 from .plan import (assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key,
@@ -64,20 +64,34 @@ class RouterNode(Node):
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
-        self.full_mission = load_mission(self.p["mission_file"])
+        check_mission(self.p["mission_file"])      # refused at once; placed on the terrain's grid in load()
+        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED)
+        if self.p["max_batch"] < 1:
+            raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
+        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])
+
+    def load(self):
+        """The planning grid from the terrain server, then the mission placed on it (lat/lon
+        positions converted, positions off the map refused)."""
+        try:
+            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=False)
+        except TerrainInputError as exc:
+            raise MissionError(str(exc)) from None
+        self.grid_msg = g = response.grid
+        self.threats, self.clearance = list(response.threats), float(response.clearance)
+        self.grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y),
+                         str(g.crs), float(g.crs_origin_x), float(g.crs_origin_y))
+        self.full_mission = load_mission(self.p["mission_file"], self.grid)
         # the take-off plan serves the targets known at take-off; target_ids maps back to the mission's ids
         self.mission, self.target_ids = self.full_mission.take_off()
         cfg = self.mission.router
         self.generations = self.p["generations"] if self.p["generations"] >= 0 else int(cfg.get("generations", 15))
         self.population = self.p["population"] if self.p["population"] > 0 else int(cfg.get("population", 12))
         self.seed = self.p["seed"] if self.p["seed"] >= 0 else int(cfg.get("seed", 1))
-        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED)
-        if self.p["max_batch"] < 1:
-            raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
-        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])
 
     def run(self):
         log = self.get_logger()
+        self.load()
         m = self.mission
         found = self.pool.wait_for_planners(self.p["min_planners"], self.p["planner_wait"])
         if found < self.p["min_planners"]:
@@ -86,7 +100,8 @@ class RouterNode(Node):
         identity = pool_identity(self.pool.planners)
         self.pool.identity = identity
         terrain_hash = identity[0]
-        self.grid_msg, self.joint_rule = self._joint_rule()
+        planner = next(iter(self.pool.planners.values()))      # the joints are checked for the pool's vehicle
+        self.joint_rule = JointRule(self.grid, planner.turn_limit, planner.min_leg_m)
         self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, m.weights, m.points, self.seed))
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
                  f"{len(self.cache.entries)} triplets cached")
@@ -111,18 +126,6 @@ class RouterNode(Node):
         log.info(f"plan published: {len(plan.routes)} routes, cost {plan.total_cost:.0f}, "
                  f"{time.monotonic() - t0:.1f} s, pool {self.pool.stats}")
         return plan
-
-    def _joint_rule(self):
-        """The planning grid (from the terrain server) and the pool's vehicle: what the joints
-        between triplet paths are checked and repaired with."""
-        try:
-            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=False)
-        except TerrainInputError as exc:
-            raise MissionError(str(exc)) from None
-        g = response.grid
-        planner = next(iter(self.pool.planners.values()))
-        grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y))
-        return g, JointRule(grid, planner.turn_limit, planner.min_leg_m)
 
     def _goal(self, key):
         pts = self.mission.points
@@ -175,6 +178,7 @@ class RouterNode(Node):
                            total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
         plan.grid = self.grid_msg
+        plan.threats = self.threats
         plan.header.stamp = Time()      # sim time 0: the plan holds from the mission's start
         plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
             Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]
@@ -182,7 +186,7 @@ class RouterNode(Node):
                                     risk=[r for _, r in t.get("front", [])])
                        for key, t in zip(assembled.keys, assembled.triplets)]
         for r in assembled.routes:
-            wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]),
+            wps = [Waypoint(position=Point(x=p[0], y=p[1], z=p[2]), clearance=self.clearance,
                             target_id=ids[r.target_at[k]] if k in r.target_at else Waypoint.TARGET_NONE)
                    for k, p in enumerate(r.waypoints)]
             plan.routes.append(Route(subswarm_id=r.subswarm_id, num_uavs=r.num_uavs,

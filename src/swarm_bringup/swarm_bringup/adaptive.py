@@ -68,24 +68,19 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     """Inputs of a mission file on the terrain of terrain_file (or the DEM `dem`), with the
     terrain's threats and then the mission's own (hidden ones are pop-up threats)."""
     from path_planner.config import load_planner_yaml
-    from router.mission import load_mission
+    from router.mission import load_mission, mission_threats
     from terrain_server.layers import load_or_compute
     from terrain_server.scenario import build_terrain, load_threats
     from terrain_server.summary import settings_from_yaml
-    from terrain_server.threats import parse_threats
     from uav_agent.formation import load_formation
 
-    mission = load_mission(mission_file) if isinstance(mission_file, str) else mission_file
     settings, cache_dir = settings_from_yaml(terrain_file)
     if dem:
         settings.source = dem
     terrain = build_terrain(settings)
+    mission = load_mission(mission_file, terrain.grid) if isinstance(mission_file, str) else mission_file
     threats = load_threats(settings.threats_file, terrain)
-    extra = parse_threats(mission.threats, terrain.grid, where=f"mission {mission.name}: threats")
-    names = {t.name for t in threats}
-    clash = [t.name for t in extra if t.name in names]
-    if clash:
-        raise MissionError(f"mission {mission.name}: threats: {clash} already named by the terrain's threats")
+    extra = mission_threats(mission, terrain.grid, threats)
     hidden = np.array([False] * len(threats) + [t.name in mission.hidden_threats for t in extra], dtype=bool)
     layers = load_or_compute(terrain, threats + extra, settings.layer_params(), cache_dir)
     for t in np.flatnonzero(~terrain.grid.contains(mission.targets[:, 0], mission.targets[:, 1])):

@@ -23,15 +23,19 @@ class BagError(RuntimeError):
     pass
 
 
+MESSAGE_PACKAGES = ("swarm_msgs", "foxglove_msgs")
+
+
 def swarm_typestore():
-    """Jazzy's types plus swarm_msgs (read from the installed .msg files)."""
+    """Jazzy's types plus this workspace's messages, swarm_msgs and foxglove_msgs (read from
+    the installed .msg files)."""
     store = get_typestore(Stores.ROS2_JAZZY)
     types = {}
-    share = _share_dir("swarm_msgs")
-    for path in sorted(glob.glob(os.path.join(share, "msg", "*.msg"))):
-        name = os.path.splitext(os.path.basename(path))[0]
-        with open(path) as handle:
-            types.update(get_types_from_msg(handle.read(), f"swarm_msgs/msg/{name}"))
+    for package in MESSAGE_PACKAGES:
+        for path in sorted(glob.glob(os.path.join(_share_dir(package), "msg", "*.msg"))):
+            name = os.path.splitext(os.path.basename(path))[0]
+            with open(path) as handle:
+                types.update(get_types_from_msg(handle.read(), f"{package}/msg/{name}"))
     store.register(types)
     return store
 

@@ -50,6 +50,7 @@ def parse_args(argv):
     parser.add_argument("--schedule", choices=["warp", "lockstep"], help="sim clock schedule (default: the mission's, else warp)")
     parser.add_argument("--duration", type=float, help="simulated seconds at most (default: the mission's)")
     parser.add_argument("--no-report", action="store_true")
+    parser.add_argument("--no-export", action="store_true", help="no GeoJSON/KML/QGC/MAVLink exports beside the bag")
     parser.add_argument("--timeout", type=float, default=1800.0, help="wall seconds for the whole mission")
     parser.add_argument("--crash-safe", action="store_true",
                         help="Fast DDS over UDP on loopback, no shared memory, so that a process that dies cannot stall "
@@ -59,20 +60,36 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
-def read_mission(path):
-    """The mission YAML (validated by the router's own loader) and its simulation section."""
-    from router.mission import MissionError, load_mission
+def planning_terrain(args):
+    """The terrain the terrain server will plan on (its settings file, --terrain): the grid
+    a mission's lat/lon positions are placed on, and its threats."""
+    from terrain_server.errors import TerrainInputError
+    from terrain_server.scenario import build_terrain, load_threats
+    from terrain_server.summary import settings_from_yaml
     try:
-        mission = load_mission(path)
+        settings, _ = settings_from_yaml(args.terrain_config)
+        if args.terrain:
+            settings.source = os.path.abspath(args.terrain)
+        terrain = build_terrain(settings)
+        return terrain, load_threats(settings.threats_file, terrain), settings.threats_file
+    except TerrainInputError as exc:
+        raise MissionFailed(f"terrain: {exc}") from None
+
+
+def read_mission(path, grid=None):
+    """The mission file (validated by the router's own loader, on the planning grid) and
+    its simulation section."""
+    from router.mission import MissionError, load_mission, load_mission_doc
+    try:
+        mission = load_mission(path, grid)
+        doc = load_mission_doc(path)
     except MissionError as exc:
         raise MissionFailed(str(exc)) from None
-    batch_only = [f for f in mission.in_flight_features() if f in ("mission threats", "adaptive.attrition")]
+    batch_only = [f for f in mission.in_flight_features() if f in ("pop-up threats", "adaptive.attrition")]
     if batch_only:
         raise MissionFailed(f"mission {path}: {', '.join(batch_only)}: the ROS graph re-tasks on losses and targets "
                             "of opportunity only so far; pop-up threats and attrition are flown by the batch engine "
                             "(swarm_bringup.adaptive, make bench-adaptive)")
-    with open(path) as handle:
-        doc = yaml.safe_load(handle) or {}
     sim = doc.get("simulation") or {}
     where = f"mission {path}: simulation"
     if not isinstance(sim, dict) or set(sim) - SIMULATION_KEYS:
@@ -197,8 +214,26 @@ def graph_env(args, chaos):
     return env
 
 
+def mission_threats_file(mission, terrain, terrain_threats, base_file, path):
+    """The terrain server's threats file for this mission: the terrain's threats and the
+    mission's own (known at take-off), written to `path`; the terrain's file when the
+    mission has none."""
+    from router.mission import MissionError, mission_threats
+    if not mission.threats:
+        return base_file
+    try:
+        own = mission_threats(mission, terrain.grid, terrain_threats)
+    except MissionError as exc:
+        raise MissionFailed(f"{exc} ({base_file})") from None
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w") as handle:
+        yaml.safe_dump({"threats": [t.as_dict() for t in terrain_threats + own]}, handle, sort_keys=False)
+    return os.path.abspath(path)
+
+
 def run_mission(args):
-    mission, doc, sim = read_mission(args.mission_file)
+    terrain, terrain_threats, threats_file = planning_terrain(args)
+    mission, doc, sim = read_mission(args.mission_file, terrain.grid)
     chaos = None
     if args.chaos is not None:
         try:
@@ -212,6 +247,8 @@ def run_mission(args):
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
+    threats_file = mission_threats_file(mission, terrain, terrain_threats, threats_file,
+                                        os.path.join(log_dir, "threats.yaml"))
     env = graph_env(args, chaos)
     print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
@@ -222,7 +259,8 @@ def run_mission(args):
     rclpy.init()
     try:
         graph.node = rclpy.create_node("mission_launcher")
-        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc)
+        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc,
+                        threats_file)
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
@@ -240,6 +278,14 @@ def run_mission(args):
         t = time.monotonic()
         page = write_report(bag_path)
         print(f"mission: report {page} ({time.monotonic() - t:.1f} s)", flush=True)
+    if not args.no_export:
+        from .export_bag import ExportError, export_bag
+        try:
+            files = export_bag(bag_path)
+            print(f"mission: exports: {len(files)} files in {os.path.join(bag_path, 'export')} "
+                  "(GeoJSON, KML, QGroundControl .plan, MAVLink waypoints)", flush=True)
+        except ExportError as exc:
+            print(f"mission: exports: none ({exc})", flush=True)
     print(f"mission: done in {time.monotonic() - t0:.1f} s: " + json.dumps(stages), flush=True)
     from .report import read_result
     result = read_result(bag_path)
@@ -248,7 +294,7 @@ def run_mission(args):
     return 0 if result and succeeded(result) else EXIT_INCOMPLETE
 
 
-def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc):
+def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc, threats_file):
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from swarm_msgs.msg import MissionPlan, PlannerAnnounce
     from swarm_msgs.srv import GetTerrain
@@ -269,6 +315,8 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     terrain_args = ["--ros-args", "--params-file", args.terrain_config]
     if args.terrain:
         terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
+    if mission.threats:
+        terrain_args += ["-p", f"threats_file:={threats_file}"]
     graph.start("terrain_server", "terrain_server", terrain_args)
     announced = {}
     graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
@@ -281,7 +329,8 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     plans = []
     graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
     router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
-                   "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}"]
+                   "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
+                   "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]
     # in flight, the router re-tasks the swarm at the clock's checkpoints: for a mission with
     # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
     in_flight = bool(mission.in_flight_features()) or "adaptive" in doc or chaos is not None

@@ -2,9 +2,15 @@
 
 Subscribes raw (the bytes go to the bag untouched) to each topic of the mission as it appears
 in the graph, with the QoS its publishers offer; embeds every message definition so that
-Foxglove and rosbags decode swarm_msgs; adds 3-D markers for the planned routes
-(/mission/markers) and the UAVs (/swarm/markers) beside the terrain server's terrain and
-threat markers and /tf_static. Closes a chunk every flush_period_s, so a recorder killed
+Foxglove and rosbags decode swarm_msgs. Log times are sim time, as `ros2 bag record
+--use-sim-time` records them: a state at its tick's time, a tick, ack or /clock at its own,
+anything else at the latest tick's (0 before the mission starts), so the bag plays at the
+mission's own pace. Adds 3-D markers for the planned routes (/mission/markers) and for the
+UAVs (/swarm/markers, every marker_period_s of sim time, from the states of that tick), and
+on a georeferenced terrain each sub-swarm's position as sensor_msgs/NavSatFix
+(/swarm/subswarm_<k>/fix, same ticks) and the routes, targets and threat rings as
+foxglove_msgs/GeoJSON (/mission/geojson) for Foxglove's Map panel, beside the terrain
+server's terrain and threat markers and /tf_static. Closes a chunk every flush_period_s, so a recorder killed
 with SIGKILL loses at most that much (`reindex BAG` closes such a bag). Checks that every
 UAV's states arrive tick after tick (state_gaps), fetches one that never came again from its
 writer's latched history, and counts what stays missing. Ends by itself after the sim
@@ -26,8 +32,11 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
+from builtin_interfaces.msg import Time
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Float64
-from swarm_msgs.msg import MissionPlan, MissionResult, Rollback, TargetOutcome, Tick, UavLost, UavState, Waypoint
+from swarm_msgs.msg import (MissionPlan, MissionResult, Rollback, TargetOutcome, Tick, TickAck, UavLost, UavState,
+                            Waypoint)
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
 from uav_agent import state_codec
 from uav_agent.ros_io import state_record, state_topic
@@ -35,6 +44,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
+from .map_view import MapView
 from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line, revision_of_plan
 from .state_gaps import StateGaps
 
@@ -49,7 +59,7 @@ PARAMETERS = {
     "mission_name": ("mission", "mission name, part of the bag name and its metadata"),
     "topics": (TOPICS, "topic name patterns to record (fnmatch)"),
     "flush_period_s": (1.0, "close an MCAP chunk at least this often, seconds"),
-    "marker_period_s": (1.0, "publish UAV markers into the bag this often, seconds"),
+    "marker_period_s": (2.0, "write UAV markers and sub-swarm fixes into the bag every this many seconds of sim time"),
     "formation_file": ("", "formation parameter file to embed in the bag's metadata"),
     "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
     "target_radius_m": (TARGET_RADIUS_M, "a target is reached when a UAV of its sub-swarm passes this near, metres"),
@@ -105,7 +115,6 @@ class Recorder(Node):
         self.connections = {}
         self.subscriptions_by_topic = {}
         self.counts = {}
-        self.latest_state = {}
         self.ended_at = None
         self.last_message = time.monotonic()
         self.closed = False
@@ -114,8 +123,16 @@ class Recorder(Node):
         self.accounting = None          # from the plan on: the mission's outcome, state by state
         self.tot = ((), math.nan)       # the plan's time on target (targets, time)
         self.step_s = None
+        if p["formation_file"]:         # the step, for states that come before the first tick
+            from uav_agent.formation import load_formation
+            self.step_s = load_formation(p["formation_file"]).simTimeInterval
+        self.sim_now_ns = 0             # the latest tick's sim time: the log time of untimed messages
+        self.marker_period_s = p["marker_period_s"]
+        self.marker_states = {}         # marker tick -> {uav: (epoch, raw state)}: the states drawn
+        self.latest_states = {}         # uav -> (tick, epoch, raw state): the last marker, at the last tick
+        self.lost_uavs = set()          # declared lost (/swarm/lost): not drawn at the last tick
+        self.map_view = None            # from a georeferenced plan on: fixes and GeoJSON for the Map panel
         self.last_tick = 0
-        self.gone = set()               # UAVs finished or lost (Tick.removed, /swarm/lost): no marker
         self.gaps = StateGaps()         # states that never arrived, and those fetched again
         self.repairs = {}               # uav -> Repair (its second reader, while states are wanted)
         # /mission/result is this node's own: written into the bag directly, not recorded back
@@ -124,7 +141,6 @@ class Recorder(Node):
         for topic, msg_class, offered in PROTOCOL_TOPICS:
             self._record(topic, msg_class, offered)
         self.create_timer(0.5, self.discover)
-        self.create_timer(p["marker_period_s"], self.write_uav_markers)
         self.create_timer(self.flush_period, self.flush)
         self.discover()
         self.get_logger().info(f"recording to {self.path}")
@@ -165,41 +181,58 @@ class Recorder(Node):
         self.subscriptions_by_topic[topic] = self.create_subscription(
             msg_class, topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
 
+    def _sim_ns(self, tick) -> int:
+        return state_codec.stamp_ns(tick, self.step_s) if self.step_s else 0
+
     def on_message(self, topic, data):
         if self.closed:
             return
         self.last_message = time.monotonic()
-        self._write(topic, data)
         if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
-            self.latest_state[topic] = data
             uav, tick, epoch = self._account(data)
+            self._write(topic, data, self._sim_ns(tick))
+            self._keep_for_markers(uav, tick, epoch, data)
             self.gaps.observe(uav, tick, epoch)
             if self.gaps.missing(uav) and uav not in self.repairs:
                 self._repair(uav, topic)
-        elif topic == "/mission/plan":
-            plan = deserialize_message(data, MissionPlan)
-            self.accounting = Accounting(plan_routes(plan), self.target_radius)
-            self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
-            self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
-        elif topic == "/mission/revisions" and self.accounting is not None:
-            revision = deserialize_message(data, MissionPlan)
-            self.accounting.revise(*revision_of_plan(revision))
-            self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
-        elif topic == "/swarm/lost":
-            lost = deserialize_message(data, UavLost).uav_id
-            self.gone.add(lost)
-            if self.accounting is not None:
-                self.accounting.declare_lost(lost)
-        elif topic == "/swarm/tick":
+            return
+        if topic == "/swarm/tick":
             tick = deserialize_message(data, Tick)
             self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
-            self.gone.update(tick.removed)
+            self.sim_now_ns = max(self.sim_now_ns, self._sim_ns(tick.tick))
+            self._write(topic, data, self._sim_ns(tick.tick))
             self.gaps.tick(tick.tick, tick.epoch)
             for uav in self.gaps.uavs_missing():
                 if uav not in self.repairs:
                     self._repair(uav, state_topic(uav))
             if tick.window == 0:
                 self.ended_at = time.monotonic()
+            return
+        if topic == "/swarm/ack":
+            self._write(topic, data, self._sim_ns(deserialize_message(data, TickAck).tick))
+            return
+        if topic == "/clock":
+            clock = deserialize_message(data, Clock).clock
+            self._write(topic, data, clock.sec * 10 ** 9 + clock.nanosec)
+            return
+        self._write(topic, data, self.sim_now_ns)
+        if topic == "/mission/plan":
+            plan = deserialize_message(data, MissionPlan)
+            self.accounting = Accounting(plan_routes(plan), self.target_radius)
+            self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
+            self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
+            self.map_view = MapView.of_plan(plan)
+            self._write_geojson(plan)
+        elif topic == "/mission/revisions" and self.accounting is not None:
+            revision = deserialize_message(data, MissionPlan)
+            self.accounting.revise(*revision_of_plan(revision))
+            self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
+            self._write_geojson(revision)
+        elif topic == "/swarm/lost":
+            lost = deserialize_message(data, UavLost).uav_id
+            self.lost_uavs.add(lost)
+            if self.accounting is not None:
+                self.accounting.declare_lost(lost)
 
     def _account(self, data):
         uav, tick, epoch, x, y, _, _, subswarm, _, mode = state_record(data)
@@ -225,8 +258,9 @@ class Recorder(Node):
             repair.lowest = tick if repair.lowest < 0 else min(repair.lowest, tick)
             repair.highest = max(repair.highest, tick)
         if self.gaps.fill(uav, tick, epoch):
-            self._write(repair.topic if repair else state_topic(uav), data)
+            self._write(repair.topic if repair else state_topic(uav), data, self._sim_ns(tick))
             self._account(data)
+            self._keep_for_markers(uav, tick, epoch, data)
 
     def check_repairs(self):
         now = time.monotonic()
@@ -257,32 +291,63 @@ class Recorder(Node):
         stamp = state_codec.stamp_ns(self.last_tick, self.step_s)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10 ** 9)
         self.result_pub.publish(msg)
-        self._write_synthetic("/mission/result", msg, latched=True, msgtype="swarm_msgs/msg/MissionResult")
+        self._write_synthetic("/mission/result", msg, latched=True, msgtype="swarm_msgs/msg/MissionResult",
+                              stamp=stamp)
         self.get_logger().info(f"mission result: {result_line(result)}")
 
-    def _write(self, topic, data, stamp=None):
-        write_fast(self.writer, self.connections[topic], stamp or time.time_ns(), data)
+    def _write(self, topic, data, stamp):
+        write_fast(self.writer, self.connections[topic], int(stamp), data)
         self.counts[topic] = self.counts.get(topic, 0) + 1
 
-    def _write_synthetic(self, topic, msg, latched=False, msgtype="visualization_msgs/msg/MarkerArray"):
+    def _write_synthetic(self, topic, msg, latched=False, msgtype="visualization_msgs/msg/MarkerArray", stamp=None):
         if topic not in self.connections:
             qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.connections[topic] = self.writer.add_connection(
                 topic, msgtype, typestore=self.store,
                 offered_qos_profiles=[bag_qos(qos)])
-        self._write(topic, serialize_message(msg))
+        self._write(topic, serialize_message(msg), self.sim_now_ns if stamp is None else stamp)
+
+    def _write_geojson(self, plan):
+        if self.map_view is not None:
+            self._write_synthetic("/mission/geojson", self.map_view.geojson(plan), latched=True,
+                                  msgtype="foxglove_msgs/msg/GeoJSON")
+
+    def _keep_for_markers(self, uav, tick, epoch, data):
+        """Keep a state of a marker tick (every marker_period_s of sim time), the latest epoch's."""
+        if (tick, epoch) >= self.latest_states.get(uav, (-1, -1, b""))[:2]:
+            self.latest_states[uav] = (tick, epoch, bytes(data))
+        if not self.step_s:
+            return
+        every = max(1, int(round(self.marker_period_s / self.step_s)))
+        if tick % every == 0:
+            kept = self.marker_states.setdefault(tick, {})
+            if uav not in kept or epoch >= kept[uav][0]:
+                kept[uav] = (epoch, bytes(data))
 
     def write_uav_markers(self):
-        if self.closed or not self.latest_state:
-            return
-        states = [deserialize_message(d, UavState) for d in self.latest_state.values()]
-        flying = [s for s in states if s.uav_id not in self.gone]
-        stamp = max((s.header.stamp for s in states), key=lambda t: (t.sec, t.nanosec))
-        self._write_synthetic("/swarm/markers", uav_markers(flying, stamp))
-        if flying:
-            size = Float64(data=sum(len(s.neighbours) for s in flying) / len(flying))
-            self._write_synthetic("/swarm/neighbourhood_size", size, msgtype="std_msgs/msg/Float64")
+        """/swarm/markers (and the neighbourhood size, and on a map each sub-swarm's fix) at
+        every marker tick, from the states of that tick, at its sim time; and at the last tick,
+        from each UAV's last state, so that no UAV home or lost stays drawn."""
+        frames = {tick: [d for _, d in kept.values()] for tick, kept in self.marker_states.items()}
+        if self.latest_states and self.last_tick not in frames:
+            frames[self.last_tick] = [d for u, (_, _, d) in self.latest_states.items() if u not in self.lost_uavs]
+        for tick in sorted(frames):
+            states = [deserialize_message(d, UavState) for d in frames[tick]]
+            flying = [s for s in states if s.mode not in (UavState.MODE_FINISHED, UavState.MODE_LOST)]
+            if not states:
+                continue
+            stamp_ns = self._sim_ns(tick)
+            stamp = Time(sec=stamp_ns // 10 ** 9, nanosec=stamp_ns % 10 ** 9)
+            self._write_synthetic("/swarm/markers", uav_markers(flying, stamp), stamp=stamp_ns)
+            if flying:
+                size = Float64(data=sum(len(s.neighbours) for s in flying) / len(flying))
+                self._write_synthetic("/swarm/neighbourhood_size", size, msgtype="std_msgs/msg/Float64", stamp=stamp_ns)
+            if self.map_view is not None:
+                for sub, fix in self.map_view.fixes(flying, stamp):
+                    self._write_synthetic(f"/swarm/subswarm_{sub}/fix", fix, msgtype="sensor_msgs/msg/NavSatFix",
+                                          stamp=stamp_ns)
+        self.marker_states = {}
 
     def flush(self):
         if self.closed:

@@ -465,6 +465,20 @@ def read_result(bag_path):
     return None
 
 
+def _target_positions(plan) -> dict:
+    """target id -> its position as the mission gives it: lat, lon on a georeferenced terrain
+    (terrain_server.geo), map metres on a synthetic one."""
+    if plan is None or not plan.targets:
+        return {}
+    from terrain_server.geo import MapFrame
+    frame = MapFrame.of(plan.grid)
+    xy = np.array([(t.x, t.y) for t in plan.targets], float)
+    if frame is None:
+        return {t: f"({x:.0f}, {y:.0f}) m" for t, (x, y) in enumerate(xy)}
+    lon, lat = frame.to_lonlat(xy[:, 0], xy[:, 1])
+    return {t: f"{a:.6f}, {b:.6f}" for t, (b, a) in enumerate(zip(lon, lat))}
+
+
 def write_report(bag_path) -> str:
     import matplotlib
     matplotlib.use("Agg")
@@ -533,12 +547,14 @@ def write_report(bag_path) -> str:
     if result:
         rows.insert(1, ("Result", result_line(result)))
 
+    where = _target_positions(rec.plan)
+
     def cells(t, a):
         def seconds(value):
             return "-" if not math.isfinite(value) else f"{value:.0f} s"
         closest = "-" if not math.isfinite(a["closest_m"]) else f"{a['closest_m']:.0f} m"
         verdict = "yes" if a["reached"] else (f"dropped: {a['dropped']}" if a.get("dropped") else "NOT REACHED")
-        values = (t, a["subswarm_id"], verdict, seconds(a["first_s"]),
+        values = (t, where.get(t, "-"), a["subswarm_id"], verdict, seconds(a["first_s"]),
                   seconds(a["last_s"]), a["uavs"], closest)
         return "<tr>" + "".join(f"<td>{v}</td>" for v in values) + "</tr>"
     target_rows = "".join(cells(t, a) for t, a in sorted(reached.items()))
@@ -568,7 +584,7 @@ def write_report(bag_path) -> str:
             + "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
             + "</table><h2>Targets</h2><p>Reached: a UAV of its sub-swarm passed within "
             + f"{result.get('target_radius_m', TARGET_RADIUS_M):.0f} m (horizontally)."
-            + "</p><table><tr><th>target</th><th>sub-swarm</th><th>reached</th><th>first UAV</th>"
+            + "</p><table><tr><th>target</th><th>position</th><th>sub-swarm</th><th>reached</th><th>first UAV</th>"
             "<th>last UAV</th><th>UAVs within</th><th>closest pass</th></tr>"
             + target_rows + "</table>" + revisions
             + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)

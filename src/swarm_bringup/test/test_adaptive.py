@@ -52,7 +52,7 @@ def test_the_survivors_take_over_what_their_capacity_allows(flights):
 
 @pytest.mark.parametrize("changes, message", [
     (dict(targets=[{"x": 30000.0, "y": 30000.0}, {"x": 500000.0, "y": 30000.0, "hidden": True}]),
-     r"targets\[1\] \(500000, 30000\) m is off the map"),
+     r"targets\[1\]: \(500000, 30000\) m is outside the map"),
     (dict(vehicles={"capacity": 5, "endurance_s": 100.0}), "vehicles.endurance_s 100 s"),
 ])
 def test_bad_adaptive_missions_are_refused_before_take_off(tmp_path, changes, message):

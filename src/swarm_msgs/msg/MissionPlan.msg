@@ -2,7 +2,8 @@
 std_msgs/Header header              # frame_id = "map"
 string mission_name                 # from the mission YAML
 string terrain_hash                 # content hash of the terrain and threat layers used
-GridInfo grid                       # planning grid
+GridInfo grid                       # planning grid (its CRS places the map frame on the Earth)
+Threat[] threats                    # the threat lay-down the plan was made against (the terrain server's)
 geometry_msgs/Point depot           # ENU metres, where every sub-swarm starts and returns
 geometry_msgs/Point[] targets       # ENU metres, indexed by target id
 Route[] routes                      # one per sub-swarm

@@ -49,19 +49,6 @@ def build_terrain(s: TerrainSettings) -> Terrain:
     return load_dem(os.path.expanduser(s.source), s.cell_size)
 
 
-def lonlat_converter(terrain: Terrain):
-    """lon/lat degrees -> map metres for a georeferenced terrain, else None."""
-    grid = terrain.grid
-    if grid.crs == "local":
-        return None
-    from rasterio.warp import transform
-
-    def convert(lon, lat):
-        xs, ys = transform("EPSG:4326", grid.crs, [lon], [lat])
-        return xs[0] - grid.crs_origin_x, ys[0] - grid.crs_origin_y
-    return convert
-
-
 def load_threats(path: str, terrain: Terrain):
     if not path:
         return []
@@ -74,5 +61,4 @@ def load_threats(path: str, terrain: Terrain):
         raise TerrainInputError(f"threats_file: {path} is not valid YAML ({exc})") from None
     if not isinstance(doc, dict) or "threats" not in doc:
         raise TerrainInputError(f"threats_file: {path} needs a top-level 'threats:' list")
-    return parse_threats(doc["threats"], terrain.grid, where=f"{path}: threats",
-                         lonlat_to_map=lonlat_converter(terrain))
+    return parse_threats(doc["threats"], terrain.grid, where=f"{path}: threats")

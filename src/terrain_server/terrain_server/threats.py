@@ -4,6 +4,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .errors import TerrainInputError
+from .geo import POSITION_KEYS, MapFrame, position_of
 from .grid import Grid
 
 
@@ -24,15 +25,16 @@ class Threat:
 REQUIRED = ("antenna_height", "detect_radius", "kill_radius", "lethality")
 
 
-def parse_threats(entries, grid: Grid, where: str = "threats", lonlat_to_map=None):
-    """Build threats from a list of dicts: name, x/y (map metres) or lat/lon (degrees),
-    antenna_height, detect_radius, kill_radius (metres), lethality. Raises
-    TerrainInputError naming the entry and field at fault."""
+def parse_threats(entries, grid: Grid, where: str = "threats"):
+    """Build threats from a list of dicts: name, x/y (map metres) or lat/lon (WGS84 degrees,
+    on a georeferenced grid), antenna_height, detect_radius, kill_radius (metres), lethality.
+    Raises TerrainInputError naming the entry and field at fault."""
     if entries is None:
         return []
     if not isinstance(entries, list):
         raise TerrainInputError(f"{where}: expected a list of threats, got {type(entries).__name__}")
     threats = []
+    frame = MapFrame.of(grid)
     for i, entry in enumerate(entries):
         label = f"{where}[{i}]"
         if not isinstance(entry, dict):
@@ -44,14 +46,6 @@ def parse_threats(entries, grid: Grid, where: str = "threats", lonlat_to_map=Non
             if key not in entry:
                 raise TerrainInputError(f"{label}: missing '{key}'")
             values[key] = _number(entry[key], f"{label}.{key}")
-        if "x" in entry and "y" in entry:
-            x, y = _number(entry["x"], f"{label}.x"), _number(entry["y"], f"{label}.y")
-        elif "lat" in entry and "lon" in entry:
-            if lonlat_to_map is None:
-                raise TerrainInputError(f"{label}: lat/lon given but the terrain has no geographic CRS; use x/y")
-            x, y = lonlat_to_map(_number(entry["lon"], f"{label}.lon"), _number(entry["lat"], f"{label}.lat"))
-        else:
-            raise TerrainInputError(f"{label}: needs a position, x and y (metres) or lat and lon (degrees)")
         if values["detect_radius"] <= 0:
             raise TerrainInputError(f"{label}.detect_radius: must be > 0 m, got {values['detect_radius']}")
         if values["kill_radius"] <= 0:
@@ -63,11 +57,7 @@ def parse_threats(entries, grid: Grid, where: str = "threats", lonlat_to_map=Non
             raise TerrainInputError(f"{label}.antenna_height: must be >= 0 m, got {values['antenna_height']}")
         if not 0.0 <= values["lethality"] <= 1.0:
             raise TerrainInputError(f"{label}.lethality: must be in [0, 1], got {values['lethality']}")
-        if not bool(grid.contains(x, y)):
-            raise TerrainInputError(
-                f"{label}: position ({x:.0f}, {y:.0f}) m is outside the map "
-                f"[{grid.origin_x:.0f}, {grid.origin_x + grid.width:.0f}] x "
-                f"[{grid.origin_y:.0f}, {grid.origin_y + grid.height:.0f}] m")
+        x, y = position_of({k: entry[k] for k in POSITION_KEYS if k in entry}, label, frame, grid)
         threats.append(Threat(name=name, x=x, y=y, **values))
     names = [t.name for t in threats]
     if len(set(names)) != len(names):
