@@ -128,7 +128,7 @@ def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
     try:
         assert recorder.wait_for_log("recording to", 30.0)
         player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
-                                 "--rate", "100", "--delay", "3"], env=env, capture_output=True,
+                                 "--rate", "400", "--delay", "3"], env=env, capture_output=True,
                                 text=True, timeout=300)
         assert player.returncode == 0, player.stderr
         assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()

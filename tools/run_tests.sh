@@ -12,6 +12,6 @@ ruff check . || status=1
 colcon --log-base log test --executor sequential --event-handlers console_direct- console_cohesion+ \
   --pytest-args -q -p no:cacheprovider || status=1
 colcon test-result --verbose --test-result-base build || status=1
-# the two-host test (network namespaces, root) runs in `make test-faults` only
-SWARM_FUZZ_SCALE=${SWARM_FUZZ_SCALE:-0.2} python -m pytest -q -p no:cacheprovider -m "not netns" test/ || status=1
+# the two-host tests (network namespaces, root) and the soak run in `make test-faults` only
+SWARM_FUZZ_SCALE=${SWARM_FUZZ_SCALE:-0.2} python -m pytest -q -p no:cacheprovider -m "not netns and not long" test/ || status=1
 exit $status

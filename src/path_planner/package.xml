@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
+  <exec_depend>sim_clock</exec_depend>
   <exec_depend>terrain_server</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

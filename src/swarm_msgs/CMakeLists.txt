@@ -29,6 +29,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TripletSolution.msg"
   "msg/Checkpoint.msg"
   "msg/CheckpointRequest.msg"
+  "msg/ProcessStatus.msg"
   "srv/GetTerrain.srv"
   "srv/QueryVisibility.srv"
   "action/PlanTriplet.action"

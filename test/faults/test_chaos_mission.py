@@ -13,6 +13,7 @@ import sys
 import pytest
 import yaml
 
+from sim_clock.status import EXIT_INCOMPLETE
 from swarm_bringup.bag import open_reader
 from uav_agent.ros_io import state_record
 
@@ -53,7 +54,7 @@ def chaos_run(tmp_path_factory):
 def test_the_chaos_mission_finishes_and_says_what_it_lost(chaos_run):
     proc, bag = chaos_run["proc"], chaos_run["bag"]
     out = proc.stdout + proc.stderr
-    assert proc.returncode == 3, out[-4000:]                      # it flew; its result is INCOMPLETE
+    assert proc.returncode == EXIT_INCOMPLETE, out[-4000:]        # it flew; its result is INCOMPLETE
     assert bag and os.path.exists(os.path.join(bag, "report", "report.html")), out[-3000:]
     stages = json.load(open(os.path.join(bag, "stages.json")))
     injected = stages["chaos"]["injected"]

@@ -119,6 +119,11 @@ def test_killed_planner_changes_nothing_in_the_plan(tmp_path, clean):
     assert abs(faulty.total_cost - clean.total_cost) < 1e-6
     served = sorted(t for r in faulty.routes for t in r.target_ids)
     assert served == list(range(6))                 # zero lost triplets: every target planned
+    assert all(len(r.target_ids) <= 3 for r in faulty.routes) and len(faulty.routes) <= 3   # the fleet
+    assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in faulty.routes)
+    assert abs(faulty.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
+    assert "generation 3/3" in log and "prefetched=" in log
+    assert os.listdir(tmp_path / "fault" / "triplets")                      # cache persisted
 
 
 def test_terrain_server_restarted_mid_plan(tmp_path, clean):

@@ -2,17 +2,20 @@
 in-process, as a mission service would). After each: every process it started is gone, no
 Fast DDS shared-memory segment it made is left in /dev/shm, no participant is left on its
 domain, and its bag reads with rosbags and the mcap library; the launcher process's resident
-memory grows by at most 10 % from the 2nd mission to the last. `make test-faults` flies 20,
-`make test` 3."""
+memory grows by at most 10 % from the 2nd mission to the last. `make test-faults` flies 20
+(3 with SWARM_FUZZ_SCALE below 1); `make test` leaves it out (marker `long`)."""
 import os
 import re
 import signal
 import time
 
+import pytest
 import yaml
 
 from swarm_bringup.bag import open_reader
 from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, release_domain, shared_memory_mapped
+
+pytestmark = pytest.mark.long
 
 SCALE = float(os.environ.get("SWARM_FUZZ_SCALE", "1"))
 MISSIONS = 20 if SCALE >= 1.0 else 3

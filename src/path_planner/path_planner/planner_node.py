@@ -19,7 +19,8 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.qos import ANNOUNCE_QOS
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletSolution
 from terrain_server.client import fetch_terrain
@@ -30,8 +31,6 @@ from .planner import plan_triplet
 from .problem import PlanningError
 from .ros_convert import fill_result, goal_problem, surface_from_response
 
-ANNOUNCE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 class PlannerNode(Node):
     def __init__(self):
@@ -47,6 +46,7 @@ class PlannerNode(Node):
         self._warm_up()
         self.busy = threading.Lock()
         self.goals_done = 0
+        self.jobs_done = 0
         group = ReentrantCallbackGroup()
         self.announce_pub = self.create_publisher(PlannerAnnounce, "/planner_pool/announce", ANNOUNCE_QOS)
         self.action_name = f"{self.get_fully_qualified_name()}/plan_triplet"
@@ -89,7 +89,7 @@ class PlannerNode(Node):
                               terrain_hash=self.surface.content_hash, settings_hash=self.settings_hash,
                               turn_limit=self.vehicle.turn_limit, min_leg_m=self.vehicle.min_leg,
                               host=socket.gethostname(),
-                              goals_done=self.goals_done)
+                              goals_done=self.goals_done, jobs_done=self.jobs_done)
         msg.stamp = self.get_clock().now().to_msg()
         self.announce_pub.publish(msg)
 
@@ -165,11 +165,14 @@ class PlannerNode(Node):
         return result
 
     def _log_solved(self, job_id, answer, triplet):
+        """Log a solved job and announce the count (the launcher's chaos waits on it)."""
         if triplet.infeasible_dropped:
             self.get_logger().error(f"job {job_id or '-'}: {triplet.infeasible_dropped} archived paths "
                                     "broke the turn or leg rules and were left out (a planner bug)")
         self.get_logger().info(f"job {job_id or '-'}: {len(answer.waypoints)} waypoints, cost "
                                f"{triplet.cost:.0f} risk {triplet.risk:.0f} in {triplet.solve_time_s * 1e3:.0f} ms")
+        self.jobs_done += 1
+        self.announce(PlannerAnnounce.STATE_BUSY)
 
     def execute(self, goal_handle):
         goal = goal_handle.request
@@ -221,7 +224,7 @@ def main(args=None):
     except (PlanningError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"planner: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
     try:

@@ -13,7 +13,6 @@ import time
 import numpy as np
 from geometry_msgs.msg import Point
 from sim_clock.qos import EVENT_QOS
-from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
@@ -25,6 +24,7 @@ from uav_agent.ros_io import elevation_from_response, routes_from_plan
 from uav_agent.swarm import build_swarm
 
 from path_planner.problem import PlanningError
+from .goals import triplet_goal
 from .inflight import InFlight
 from .mission import MissionError
 from .monitor import Monitor, World
@@ -137,11 +137,7 @@ class InFlightRouter:
 
     def _solve(self, jobs):
         """TripletPaths' solve through the planner pool."""
-        w = self.node.mission.weights
-        goals = {key: PlanTriplet.Goal(start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
-                                       alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
-                                       lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0), seed=seed,
-                                       job_id=str(key), feedback_period=10, omit_pareto=True)
+        goals = {key: triplet_goal(a, b, c, self.node.mission.weights, seed, key)
                  for key, (a, b, c, seed) in jobs.items()}
         results, errors = self.node.pool.solve(goals)
         out = {key: ([(p.x, p.y) for p in r.waypoints], int(r.mid_index)) for key, r in results.items()}

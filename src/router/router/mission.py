@@ -6,6 +6,7 @@ import math
 import numpy as np
 import yaml
 
+from path_planner.problem import PlanningError, Weights
 from terrain_server.geo import POSITION_KEYS, WGS84, GeoError, MapFrame, position_of
 
 from .mission_geojson import SOURCE_KEY, mission_from_geojson
@@ -23,7 +24,7 @@ class Mission:
     demand: np.ndarray           # (n + 1,), demand[0] = 0 (the depot)
     capacity: int
     subswarm_uavs: list
-    weights: dict
+    weights: Weights             # the mission's, the rest Weights' defaults
     router: dict = field(default_factory=dict)
     target_radius_m: float = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
     tot_targets: tuple = ()          # time on target (thesis 7.2): these targets' sub-swarms are timed
@@ -215,14 +216,7 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     duration = (doc.get("simulation") or {}).get("duration_s", 3600.0) if isinstance(doc.get("simulation"), dict) \
         else 3600.0
     duration = _num(duration, f"{where}: simulation.duration_s")
-    weights = doc.get("weights", {})
-    if not isinstance(weights, dict):
-        raise MissionError(f"{where}: weights: expected a mapping")
-    for k, v in weights.items():
-        if k not in ("alpha", "beta", "delta", "lambda_kill", "omega"):
-            raise MissionError(f"{where}: weights.{k}: unknown weight")
-        if _num(v, f"{where}: weights.{k}") < 0:
-            raise MissionError(f"{where}: weights.{k}: must be >= 0")
+    weights = _weights(doc.get("weights"), where)
     router = doc.get("router") or {}
     if not isinstance(router, dict):
         raise MissionError(f"{where}: router: expected a mapping of population, generations, seed, turn_moves")
@@ -241,7 +235,7 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     adaptive = _adaptive(doc.get("adaptive"), where)
     events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   {k: float(v) for k, v in weights.items()}, dict(router), float(radius), tot_targets, tot_time,
+                   weights, dict(router), float(radius), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
                    hidden_threats, adaptive, events)
 
@@ -259,6 +253,26 @@ def mission_threats(mission: Mission, grid, terrain_threats) -> list:
     if clash:
         raise MissionError(f"mission {mission.name}: threats: {clash} already named by the terrain's threats")
     return own
+
+
+def _weights(section, where) -> Weights:
+    """The mission's weights: each one it gives, the rest Weights' defaults (the one rule,
+    whoever plans: the router node, router.offline, the batch engine)."""
+    if section is None:
+        section = {}
+    if not isinstance(section, dict):
+        raise MissionError(f"{where}: weights: expected a mapping of {', '.join(Weights.__dataclass_fields__)}")
+    for k, v in section.items():
+        if k not in Weights.__dataclass_fields__:
+            raise MissionError(f"{where}: weights.{k}: unknown weight (known: {', '.join(Weights.__dataclass_fields__)})")
+        if _num(v, f"{where}: weights.{k}") < 0:
+            raise MissionError(f"{where}: weights.{k}: must be >= 0")
+    weights = Weights(**{k: float(v) for k, v in section.items()})
+    try:
+        weights.validate()
+    except PlanningError as exc:
+        raise MissionError(f"{where}: {exc}") from None
+    return weights
 
 
 def _list(section, name, where):

@@ -3,7 +3,7 @@ by the planner core, by the node's own rules (goal seeds, the fleet, unplannable
 joints, plan assembly). For benchmarks and tests that need the plan of a mission without
 starting the graph."""
 from path_planner.planner import plan_triplet
-from path_planner.problem import PlanningError, Weights
+from path_planner.problem import PlanningError
 
 from .cvrplib import rounded_distances
 from .gvr import Gvr, GvrSettings
@@ -36,7 +36,7 @@ def route_mission(mission, surface, grid, planner_settings, vehicle):
     points = mission.points
     seed = int(mission.router.get("seed", 1))
     cache = TripletCache("", {})
-    buy = triplet_buyer(surface, points, Weights(**mission.weights), vehicle, planner_settings, seed, cache)
+    buy = triplet_buyer(surface, points, mission.weights, vehicle, planner_settings, seed, cache)
     gvr = Gvr(rounded_distances(points), mission.demand, mission.capacity,
               GvrSettings(population=int(mission.router.get("population", 12))), seed=seed, **mission.fleet)
     rule = JointRule(grid, vehicle.turn_limit, vehicle.min_leg)

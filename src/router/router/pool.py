@@ -13,14 +13,12 @@ import time
 
 import rclpy
 from rclpy.action import ActionClient
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from swarm_msgs.action import PlanTriplets
+from sim_clock.qos import ANNOUNCE_QOS
 from swarm_msgs.msg import PlannerAnnounce, TripletJob
 
 from .dispatch import Dispatcher, Outcome, Slot, Stats, guided_batches
 
-ANNOUNCE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 @dataclass

@@ -5,6 +5,7 @@ It reads a mission (config/missions/*.yaml), finds the planners on /planner_pool
 runs the GA, buying every generation's missing triplets at once (figure 3.18: one goal per
 planner, the next to whichever finishes first; goals of a planner that dies or times out
 go to another), persists the triplet cache, and latches the plan."""
+from dataclasses import asdict
 import sys
 import time
 
@@ -16,9 +17,9 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_msgs.action import PlanTriplet
 from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
+from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.qos import LATCHED_QOS
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 from terrain_server.grid import Grid
@@ -26,6 +27,7 @@ from terrain_server.grid import Grid
 from .cvrplib import rounded_distances
 from uav_agent.formation import SwarmInputError
 
+from .goals import triplet_goal
 from .gvr import Gvr, GvrSettings
 from .in_flight_node import InFlightRouter
 from .joints import JointRule
@@ -36,7 +38,6 @@ from .plan import (assemble_plan, cache_key_material, goal_seed, joints_check, p
                    unplannable_entry)
 from .triplets import TripletCache
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 PARAMETERS = {
     "mission_file": ("config/missions/default.yaml", "mission YAML"),
@@ -65,7 +66,7 @@ class RouterNode(Node):
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
         check_mission(self.p["mission_file"])      # refused at once; placed on the terrain's grid in load()
-        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED)
+        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED_QOS)
         if self.p["max_batch"] < 1:
             raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
         self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])
@@ -102,7 +103,7 @@ class RouterNode(Node):
         terrain_hash = identity[0]
         planner = next(iter(self.pool.planners.values()))      # the joints are checked for the pool's vehicle
         self.joint_rule = JointRule(self.grid, planner.turn_limit, planner.min_leg_m)
-        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, m.weights, m.points, self.seed))
+        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, asdict(m.weights), m.points, self.seed))
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
                  f"{len(self.cache.entries)} triplets cached")
         points = m.points
@@ -128,15 +129,8 @@ class RouterNode(Node):
         return plan
 
     def _goal(self, key):
-        pts = self.mission.points
-        w = self.mission.weights
-        a, b, c = (pts[i] for i in key)
-        return PlanTriplet.Goal(
-            start=Point(x=a[0], y=a[1]), mid=Point(x=b[0], y=b[1]), end=Point(x=c[0], y=c[1]),
-            alpha=w.get("alpha", 0.0), beta=w.get("beta", 0.0), delta=w.get("delta", 0.0),
-            lambda_kill=w.get("lambda_kill", 0.0), omega=w.get("omega", 0.0),
-            seed=goal_seed(self.seed, key),
-            job_id=str(key), feedback_period=10, omit_pareto=True)
+        a, b, c = (self.mission.points[i] for i in key)
+        return triplet_goal(a, b, c, self.mission.weights, goal_seed(self.seed, key), key)
 
     def _next_prefetch(self):
         """A prefetch job for an idle planner (plan.prefetch_key), or None."""
@@ -205,7 +199,7 @@ def main(args=None):
     except (MissionError, SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"router: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
         return

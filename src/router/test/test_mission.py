@@ -98,3 +98,22 @@ def test_an_adaptive_mission_loads(tmp_path):
     assert m.adaptive.attrition and m.adaptive.sensor_range_m == 900.0 and m.adaptive.replan
     assert [e.kind for e in m.events] == ["lose_subswarm", "lose_uavs"] and m.events[1].uavs == (1, 3)
     assert m.hidden_threats == ("popup",) and "hidden" not in m.threats[0]
+
+
+def test_weights_the_mission_leaves_out_take_the_one_default_in_the_node_and_offline(tmp_path):
+    """One rule for missing weights: the router node's goals (router.goals) and router.offline
+    (which plans with mission.weights itself) optimise the same objective."""
+    from dataclasses import asdict
+    from path_planner.problem import Weights
+    from router.goals import triplet_goal
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD + "weights: {delta: 500.0}\n")
+    m = load_mission(path)
+    assert m.weights == Weights(delta=500.0) and m.weights.alpha == Weights().alpha > 0
+    goal = triplet_goal((0, 0), (1000, 1000), (0, 0), m.weights, 1, (0, 1, 0))
+    assert {k: getattr(goal, k) for k in asdict(m.weights)} == asdict(m.weights)
+    path.write_text(GOOD)
+    assert load_mission(path).weights == Weights()
+    path.write_text(GOOD + "weights: {alpha: 0, beta: 0, delta: 0, lambda_kill: 0, omega: 0}\n")
+    with pytest.raises(MissionError, match="at least one weight must be > 0"):
+        load_mission(path)

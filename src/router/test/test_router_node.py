@@ -1,12 +1,10 @@
-"""The router buys triplets from two real planner processes and still finishes, with every
-target in the plan once, when one planner is killed (SIGKILL) mid-run."""
+"""The router node with real planner processes: a pool whose planners disagree is refused.
+(A planner killed mid-plan, with the plan checked against a fault-free one, is
+test/faults/test_planner_killed.py.)"""
 import os
 import textwrap
 
-import rclpy
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
-from swarm_msgs.msg import MissionPlan
+from swarm_processes import NodeProcess, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TERRAIN = """
@@ -55,51 +53,6 @@ def start_router(tmp_path, env):
     return NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
                                             "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
                        env=env, log_path=str(tmp_path / "router.log"))
-
-
-def test_plan_completes_when_a_planner_is_killed(tmp_path):
-    env = isolated_ros_env()
-    procs = start_pool(tmp_path, env)
-    with in_ros_env(env):
-        rclpy.init()
-        node = rclpy.create_node("router_test")
-        router = None
-        try:
-            for p in procs[1:]:
-                assert p.wait_for_log("ready:", timeout=300), p.log_text()
-            router = start_router(tmp_path, env)
-            for _ in range(3000):                           # until planner_1 has solved a goal
-                if "job " in procs[2].log_text() or not router.alive():
-                    break
-                rclpy.spin_once(node, timeout_sec=0.1)
-            assert router.alive() and "job " in procs[2].log_text(), router.log_text()[-3000:]
-            procs[2].kill()                                  # SIGKILL while the pool keeps it busy
-            plans = []
-            latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-            node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
-            for _ in range(3000):
-                rclpy.spin_once(node, timeout_sec=0.1)
-                if plans or not router.alive():
-                    break
-            assert plans, router.log_text()[-3000:]
-            plan = plans[0]
-            served = sorted(t for r in plan.routes for t in r.target_ids)
-            assert served == list(range(6))
-            assert all(len(r.target_ids) <= 3 for r in plan.routes) and len(plan.routes) <= 3   # the fleet
-            assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in plan.routes)
-            assert abs(plan.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
-            assert router.wait_for_log("plan published", 30.0)      # logged just after publishing
-            log = router.log_text()
-            assert "generation 3/3" in log
-            assert "prefetched=" in log
-            assert os.listdir(tmp_path / "triplets")                       # cache persisted
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown()
-            if router:
-                router.stop()
-            for p in procs:
-                p.stop()
 
 
 def test_the_router_refuses_a_pool_whose_planners_disagree(tmp_path):

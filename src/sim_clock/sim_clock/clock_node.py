@@ -21,11 +21,12 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import Checkpoint, CheckpointRequest, Rollback, Tick, TickAck, UavLost
+from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
 
 from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, lost_at_timeout, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
+from .status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
 
 PARAMETERS = {
     "NumInitUavs": (100, "formation: UAVs in the swarm (used when num_uavs is 0)"),
@@ -74,6 +75,7 @@ class SimClock(Node):
         self.ack_timeout = p["ack_timeout_s"]
         self.start_timeout = p["start_timeout_s"]
         self.min_tick_readers = p["min_tick_readers"]
+        self.status = StatusWriter(self)
         self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
         self.tick_pub = self.create_publisher(Tick, "/swarm/tick", TICK_QOS)
         self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
@@ -241,6 +243,7 @@ class SimClock(Node):
                        live_at_end=len(s.live),
                        started_unix=round(self.started_unix, 3))
         self.get_logger().info("simulation ended: " + json.dumps(summary))
+        self.status.send(ProcessStatus.EVENT_SIMULATION_ENDED, deliver_s=STATUS_DELIVERY_S, **summary)
 
     def _progress(self):
         s = self.schedule
@@ -259,7 +262,7 @@ def main(args=None):
     except (ClockError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"sim_clock: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     executor = EventsExecutor()
     executor.add_node(node)
     try:

@@ -1,5 +1,6 @@
-"""QoS of the swarm's topics, one profile each, used by the clock, the agents and the mission
-launcher (the recorder and the player match whatever the publishers offer)."""
+"""QoS of the mission's topics, one profile each, the one home of every process's (the
+terrain server, the planners and their pool, the router, the clock, the agents, the mission
+launcher; the recorder and the player match whatever the publishers offer)."""
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 # /swarm/tick: the current grant, latched so a late agent gets it
@@ -10,9 +11,13 @@ EVENT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # /clock
 CLOCK_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-# /mission/plan and other latched single messages
+# /mission/plan, /terrain/markers, /tf_static and other latched single messages
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# /planner_pool/announce: each planner's latest idle/busy state latched for a late pool; the
+# reader keeps a burst of them (several planners change state at once)
+ANNOUNCE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def state_qos(depth: int) -> QoSProfile:

@@ -99,7 +99,8 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
         raise ValueError(f"policy must be one of {POLICIES}, not {policy!r}")
     t0 = time.perf_counter()
     mission, layers, f = inputs.mission, inputs.layers, inputs.formation
-    settings, vehicle, weights = inputs.planner
+    settings, vehicle, _ = inputs.planner
+    weights = mission.weights          # the mission's objective, as the router node plans it
     everything = policy == "clairvoyant"
     known = range(len(layers.threats)) if everything else np.flatnonzero(~inputs.hidden_threats)
     surfaces = {}

@@ -20,7 +20,7 @@ class ChaosError(ValueError):
 @dataclass
 class Chaos:
     planner: int = None            # planner index to kill (None: no planner fault)
-    planner_after_jobs: int = 0    # ... once its log shows this many finished jobs
+    planner_after_jobs: int = 0    # ... once it announces this many solved jobs (PlannerAnnounce.jobs_done)
     restart_terrain: bool = False
     host: int = None               # agent host index to kill (None: no host fault)
     host_at_tick: int = 0          # ... when /swarm/tick reaches this tick

@@ -12,13 +12,13 @@ the failing node's log if any node fails. --chaos SEED injects faults into the r
 import argparse
 import json
 import os
-import re
 import signal
 import sys
 import time
 
 import yaml
 
+from sim_clock.status import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
 from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, isolated_ros_env, release_domain
 
 from .chaos import FAULTS, ChaosError, chaos_plan
@@ -27,7 +27,7 @@ from .outcome import result_line, succeeded
 TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
 POOL_WAIT_S = 300.0          # then the planners' (terrain fetched, kernels loaded)
 SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
-EXIT_INCOMPLETE = 3
+STATUS_WAIT_S = 15.0         # a process that exited: its last status still on its way to this launcher
 
 
 class MissionFailed(RuntimeError):
@@ -291,16 +291,15 @@ def run_mission(args):
     result = read_result(bag_path)
     print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),
           flush=True)
-    return 0 if result and succeeded(result) else EXIT_INCOMPLETE
+    return EXIT_OK if result and succeeded(result) else EXIT_INCOMPLETE
 
 
 def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc, threats_file):
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from swarm_msgs.msg import MissionPlan, PlannerAnnounce
+    from sim_clock.qos import ANNOUNCE_QOS, LATCHED_QOS
+    from sim_clock.status import StatusBoard
+    from swarm_msgs.msg import MissionPlan, PlannerAnnounce, ProcessStatus
     from swarm_msgs.srv import GetTerrain
 
-    latched = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
     # One formation file for every node and the bag: config/formation.yaml with the
     # mission's simulation.formation overrides (the report rebuilds the slots from it).
     formation_file = merged_formation_file(args.formation, sim.get("formation") or {},
@@ -310,8 +309,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     # the pool's announcements from the first.
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
-        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}",
-        "-p", f"target_radius_m:={mission.target_radius_m}"])
+        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}"])
     terrain_args = ["--ros-args", "--params-file", args.terrain_config]
     if args.terrain:
         terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
@@ -319,15 +317,16 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
         terrain_args += ["-p", f"threats_file:={threats_file}"]
     graph.start("terrain_server", "terrain_server", terrain_args)
     announced = {}
+    board = StatusBoard(graph.node)          # what the processes say they did (sim_clock/status.py)
     graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
-                                   lambda m: announced.__setitem__(m.name, m), latched)
+                                   lambda m: announced.__setitem__(m.name, m), ANNOUNCE_QOS)
     terrain_wait = ["-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]      # a real DEM's layers can take minutes
     for i in range(args.planners):
         graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
                                                 "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
-    graph.spin_until(lambda: "recording to" in recorder.log_text(), "recorder", 120.0, proc=recorder)
+    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_RECORDING), "recorder", 120.0, proc=recorder)
     plans = []
-    graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
+    graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, LATCHED_QOS)
     router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
                    "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
                    "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]
@@ -351,7 +350,7 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
 
     def planned():
         if chaos is not None:
-            _chaos_while_planning(graph, chaos, terrain_args)
+            _chaos_while_planning(graph, chaos, terrain_args, announced)
         return bool(plans)
     graph.spin_until(planned, "router (mission plan)", args.timeout)
     plan = plans[-1]
@@ -397,26 +396,25 @@ def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stag
     if clock.proc.returncode != 0:
         raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
     stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
-    match = re.search(r"simulation ended: (\{.*\})", clock.log_text())
-    if match:
-        stages["clock"] = json.loads(match.group(1))
+    graph.spin_until(lambda: board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED) is not None,
+                     "sim_clock (its run summary)", STATUS_WAIT_S, allowed_exits=finished, proc=clock)
+    stages["clock"] = board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
     print(f"mission: simulation ended after {stages['simulation_s']} s", flush=True)
     graph.spin_until(lambda: not recorder.alive(), "recorder (closing the bag)", 120.0, allowed_exits=finished)
-    match = re.search(r"bag closed: (\S+)", recorder.log_text())
-    if not match:
-        raise MissionFailed(f"recorder did not close its bag; its log:\n{recorder.log_text()[-4000:]}")
-    unrecorded = re.search(r"states never recorded: (\d+)", recorder.log_text())
-    if unrecorded:          # counted by the recorder: a state its first reader missed and no refetch found
-        stages["states_never_recorded"] = int(unrecorded.group(1))
-    return match.group(1)
+    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+                     "recorder (closing its bag)", STATUS_WAIT_S, allowed_exits=finished, proc=recorder)
+    closed = board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED)
+    # counted by the recorder: a state its first reader missed and no refetch found
+    stages["states_never_recorded"] = closed["states_never_recorded"]
+    return closed["bag"]
 
 
-def _chaos_while_planning(graph, chaos, terrain_args):
-    """The planning faults, each on progress: the planner once its log shows enough
-    finished jobs, then (or at once without a planner fault) the terrain server restarted."""
+def _chaos_while_planning(graph, chaos, terrain_args, announced):
+    """The planning faults, each on progress: the planner once it announces enough solved
+    jobs, then (or at once without a planner fault) the terrain server restarted."""
     if chaos.planner is not None and not chaos.done("planner"):
         planner = next(p for p in graph.procs if p.name == f"planner_{chaos.planner}")
-        jobs = planner.log_text().count("]: job ")
+        jobs = announced[planner.name].jobs_done if planner.name in announced else 0
         if jobs < chaos.planner_after_jobs:
             return
         graph.kill(planner, f"after {jobs} finished jobs, while the router plans")
@@ -440,10 +438,10 @@ def main(argv=None):
         return run_mission(args)
     except MissionFailed as exc:
         print(f"mission: error: {exc}", file=sys.stderr)
-        return 1
+        return EXIT_FAILED
     except KeyboardInterrupt:
         print("mission: interrupted; every process stopped", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -35,9 +35,10 @@ from rclpy.serialization import deserialize_message, serialize_message
 from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Float64
-from swarm_msgs.msg import (MissionPlan, MissionResult, Rollback, TargetOutcome, Tick, TickAck, UavLost, UavState,
+from swarm_msgs.msg import (MissionPlan, MissionResult, ProcessStatus, Rollback, TargetOutcome, Tick, TickAck, UavLost, UavState,
                             Waypoint)
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
+from sim_clock.status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
 from uav_agent import state_codec
 from uav_agent.ros_io import state_record, state_topic
 from visualization_msgs.msg import Marker, MarkerArray
@@ -45,7 +46,7 @@ from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
 from .map_view import MapView
-from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line, revision_of_plan
+from .outcome import Accounting, plan_routes, result_line, revision_of_plan
 from .state_gaps import StateGaps
 
 TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
@@ -62,7 +63,6 @@ PARAMETERS = {
     "marker_period_s": (2.0, "write UAV markers and sub-swarm fixes into the bag every this many seconds of sim time"),
     "formation_file": ("", "formation parameter file to embed in the bag's metadata"),
     "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
-    "target_radius_m": (TARGET_RADIUS_M, "a target is reached when a UAV of its sub-swarm passes this near, metres"),
 }
 # a state the recorder never got is fetched again from its writer's latched history (a new
 # reader gets all of it); a reader that brought none of the wanted ones is replaced, thrice
@@ -105,7 +105,6 @@ class Recorder(Node):
         self.store = swarm_typestore()
         self.writer = open_writer(self.path)
         self.writer.set_custom_data("mission_name", p["mission_name"])
-        self.writer.set_custom_data("target_radius_m", repr(float(p["target_radius_m"])))
         if p["formation_file"]:
             with open(p["formation_file"]) as handle:
                 self.writer.set_custom_data("formation_yaml", handle.read())
@@ -118,7 +117,6 @@ class Recorder(Node):
         self.ended_at = None
         self.last_message = time.monotonic()
         self.closed = False
-        self.target_radius = p["target_radius_m"]
         self.mission_name = p["mission_name"]
         self.accounting = None          # from the plan on: the mission's outcome, state by state
         self.tot = ((), math.nan)       # the plan's time on target (targets, time)
@@ -143,6 +141,8 @@ class Recorder(Node):
         self.create_timer(0.5, self.discover)
         self.create_timer(self.flush_period, self.flush)
         self.discover()
+        self.status = StatusWriter(self)
+        self.status.send(ProcessStatus.EVENT_RECORDING, bag=self.path)
         self.get_logger().info(f"recording to {self.path}")
 
     # --- topics -------------------------------------------------------------------------------
@@ -218,7 +218,8 @@ class Recorder(Node):
         self._write(topic, data, self.sim_now_ns)
         if topic == "/mission/plan":
             plan = deserialize_message(data, MissionPlan)
-            self.accounting = Accounting(plan_routes(plan), self.target_radius)
+            # scored by the plan's own target radius, the mission's (MissionPlan.target_radius_m)
+            self.accounting = Accounting(plan_routes(plan), plan.target_radius_m)
             self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
             self.map_view = MapView.of_plan(plan)
@@ -372,6 +373,9 @@ class Recorder(Node):
         self.get_logger().info(f"bag closed: {self.path} ({total} messages on {len(self.counts)} topics; "
                                f"states never recorded: {g.missing() + g.abandoned}, "
                                f"of {g.found} missed at first, {g.filled} fetched again)")
+        self.status.send(ProcessStatus.EVENT_BAG_CLOSED, deliver_s=STATUS_DELIVERY_S, bag=self.path, messages=total,
+                         topics=len(self.counts), states_never_recorded=g.missing() + g.abandoned,
+                         missed_at_first=g.found, fetched_again=g.filled)
 
 
 def route_markers(plan: MissionPlan) -> MarkerArray:
@@ -440,7 +444,7 @@ def main(args=None):
     except (BagError, OSError) as exc:
         print(f"recorder: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     # a mission's state topics deliver thousands of messages per warp window: spin_once's
     # per-call wait set falls behind where the events executor keeps up
     executor = EventsExecutor()

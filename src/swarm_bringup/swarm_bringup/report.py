@@ -86,7 +86,7 @@ class Recording:
 
     def _account(self, states):
         """A bag recorded without /mission/result: the recorder's rule, run on its states."""
-        accounting = Accounting(plan_routes(self.plan), float(self.custom.get("target_radius_m", TARGET_RADIUS_M)))
+        accounting = Accounting(plan_routes(self.plan), self.plan.target_radius_m)
         for revision in self.revisions:
             accounting.revise(*revision_of_plan(revision))
         for (uav, tick), rec in sorted(states.items()):

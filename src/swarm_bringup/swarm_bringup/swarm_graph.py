@@ -4,7 +4,6 @@ run so that it does not compete with the agents) and watches the live graph for 
 of state subscriptions each agent holds. Used by the equivalence test and the scalability
 benchmark."""
 from dataclasses import dataclass, field
-import json
 import os
 import re
 import time
@@ -101,10 +100,12 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
                 # window's burst): spin_once's per-call wait set would fall seconds behind
                 executor = EventsExecutor()
                 executor.add_node(node)
+                from sim_clock.status import StatusBoard
+                board = StatusBoard(node)     # the clock's summary, the hosts' subscription counts
                 qos = QoSProfile(depth=max(4096, RECORD_STEPS_MARGIN + int(duration_s / 0.1)),
                                  reliability=ReliabilityPolicy.RELIABLE,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
-                from swarm_msgs.msg import UavState
+                from swarm_msgs.msg import ProcessStatus, UavState
                 subs = []
                 if record:
                     for uav in range(num_uavs):
@@ -158,14 +159,11 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     logs = {p.label + str(i): p.log_text() for i, p in enumerate(procs)}
     if clock.proc.returncode != 0:
         raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
-    match = re.search(r"simulation ended: (\{.*\})", clock.log_text())
-    if not match:
+    summary = board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
+    if summary is None:
         raise RuntimeError("sim_clock did not report the end of the simulation:\n" + clock.log_text()[-3000:])
-    summary = json.loads(match.group(1))
-    for text in logs.values():
-        found = re.search(r"most state subscriptions of one agent: (\d+)", text)
-        if found:
-            max_subs = max(max_subs, int(found.group(1)))
+    for done in board.of_event(ProcessStatus.EVENT_HOST_DONE).values():
+        max_subs = max(max_subs, int(done["most_state_subscriptions"]))
     started = summary.get("started_unix")
     run = GraphRun(summary["wall_s"], summary, started - launched if started else float("nan"),
                    time.time() - launched, max_subs, logs=logs)

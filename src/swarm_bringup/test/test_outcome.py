@@ -60,3 +60,11 @@ def test_a_revision_moves_a_target_and_the_result_names_what_was_dropped():
     assert [t["reached"] for t in result["targets"]] == [True, True, False]
     assert result["targets"][1]["subswarm_id"] == 1 and result["targets"][1]["first_s"] == 70.0
     assert "2/3 targets reached; dropped for capacity: [2]" in result_line(result)
+
+
+def test_the_outcomes_constants_are_the_messages():
+    """outcome.py is ROS-free, so it copies two message constants: they must stay equal."""
+    from swarm_bringup import outcome
+    from swarm_msgs.msg import UavState, Waypoint
+    assert outcome.MODE_FINISHED == UavState.MODE_FINISHED
+    assert outcome.NO_SUBSWARM == Waypoint.TARGET_NONE == 2 ** 32 - 1

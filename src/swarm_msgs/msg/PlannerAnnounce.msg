@@ -15,3 +15,4 @@ float64 turn_limit                  # largest heading change at a waypoint, rad 
 float64 min_leg_m                   # shortest leg that holds the turn arcs at both its ends, metres
 string host                         # host name the planner runs on
 uint32 goals_done                   # number of goals completed so far
+uint32 jobs_done                    # number of triplets solved so far (announced after each, state busy)

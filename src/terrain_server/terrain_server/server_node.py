@@ -10,20 +10,20 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from geometry_msgs.msg import Point
 from swarm_msgs.msg import GridInfo, Threat as ThreatMsg
 from swarm_msgs.srv import GetTerrain, QueryVisibility
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
+from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.qos import LATCHED_QOS
+
 from .errors import TerrainInputError
 from .layers import load_or_compute
 from .markers import static_transform, terrain_marker_array
 from .scenario import TerrainSettings, build_terrain, load_threats
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 PARAMETERS = {
     # name: (default, description)
@@ -83,8 +83,8 @@ class TerrainServer(Node):
         # latched map data, valid from the mission's start: sim time 0, the one time base of
         # a mission's bag (the sim clock's /clock), not this host's wall clock
         stamp = Time()
-        self.markers_pub = self.create_publisher(MarkerArray, "/terrain/markers", LATCHED)
-        self.tf_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
+        self.markers_pub = self.create_publisher(MarkerArray, "/terrain/markers", LATCHED_QOS)
+        self.tf_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED_QOS)
         self.tf_pub.publish(TFMessage(transforms=[static_transform("world", self.frame_id, stamp)]))
         self.markers_pub.publish(terrain_marker_array(self.layers, self.frame_id, stamp))
         log.info("ready: serving ~/get_terrain and ~/query_visibility")
@@ -138,7 +138,7 @@ def main(args=None):
     except (TerrainInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"terrain_server: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -28,7 +28,8 @@ from rclpy.serialization import deserialize_message
 from sim_clock.protocol import FLAG_WAITING
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
-from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
+from sim_clock.status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
+from swarm_msgs.msg import MissionPlan, ProcessStatus, Tick, TickAck, UavState
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 
@@ -320,7 +321,8 @@ def run(single: bool, args=None):
     except (SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
         print(f"{name}: error: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
+    status = StatusWriter(host)         # matched with the launcher's reader long before the end
     executor = EventsExecutor()
     executor.add_node(host)
     for agent in host.agents:
@@ -344,6 +346,9 @@ def run(single: bool, args=None):
         host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "
                                f"{made} neighbour subscriptions made ({again} anew after a stall); "
                                f"bogus neighbour states dropped: {json.dumps(rejected, sort_keys=True)}")
+        status.send(ProcessStatus.EVENT_HOST_DONE, deliver_s=STATUS_DELIVERY_S,
+                    most_state_subscriptions=most, subscriptions_made=made, resubscriptions=again,
+                    rejected=rejected)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,0 +1,52 @@
+"""The contract by which a mission's processes tell the launcher (and test harnesses) what they
+have done: swarm_msgs/ProcessStatus on /process_status, one writer (StatusWriter) and one
+reader (StatusBoard), so that no process's log text is ever parsed for control; and the exit
+statuses every executable of the mission uses."""
+import json
+
+from rclpy.duration import Duration
+from swarm_msgs.msg import ProcessStatus
+
+from .qos import EVENT_QOS
+
+# Exit statuses of every executable of the mission (the nodes, the launcher)
+EXIT_OK = 0
+EXIT_FAILED = 1                 # the launcher: a node failed (its log is printed)
+EXIT_BAD_INPUT = 2              # a node: bad parameters or input, refused with a message naming it
+EXIT_INCOMPLETE = 3             # the launcher: the mission flew, its result is INCOMPLETE
+EXIT_INTERRUPTED = 130          # the launcher: Ctrl-C or SIGTERM, every process stopped
+
+STATUS_TOPIC = "/process_status"
+STATUS_DELIVERY_S = 5.0      # a process about to exit waits this long at most for its readers
+
+
+class StatusWriter:
+    def __init__(self, node):
+        self.node = node
+        self.publisher = node.create_publisher(ProcessStatus, STATUS_TOPIC, EVENT_QOS)
+
+    def send(self, event: str, deliver_s: float = 0.0, **detail):
+        """Publish `event` with its figures; deliver_s > 0 waits that long at most until every
+        reader has it (a process about to exit: its writer goes with it)."""
+        self.publisher.publish(ProcessStatus(node=self.node.get_name(), event=event, detail=json.dumps(detail)))
+        if deliver_s > 0:
+            self.publisher.wait_for_all_acked(Duration(seconds=deliver_s))
+
+
+class StatusBoard:
+    """What the processes said: the latest detail of every (node, event)."""
+
+    def __init__(self, node):
+        self.events = {}
+        self.subscription = node.create_subscription(ProcessStatus, STATUS_TOPIC, self._on_status, EVENT_QOS)
+
+    def _on_status(self, msg):
+        self.events[(msg.node, msg.event)] = json.loads(msg.detail)
+
+    def get(self, node: str, event: str):
+        """The detail dict of `node`'s `event`, or None if it has not said so (yet)."""
+        return self.events.get((node, event))
+
+    def of_event(self, event: str) -> dict:
+        """node -> detail of every node that sent `event`."""
+        return {n: d for (n, e), d in self.events.items() if e == event}
