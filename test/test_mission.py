@@ -82,7 +82,9 @@ def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
 
 def test_the_bag_in_foxglove_one_time_base_markers_above_ground_no_stale_uavs(mission_run):
     import json
+
     from rclpy.serialization import deserialize_message
+
     from swarm_bringup.bag import message_class
     bag = mission_run["bag"]
     reader = open_reader(bag)
@@ -194,7 +196,9 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
     flight at most; a NavSatFix for every sub-swarm at every marker step it flies; the plan
     as GeoJSON for the Map panel of the shipped layout."""
     import json
+
     from rclpy.serialization import deserialize_message
+
     from swarm_bringup.bag import message_class
     bag = mission_run["bag"]
     stages = json.load(open(os.path.join(bag, "stages.json")))
@@ -230,8 +234,10 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
 
 def test_the_exports_give_the_plans_waypoints_to_a_ground_station_and_a_gis(mission_run):
     import json
+
     from lxml import etree
     from pymavlink import mavwp
+
     from swarm_bringup.report import Recording
     from terrain_server.geo import MapFrame
     bag = mission_run["bag"]

@@ -1,13 +1,13 @@
 """The emulated link between two hosts (tools/link_emulator.py) as a context manager for the
 fault tests, and the DDS settings of a node on either side of it."""
-from contextlib import contextmanager
-from dataclasses import dataclass, field
 import json
 import os
 import select
 import signal
 import subprocess
 import sys
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 
 import pytest
 

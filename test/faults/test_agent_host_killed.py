@@ -25,6 +25,7 @@ class TickWatch:
 
     def __init__(self, env):
         import rclpy
+
         from sim_clock.qos import TICK_QOS
         from swarm_msgs.msg import Tick
         self.rclpy, self.seen = rclpy, []

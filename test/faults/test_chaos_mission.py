@@ -75,6 +75,7 @@ def test_the_chaos_mission_finishes_and_says_what_it_lost(chaos_run):
 
 def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
     from mcap.reader import make_reader
+
     from swarm_bringup.report import read_result
     bag = chaos_run["bag"]
     lost = set(read_result(bag)["lost_uav_ids"])
@@ -89,6 +90,7 @@ def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
             final_mode[uav] = mode
         count += 1
     from rclpy.serialization import deserialize_message
+
     from swarm_msgs.msg import Tick, UavState
     end_tick = max(deserialize_message(bytes(d), Tick).tick for _, _, d in reader.messages(connections=ends))
     reader.close()

@@ -13,11 +13,11 @@ import rclpy
 import yaml
 from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
-from swarm_msgs.action import PlanTriplet
-from swarm_msgs.srv import QueryVisibility
 
 from router.mission import MissionError, load_mission
 from swarm_bringup.mission import MissionFailed, read_mission
+from swarm_msgs.action import PlanTriplet
+from swarm_msgs.srv import QueryVisibility
 from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -15,10 +15,10 @@ import sys
 
 import pytest
 import yaml
-
 from lossy_link import Link, lossy_link
-from swarm_bringup.swarm_graph import deviation_from_batch, run_swarm_graph
 from test_planner_killed import plan_once, routes_of
+
+from swarm_bringup.swarm_graph import deviation_from_batch, run_swarm_graph
 from uav_agent.batch import run_batch
 from uav_agent.formation import load_formation
 from uav_agent.scenarios import load_routes, thesis_routes
@@ -95,6 +95,7 @@ if __name__ == "__main__":
 
 def test_a_killed_emulator_leaves_nothing_the_next_one_does_not_clean(tmp_path):
     import signal
+
     from lossy_link import EMULATOR
     with lossy_link(0.0, 0.0, 0.0):
         pass                                        # skips here where TAP or namespaces are missing

@@ -9,8 +9,8 @@ import textwrap
 import pytest
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_msgs.msg import MissionPlan
 
+from swarm_msgs.msg import MissionPlan
 from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -7,9 +7,9 @@ import time
 
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_msgs.msg import Tick
 
 from swarm_bringup.bag import needs_reindex, open_reader
+from swarm_msgs.msg import Tick
 from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

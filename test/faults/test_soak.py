@@ -84,6 +84,7 @@ def participants_left(domain) -> list:
 
 def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
     from mcap.reader import make_reader
+
     from swarm_bringup.mission import main as mission_main
     (tmp_path / "mission.yaml").write_text(yaml.safe_dump(MISSION))
     (tmp_path / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(

@@ -8,7 +8,6 @@ import shutil
 import subprocess
 
 import pytest
-
 from lossy_link import two_host_env
 from test_planner_killed import plan_once, routes_of
 

@@ -8,45 +8,57 @@ from terrain_server.params_file import ParamsFileError, read_parameters
 
 from .problem import PlannerSettings, PlanningError, VehicleModel, Weights
 
+
+def _default(cls, name):
+    """A dataclass field's default (a tuple as a list, as ROS parameters take it)."""
+    default = {f.name: f for f in dataclasses.fields(cls)}[name].default
+    return list(default) if isinstance(default, tuple) else default
+
+
+# What each parameter means; the defaults are the dataclasses' own (problem.py), the one home.
+SETTINGS_TEXT = {
+    "population": "MOEA population size",
+    "generations": "MOEA generations",
+    "p_add": "probability of the add mutation",
+    "p_delete": "probability of the delete mutation",
+    "p_alter": "probability of the alter mutation",
+    "init_spread": "initial random points within +- this many cells of leg midpoints",
+    "cells_per_init_point": "one initial random point per this many cells of distance",
+    "alter_cells": "bound of the alter displacement, cells",
+    "selection_quota": "members selected from each quintile, best first",
+    "archive_size": "capacity of the Pareto archive",
+    "selection_rule": "path handed to the router: min_weighted, min_cost or min_risk",
+    "explore": "exploratory operator: none, segment_replace or migrants",
+    "explore_rate": "share of offspring made by the exploratory operator",
+    "polish_passes": "passes of local search on the best weighted paths after the MOEA (0: none)",
+    "polish_paths": "how many of the best weighted archive paths are polished",
+    "polish_reach": "local search moves waypoints by up to this many cells",
+    "guide_factor": "seed the first population with the lattice path on the planning grid (1) or on a grid "
+                    "this many times coarser (0: off)",
+    "guide_margin": "the guide's search box: the triplet's box + this many cells",
+    "guide_reach": "the guide's lattice moves: 1 = 8 headings, 2 = 16, 3 = 32",
+    "knee_guides": "more guide paths: the lattice optimum with the risk weights x each factor (the front's knee, "
+                   "its low-cost side; ~1.5 ms each); [0.0]: none",
+}
+WEIGHTS_TEXT = {
+    "alpha": "default weight of PATH (per metre)",
+    "beta": "default weight of CLIMB (per metre)",
+    "delta": "default weight of DETECT (per seen cell)",
+    "lambda_kill": "default weight of KILL (per lethality-weighted cell)",
+    "omega": "default weight of TERRAIN (per observer)",
+}
 PARAMETERS = {
     "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service to fetch layers from"),
     "terrain_timeout": (120.0, "seconds to wait for the terrain server at start-up"),
-    "population": (50, "MOEA population size"),
-    "generations": (50, "MOEA generations"),
-    "p_add": (0.36, "probability of the add mutation"),
-    "p_delete": (0.30, "probability of the delete mutation"),
-    "p_alter": (0.34, "probability of the alter mutation"),
-    "init_spread": (5, "initial random points within +- this many cells of leg midpoints"),
-    "cells_per_init_point": (10.0, "one initial random point per this many cells of distance"),
-    "alter_cells": (3, "bound of the alter displacement, cells"),
-    "selection_quota": ([9, 7, 5, 2, 2], "members selected from each quintile, best first"),
-    "archive_size": (100, "capacity of the Pareto archive"),
-    "selection_rule": ("min_weighted", "path handed to the router: min_weighted, min_cost or min_risk"),
-    "explore": ("segment_replace", "exploratory operator: none, segment_replace or migrants"),
-    "explore_rate": (0.1, "share of offspring made by the exploratory operator"),
-    "polish_passes": (20, "passes of local search on the best weighted paths after the MOEA (0: none)"),
-    "polish_paths": (1, "how many of the best weighted archive paths are polished"),
-    "polish_reach": (2, "local search moves waypoints by up to this many cells"),
-    "guide_factor": (PlannerSettings.guide_factor, "seed the first population with the lattice path on the planning "
-                     "grid (1) or on a grid this many times coarser (0: off)"),
-    "guide_margin": (PlannerSettings.guide_margin, "the guide's search box: the triplet's box + this many cells"),
-    "guide_reach": (PlannerSettings.guide_reach, "the guide's lattice moves: 1 = 8 headings, 2 = 16, 3 = 32"),
-    "knee_guides": (list(PlannerSettings.knee_guides), "more guide paths: the lattice optimum with the risk weights "
-                    "x each factor (the front's knee, its low-cost side; ~1.5 ms each); [0.0]: none"),
+    **{name: (_default(PlannerSettings, name), text) for name, text in SETTINGS_TEXT.items()},
     "vehicle_speed": (VehicleModel.speed, "m/s"),
     "vehicle_max_bank_deg": (round(math.degrees(VehicleModel.max_bank), 9), "degrees"),
     "turn_limit_deg": (round(math.degrees(VehicleModel.turn_limit), 9),
                        "largest heading change at a waypoint, degrees"),
-    "alpha": (1.0, "default weight of PATH (per metre)"),
-    "beta": (1.0, "default weight of CLIMB (per metre)"),
-    "delta": (1000.0, "default weight of DETECT (per seen cell)"),
-    "lambda_kill": (3000.0, "default weight of KILL (per lethality-weighted cell)"),
-    "omega": (1.0, "default weight of TERRAIN (per observer)"),
+    **{name: (_default(Weights, name), text) for name, text in WEIGHTS_TEXT.items()},
 }
-SETTINGS_KEYS = ("population", "generations", "p_add", "p_delete", "p_alter", "init_spread",
-                 "cells_per_init_point", "alter_cells", "archive_size", "selection_rule", "explore",
-                 "explore_rate", "polish_passes", "polish_paths", "polish_reach", "guide_factor",
-                 "guide_margin", "guide_reach")
+TUPLE_SETTINGS = ("selection_quota", "knee_guides")
+SETTINGS_KEYS = tuple(k for k in SETTINGS_TEXT if k not in TUPLE_SETTINGS)
 
 
 def planner_config(params: dict):
@@ -61,7 +73,7 @@ def planner_config(params: dict):
                                **{k: p[k] for k in SETTINGS_KEYS})
     vehicle = VehicleModel(float(p["vehicle_speed"]), math.radians(p["vehicle_max_bank_deg"]),
                            math.radians(p["turn_limit_deg"]))
-    weights = Weights(*(float(p[k]) for k in ("alpha", "beta", "delta", "lambda_kill", "omega")))
+    weights = Weights(**{k: float(p[k]) for k in WEIGHTS_TEXT})
     settings.validate()
     vehicle.validate()
     weights.validate()

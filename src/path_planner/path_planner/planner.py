@@ -1,14 +1,14 @@
 """Plan one triplet start -> mid -> end with the MOEA (Python driver of moea.py)."""
-from dataclasses import dataclass, field
 import math
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import moea
 from .evaluate import cost_risk, first_violation, new_buffers, path_measures
-from .problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
 from .guide import coarse_guide
+from .problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
 from .repair import new_work
 
 
@@ -55,9 +55,10 @@ def _cells(surface, points):
 
 
 def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=VehicleModel(),
-                 settings=PlannerSettings(), seed=1, feedback=None, cancelled=None) -> TripletResult:
+                 settings=None, seed=1, feedback=None, cancelled=None) -> TripletResult:
     """Run the MOEA. `feedback(generation, best_cost, best_risk, archive_size)` is called
     after each generation; `cancelled()` returning True stops it (PlanningError)."""
+    settings = PlannerSettings() if settings is None else settings
     settings.validate()
     weights.validate()
     vehicle.validate()

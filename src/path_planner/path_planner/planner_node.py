@@ -19,8 +19,9 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from sim_clock.status import EXIT_BAD_INPUT
+
 from sim_clock.qos import ANNOUNCE_QOS
+from sim_clock.status import EXIT_BAD_INPUT
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletSolution
 from terrain_server.client import fetch_terrain

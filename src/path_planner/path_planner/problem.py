@@ -1,6 +1,6 @@
 """The triplet planning problem: layers, weights, vehicle model and planner settings."""
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 from geometry_msgs.msg import Point
+
 from swarm_msgs.msg import MeasuresOfMerit, ParetoPoint
 
 from .problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from path_planner import lattice
-from path_planner.evaluate import cost_risk, first_violation, heading, new_buffers, path_measures, turn_angle
 from path_planner.config import planner_config
+from path_planner.evaluate import cost_risk, first_violation, heading, new_buffers, path_measures, turn_angle
 from path_planner.planner import plan_triplet
 from path_planner.problem import PlannerSettings, PlanningError, Surface, VehicleModel, Weights
 from path_planner.repair import new_work, repair_path

@@ -8,9 +8,10 @@ import rclpy
 from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletJob, TripletSolution
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 TERRAIN = """
 terrain_server:

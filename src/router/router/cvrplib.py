@@ -54,9 +54,9 @@ def read_vrp(path) -> Instance:
     coords = np.zeros((dim, 2))
     demand = np.zeros(dim, np.int64)
     try:
-        for number, parts in sections["NODE_COORD_SECTION"]:
+        for _number, parts in sections["NODE_COORD_SECTION"]:
             coords[int(parts[0]) - 1] = float(parts[1]), float(parts[2])
-        for number, parts in sections["DEMAND_SECTION"]:
+        for _number, parts in sections["DEMAND_SECTION"]:
             demand[int(parts[0]) - 1] = int(parts[1])
     except (ValueError, IndexError):
         raise InstanceError(f"instance {path}, line {number}: cannot read '{' '.join(parts)}'") from None

@@ -3,9 +3,9 @@
 first, a goal that is rejected, comes back busy, times out, or whose planner leaves goes
 back to the front of the queue, and a planner that would idle while the requested jobs
 finish gets a prefetch job. pool.py only wires it to the action clients."""
+import math
 from dataclasses import dataclass, field
 from enum import Enum
-import math
 
 
 class Outcome(Enum):

@@ -2,6 +2,7 @@
 its three points, the mission's weights (every one of the five sent, so that a planner never
 substitutes its own defaults for a weight the mission left out) and the goal seed."""
 from geometry_msgs.msg import Point
+
 from swarm_msgs.action import PlanTriplet
 
 

@@ -5,8 +5,8 @@ the fleet are restored by a repair operator, and a fleet the repair could not me
 for in the fitness. Costs come from an oracle (a symmetric
 matrix for the Euclidean case). Seeded and reproducible for a given number of generations;
 with a time limit, the generation count depends on the machine."""
-from dataclasses import dataclass, field
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -44,7 +44,8 @@ class RouterResult:
 
 
 class Gvr:
-    def __init__(self, D, demand, capacity, settings=GvrSettings(), seed=1, max_routes=None, apart=()):
+    def __init__(self, D, demand, capacity, settings=None, seed=1, max_routes=None, apart=()):
+        settings = GvrSettings() if settings is None else settings
         self.D = np.ascontiguousarray(D, dtype=np.float64)
         self.demand = np.asarray(demand, dtype=np.int64)
         self.capacity = int(capacity)

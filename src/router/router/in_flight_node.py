@@ -12,6 +12,8 @@ import time
 
 import numpy as np
 from geometry_msgs.msg import Point
+
+from path_planner.problem import PlanningError
 from sim_clock.qos import EVENT_QOS
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
 from terrain_server.client import fetch_terrain
@@ -23,7 +25,6 @@ from uav_agent.revision import revise
 from uav_agent.ros_io import elevation_from_response, routes_from_plan
 from uav_agent.swarm import build_swarm
 
-from path_planner.problem import PlanningError
 from .goals import triplet_goal
 from .inflight import InFlight
 from .mission import MissionError

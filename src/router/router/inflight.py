@@ -6,9 +6,9 @@ from the sub-swarms still flying (router.replan). One rule for the batch engine
 Re-planning is triggered by a sub-swarm gone (no UAV of it left flying: lost, shot down, its
 host killed), a target of opportunity found, or a pop-up threat revealed (the routes that
 would cross its detect ring are re-planned even when their targets stay)."""
-from dataclasses import dataclass, field
 import math
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 

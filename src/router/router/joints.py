@@ -4,8 +4,8 @@ turn limit, but the heading change where two of them join is nobody's. Here ever
 checked in the planner's own cells and, where it turns too sharply, repaired by the
 planner's repair (thesis appendix A: the octagon hull), keeping the target at the joint.
 ROS-free."""
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numpy as np
 

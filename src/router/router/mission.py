@@ -1,7 +1,7 @@
 """Mission files (config/missions/*.yaml): depot, targets and demands, capacity,
 sub-swarm sizes, planner weights, router settings. Errors name the file and the field."""
-from dataclasses import dataclass, field, replace
 import math
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import yaml
@@ -25,7 +25,7 @@ class Mission:
     capacity: int
     subswarm_uavs: list
     weights: Weights             # the mission's, the rest Weights' defaults
-    router: dict = field(default_factory=dict)
+    router: "RouterSettings" = None  # the mission's router: section (defaults: RouterSettings')
     target_radius_m: float = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
     tot_targets: tuple = ()          # time on target (thesis 7.2): these targets' sub-swarms are timed
     tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
@@ -44,6 +44,8 @@ class Mission:
         self.hidden = np.zeros(n, dtype=bool) if self.hidden is None else np.asarray(self.hidden, dtype=bool)
         if self.adaptive is None:
             self.adaptive = Adaptive()
+        if self.router is None:
+            self.router = RouterSettings()
 
     @property
     def fleet(self) -> dict:
@@ -108,8 +110,17 @@ class Event:
     uavs: tuple = ()
 
 
-ROUTER_KEYS = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}   # each with its least value
-TURN_MOVES = 3      # default router.turn_moves: turn-search candidates bought per child (0: none)
+@dataclass(frozen=True)
+class RouterSettings:
+    """The mission's `router:` section, the one home of its defaults and least values, for the
+    router node (whose parameters may override population, generations and seed) and
+    router.offline alike."""
+    population: int = 12             # GA population
+    generations: int = 15            # GA generations
+    seed: int = 1                    # the GA's seed, and the triplets' goal seeds
+    turn_moves: int = 3              # turn-search candidates bought per child (0: none)
+
+    LEAST = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}
 
 
 def _num(value, where):
@@ -218,13 +229,14 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     duration = _num(duration, f"{where}: simulation.duration_s")
     weights = _weights(doc.get("weights"), where)
     router = doc.get("router") or {}
+    least = RouterSettings.LEAST
     if not isinstance(router, dict):
-        raise MissionError(f"{where}: router: expected a mapping of population, generations, seed, turn_moves")
+        raise MissionError(f"{where}: router: expected a mapping of {', '.join(least)}")
     for k, v in router.items():
-        if k not in ROUTER_KEYS:
-            raise MissionError(f"{where}: router.{k}: unknown setting (known: {', '.join(ROUTER_KEYS)})")
-        if isinstance(v, bool) or not isinstance(v, int) or not ROUTER_KEYS[k] <= v <= 10**9:
-            raise MissionError(f"{where}: router.{k}: expected an integer >= {ROUTER_KEYS[k]}, got {v!r}")
+        if k not in least:
+            raise MissionError(f"{where}: router.{k}: unknown setting (known: {', '.join(least)})")
+        if isinstance(v, bool) or not isinstance(v, int) or not least[k] <= v <= 10**9:
+            raise MissionError(f"{where}: router.{k}: expected an integer >= {least[k]}, got {v!r}")
     if not isinstance(doc["name"], str) or not doc["name"]:
         raise MissionError(f"{where}: name: expected a non-empty string, got {doc['name']!r}")
     radius = doc.get("target_radius_m", 150.0)
@@ -235,7 +247,7 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     adaptive = _adaptive(doc.get("adaptive"), where)
     events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   weights, dict(router), float(radius), tot_targets, tot_time,
+                   weights, RouterSettings(**router), float(radius), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
                    hidden_threats, adaptive, events)
 

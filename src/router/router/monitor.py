@@ -18,8 +18,8 @@ batch engine and the graph, in either schedule, judge the same events at the sam
 - scripted losses (`events:`) at the first checkpoint at or after their time or after their
   target was reached.
 """
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 

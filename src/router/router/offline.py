@@ -8,7 +8,6 @@ from path_planner.problem import PlanningError
 from .cvrplib import rounded_distances
 from .gvr import Gvr, GvrSettings
 from .joints import JointRule
-from .mission import TURN_MOVES
 from .oracle_ga import evolve_with_triplets
 from .plan import assemble_plan, goal_seed, joints_check, unplannable_entry
 from .triplets import TripletCache
@@ -34,14 +33,15 @@ def route_mission(mission, surface, grid, planner_settings, vehicle):
     """(Plan, TripletCache) of `mission` (router.mission.Mission) on `surface` (the planner's
     layers) and `grid` (terrain_server.grid.Grid), with the mission's router settings."""
     points = mission.points
-    seed = int(mission.router.get("seed", 1))
+    settings = mission.router
+    seed = settings.seed
     cache = TripletCache("", {})
     buy = triplet_buyer(surface, points, mission.weights, vehicle, planner_settings, seed, cache)
     gvr = Gvr(rounded_distances(points), mission.demand, mission.capacity,
-              GvrSettings(population=int(mission.router.get("population", 12))), seed=seed, **mission.fleet)
+              GvrSettings(population=settings.population), seed=seed, **mission.fleet)
     rule = JointRule(grid, vehicle.turn_limit, vehicle.min_leg)
-    best, _ = evolve_with_triplets(gvr, cache, buy, int(mission.router.get("generations", 15)), points=points,
-                                   turn_moves=int(mission.router.get("turn_moves", TURN_MOVES)),
+    best, _ = evolve_with_triplets(gvr, cache, buy, settings.generations, points=points,
+                                   turn_moves=settings.turn_moves,
                                    joints_ok=joints_check(cache, points, rule))
     plan = assemble_plan(best.routes, cache, points, mission.subswarm_uavs, rule, mission.tot_targets)
     return plan, cache

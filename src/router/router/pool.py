@@ -7,18 +7,18 @@ the next batch to whichever planner finishes first (thesis figure 3.18). A batch
 rejected, aborted for being busy, sends no feedback for the goal time-out, or whose
 planner announces shutdown or vanishes from the graph goes back to the queue whole, so no
 job is lost while at least one planner lives."""
-from dataclasses import dataclass
 import itertools
 import time
+from dataclasses import dataclass
 
 import rclpy
 from rclpy.action import ActionClient
-from swarm_msgs.action import PlanTriplets
+
 from sim_clock.qos import ANNOUNCE_QOS
+from swarm_msgs.action import PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletJob
 
 from .dispatch import Dispatcher, Outcome, Slot, Stats, guided_batches
-
 
 
 @dataclass

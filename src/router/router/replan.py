@@ -10,8 +10,8 @@ target) with `back` BACK_CELLS cells behind the start along that heading, and on
 from the start on is flown: the planner's turn limit then holds across the switch, as at
 every other waypoint. Every later triplet is charged and flown from its mid (4.2.5).
 """
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -122,7 +122,7 @@ def plan_route(fleet, targets_xy, order, depot, paths, cell_size):
     for i in range(0 if from_mid else 1, len(triplets)):
         solved[i] = _with_room(triplets[i], solved[i], paths, cell_size)
     points, over = [], []
-    for i, (triplet, result) in enumerate(zip(triplets, solved)):
+    for i, (_triplet, result) in enumerate(zip(triplets, solved)):
         if isinstance(result, PlanningError):
             return None, None, order[min(i, k - 1) if from_mid else min(i + 1, k - 1)]
         waypoints, mid = result

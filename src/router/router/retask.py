@@ -16,8 +16,8 @@ targets] (for example straight-line metres); the planner then plans each chosen 
 triplets, and `trim_for_endurance` drops what the flown reference shows a vehicle cannot
 carry home.
 """
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 
 import numba as nb
 import numpy as np

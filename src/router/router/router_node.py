@@ -5,9 +5,9 @@ It reads a mission (config/missions/*.yaml), finds the planners on /planner_pool
 runs the GA, buying every generation's missing triplets at once (figure 3.18: one goal per
 planner, the next to whichever finishes first; goals of a planner that dies or times out
 go to another), persists the triplet cache, and latches the plan."""
-from dataclasses import asdict
 import sys
 import time
+from dataclasses import asdict
 
 import numpy as np
 import rclpy
@@ -17,27 +17,25 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
-from sim_clock.status import EXIT_BAD_INPUT
+
 from sim_clock.qos import LATCHED_QOS
+from sim_clock.status import EXIT_BAD_INPUT
+from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 from terrain_server.grid import Grid
-
-from .cvrplib import rounded_distances
 from uav_agent.formation import SwarmInputError
 
+from .cvrplib import rounded_distances
 from .goals import triplet_goal
 from .gvr import Gvr, GvrSettings
 from .in_flight_node import InFlightRouter
 from .joints import JointRule
-from .mission import TURN_MOVES, MissionError, check_mission, load_mission
+from .mission import MissionError, check_mission, load_mission
 from .oracle_ga import evolve_with_triplets
+from .plan import assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key, unplannable_entry
 from .pool import PlannerPool
-from .plan import (assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key,
-                   unplannable_entry)
 from .triplets import TripletCache
-
 
 PARAMETERS = {
     "mission_file": ("config/missions/default.yaml", "mission YAML"),
@@ -86,9 +84,9 @@ class RouterNode(Node):
         # the take-off plan serves the targets known at take-off; target_ids maps back to the mission's ids
         self.mission, self.target_ids = self.full_mission.take_off()
         cfg = self.mission.router
-        self.generations = self.p["generations"] if self.p["generations"] >= 0 else int(cfg.get("generations", 15))
-        self.population = self.p["population"] if self.p["population"] > 0 else int(cfg.get("population", 12))
-        self.seed = self.p["seed"] if self.p["seed"] >= 0 else int(cfg.get("seed", 1))
+        self.generations = self.p["generations"] if self.p["generations"] >= 0 else cfg.generations
+        self.population = self.p["population"] if self.p["population"] > 0 else cfg.population
+        self.seed = self.p["seed"] if self.p["seed"] >= 0 else cfg.seed
 
     def run(self):
         log = self.get_logger()
@@ -119,7 +117,7 @@ class RouterNode(Node):
             log.info(f"generation {g}/{self.generations}: best cost {best:.0f}, bought {bought} triplets, "
                      f"cache {len(self.cache.entries)} (hit rate {100 * hit_rate:.1f} %), {elapsed:.1f} s")
         best, _ = evolve_with_triplets(gvr, self.cache, self.buy, self.generations, report, points=points,
-                                       turn_moves=int(m.router.get("turn_moves", TURN_MOVES)),
+                                       turn_moves=m.router.turn_moves,
                                        joints_ok=joints_check(self.cache, points, self.joint_rule))
         self.cache.save()
         plan = self.plan_message(best, terrain_hash)

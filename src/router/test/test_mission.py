@@ -104,6 +104,7 @@ def test_weights_the_mission_leaves_out_take_the_one_default_in_the_node_and_off
     """One rule for missing weights: the router node's goals (router.goals) and router.offline
     (which plans with mission.weights itself) optimise the same objective."""
     from dataclasses import asdict
+
     from path_planner.problem import Weights
     from router.goals import triplet_goal
     path = tmp_path / "m.yaml"

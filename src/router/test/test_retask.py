@@ -6,8 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from router.retask import (DROP_CAPACITY, DROP_ENDURANCE, DROP_HORIZON, MAX_EXACT, Vehicle, assign,
-                           node_matrix)
+from router.retask import DROP_CAPACITY, DROP_ENDURANCE, DROP_HORIZON, MAX_EXACT, Vehicle, assign, node_matrix
 
 
 def brute_force(length, vehicles, demand, value):

@@ -12,6 +12,7 @@ NumInitUavs come from config/formation.yaml:
 import json
 import sys
 import time
+from dataclasses import fields
 
 import rclpy
 from builtin_interfaces.msg import Time
@@ -21,18 +22,17 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
 
-from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, lost_at_timeout, steps
+from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, SyncTiming, lost_at_timeout, stamp_ns, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
 from .status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
 
 PARAMETERS = {
-    "NumInitUavs": (100, "formation: UAVs in the swarm (used when num_uavs is 0)"),
-    "simTimeInterval": (0.5, "formation: seconds of sim time per step"),
-    "syncPeriod": (30.0, "formation: seconds between scheduled synchronisations"),
-    "syncDuration": (5.0, "formation: seconds a synchronisation lasts"),
+    # the formation's timing (config/formation.yaml): defaults and checks from SyncTiming
+    **{f.name: (f.default, f"formation: {SyncTiming.TEXT[f.name]}") for f in fields(SyncTiming)},
     "num_uavs": (0, "agents to wait for (0: NumInitUavs)"),
     "schedule": ("lockstep", "lockstep (conservative) or warp (optimistic windows with rollback)"),
     "max_window": (60, "longest optimistic window, steps"),
@@ -59,8 +59,9 @@ class SimClock(Node):
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
         if p["schedule"] not in ("lockstep", "warp"):
             raise ClockError(f"schedule={p['schedule']!r}: must be 'lockstep' or 'warp'")
-        for key in ("simTimeInterval", "syncPeriod", "syncDuration", "duration_s",
-                    "ack_timeout_s", "start_timeout_s", "checkpoint_timeout_s"):
+        for key, what in SyncTiming(*(p[f.name] for f in fields(SyncTiming))).problems():
+            raise ClockError(f"{key}={p[key]}: {what}")
+        for key in ("duration_s", "ack_timeout_s", "start_timeout_s", "checkpoint_timeout_s"):
             if p[key] <= 0:
                 raise ClockError(f"{key}={p[key]}: must be positive")
         if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
@@ -251,7 +252,7 @@ class SimClock(Node):
                                f"rollbacks {s.rollbacks}, wall {time.monotonic() - self.run_started:.1f} s")
 
     def _time(self, tick) -> Time:
-        sec, ns = divmod(int(round(tick * self.step_s * 1e9)), 1_000_000_000)
+        sec, ns = divmod(stamp_ns(tick, self.step_s), 1_000_000_000)
         return Time(sec=sec, nanosec=ns)
 
 

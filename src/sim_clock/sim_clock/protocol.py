@@ -4,6 +4,8 @@ stop an optimistic window, and the step arithmetic. The model's step events use 
 bits themselves, so a step's events are its ack's flags. test_protocol.py checks every
 number against the message definitions."""
 
+from dataclasses import dataclass
+
 WARP, SYNC, TURN_SYNC = 0, 1, 2
 MODE_NAMES = {WARP: "warp", SYNC: "sync", TURN_SYNC: "turn_sync"}
 
@@ -19,6 +21,40 @@ FLAG_WAITING = 128
 
 MAX_WINDOW_STEPS = 1000     # longest optimistic window the clock grants (its max_window is refused above)
 MAX_EPOCHS_AHEAD = 4        # a neighbour's epoch can lead an agent's by the grants not yet delivered
+
+
+@dataclass(frozen=True)
+class SyncTiming:
+    """The clock's share of the formation parameters (config/formation.yaml): the one home of
+    their defaults, meaning and checks. uav_agent's Formation takes its fields from here, and
+    the clock node its parameters."""
+    NumInitUavs: int = 100          # UAVs in the swarm
+    simTimeInterval: float = 0.5    # s of sim time per step
+    syncPeriod: float = 30.0        # s between scheduled synchronisations
+    syncDuration: float = 5.0       # s a synchronisation lasts
+
+    TEXT = {"NumInitUavs": "UAVs in the swarm", "simTimeInterval": "seconds of sim time per step",
+            "syncPeriod": "seconds between scheduled synchronisations",
+            "syncDuration": "seconds a synchronisation lasts"}
+
+    def problems(self) -> list:
+        """(field, what is wrong) of every check that fails; empty when the timing is good."""
+        out = []
+        if self.NumInitUavs < 1:
+            out.append(("NumInitUavs", "must be at least 1"))
+        if not self.simTimeInterval > 0:
+            out.append(("simTimeInterval", "must be positive (seconds)"))
+        else:
+            if self.syncPeriod < self.simTimeInterval:
+                out.append(("syncPeriod", "must be at least one step"))
+            if self.syncDuration < self.simTimeInterval:
+                out.append(("syncDuration", "must be at least one step"))
+        return out
+
+
+def stamp_ns(tick: int, step_s: float) -> int:
+    """Sim time of a tick in nanoseconds: every header stamp and bag log time of the mission."""
+    return int(round(tick * step_s * 1e9))
 
 
 def steps(seconds: float, step_s: float) -> int:

@@ -18,8 +18,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .protocol import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED,  # noqa: F401
-                       MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, SYNC, TURN_SYNC, WARP)
+from .protocol import (  # noqa: F401
+    FLAG_FINISHED,
+    FLAG_SYNC_REQUESTED,
+    FLAG_WAYPOINT_REACHED,
+    MAX_WINDOW_STEPS,
+    MODE_NAMES,
+    STOP_FLAGS,
+    SYNC,
+    TURN_SYNC,
+    WARP,
+)
 
 
 @dataclass

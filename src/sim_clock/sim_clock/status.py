@@ -5,6 +5,7 @@ statuses every executable of the mission uses."""
 import json
 
 from rclpy.duration import Duration
+
 from swarm_msgs.msg import ProcessStatus
 
 from .qos import EVENT_QOS

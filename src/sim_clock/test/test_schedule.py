@@ -1,6 +1,5 @@
 """The synchronisation schedule: periodic syncs, requested syncs, turn-sync, warp windows."""
-from sim_clock.schedule import (FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED, SYNC,
-                                TURN_SYNC, WARP, Ack, Schedule)
+from sim_clock.schedule import FLAG_FINISHED, FLAG_SYNC_REQUESTED, FLAG_WAYPOINT_REACHED, SYNC, TURN_SYNC, WARP, Ack, Schedule
 
 
 def lockstep(**kw):

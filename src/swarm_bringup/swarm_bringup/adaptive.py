@@ -15,17 +15,17 @@ Value served is counted on the flown track (lock-step: every tick): a target is 
 flying UAV of a sub-swarm passes within the target radius while a plan in force has that
 sub-swarm serve it.
 """
-from dataclasses import dataclass, field, replace
 import math
 import time
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from path_planner.problem import Surface
+from router.inflight import InFlight, half_width, turn_radius
 from router.mission import MissionError
 from router.monitor import Monitor, World
 from router.offline import route_mission, swarm_routes
-from router.inflight import InFlight, half_width, turn_radius
 from router.replan import Fleet, TripletPaths, flight_s, replan
 from router.retask import DROP_CAPACITY, exposure_matrix
 from uav_agent import model as m
@@ -119,7 +119,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     def paths_of(threats):
         key = tuple(sorted(int(k) for k in threats))
         if key not in paths:
-            paths[key] = TripletPaths.in_process(surface_of(key), weights, vehicle, settings, mission.router.get("seed", 1))
+            paths[key] = TripletPaths.in_process(surface_of(key), weights, vehicle, settings, mission.router.seed)
         return paths[key]
 
     grid = layers.grid
@@ -295,6 +295,7 @@ def replay(recording, terrain, optimistic=False):
     terrain: (elevation as the agents had it, Grid)). Graph equals batch when their tracks
     agree."""
     from uav_agent.ros_io import revision_from_plan, routes_from_plan
+
     from .report import _formation
     formation = _formation(recording)
     routes, sizes, fly_over, timing = routes_from_plan(recording.plan)

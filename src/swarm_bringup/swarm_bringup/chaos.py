@@ -7,8 +7,8 @@ seed, each on the mission's own progress (never after a wall-clock sleep):
 - host: SIGKILL one agent host when the sim clock's tick reaches a chosen tick (the clock
   declares its UAVs lost; the rest fly on; /mission/result names them).
 The launcher writes what it injected, and when, into stages.json under "chaos"."""
-from dataclasses import dataclass, field
 import random
+from dataclasses import dataclass, field
 
 FAULTS = ("planner", "terrain", "host")
 

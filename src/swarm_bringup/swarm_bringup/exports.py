@@ -6,9 +6,9 @@ Every position goes through terrain_server.geo's MapFrame (the grid's CRS and or
 Altitudes are the routes' own (terrain following included), in metres above mean sea level
 (the DEM's vertical datum), and every format says so: GeoJSON `altitude_frame`, KML
 altitudeMode absolute, MAVLink frame 0 (MAV_FRAME_GLOBAL, AMSL) on every item."""
-from dataclasses import dataclass, field
 import json
 import math
+from dataclasses import dataclass, field
 from xml.sax.saxutils import escape
 
 import numpy as np

@@ -4,8 +4,9 @@ foxglove_msgs/GeoJSON, placed by the plan's grid (terrain_server.geo)."""
 import json
 
 import numpy as np
-from foxglove_msgs.msg import GeoJSON
 from sensor_msgs.msg import NavSatFix, NavSatStatus
+
+from foxglove_msgs.msg import GeoJSON
 from terrain_server.geo import MapFrame
 
 from .export_bag import depot_ground, routes_of

@@ -15,6 +15,7 @@ import os
 import signal
 import sys
 import time
+from dataclasses import dataclass
 
 import yaml
 
@@ -259,8 +260,8 @@ def run_mission(args):
     rclpy.init()
     try:
         graph.node = rclpy.create_node("mission_launcher")
-        bag_path = _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc,
-                        threats_file)
+        setup = MissionSetup(args, mission, doc, sim, chaos, bag_name, schedule, duration, threats_file)
+        bag_path = MissionRun(graph, setup, stages, t0).run()
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
@@ -294,119 +295,173 @@ def run_mission(args):
     return EXIT_OK if result and succeeded(result) else EXIT_INCOMPLETE
 
 
-def _run(graph, args, mission, num_uavs, schedule, duration, bag_name, sim, stages, t0, chaos, doc, threats_file):
-    from sim_clock.qos import ANNOUNCE_QOS, LATCHED_QOS
-    from sim_clock.status import StatusBoard
-    from swarm_msgs.msg import MissionPlan, PlannerAnnounce, ProcessStatus
-    from swarm_msgs.srv import GetTerrain
+@dataclass
+class MissionSetup:
+    """What a mission run is given: the options, the mission and its simulation section."""
+    args: argparse.Namespace
+    mission: object                  # router.mission.Mission
+    doc: dict                        # the mission file's mapping
+    sim: dict                        # its simulation section
+    chaos: object                    # chaos.Chaos or None
+    bag_name: str
+    schedule: str
+    duration: float
+    threats_file: str                # the terrain server's threats (the terrain's and the mission's)
 
-    # One formation file for every node and the bag: config/formation.yaml with the
-    # mission's simulation.formation overrides (the report rebuilds the slots from it).
-    formation_file = merged_formation_file(args.formation, sim.get("formation") or {},
-                                           os.path.join(graph.log_dir, "formation.yaml"))
-    # The recorder, the terrain server and the planners start at once (each planner waits for
-    # the terrain server itself); the router once the recorder records, so that the bag has
-    # the pool's announcements from the first.
-    recorder = graph.start("swarm_bringup", "recorder", [
-        "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={bag_name}",
-        "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={formation_file}"])
-    terrain_args = ["--ros-args", "--params-file", args.terrain_config]
-    if args.terrain:
-        terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
-    if mission.threats:
-        terrain_args += ["-p", f"threats_file:={threats_file}"]
-    graph.start("terrain_server", "terrain_server", terrain_args)
-    announced = {}
-    board = StatusBoard(graph.node)          # what the processes say they did (sim_clock/status.py)
-    graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
-                                   lambda m: announced.__setitem__(m.name, m), ANNOUNCE_QOS)
-    terrain_wait = ["-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]      # a real DEM's layers can take minutes
-    for i in range(args.planners):
-        graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
-                                                "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_RECORDING), "recorder", 120.0, proc=recorder)
-    plans = []
-    graph.node.create_subscription(MissionPlan, "/mission/plan", plans.append, LATCHED_QOS)
-    router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
-                   "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
-                   "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]
-    # in flight, the router re-tasks the swarm at the clock's checkpoints: for a mission with
-    # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
-    in_flight = bool(mission.in_flight_features()) or "adaptive" in doc or chaos is not None
-    if in_flight:
-        router_args += ["-p", "in_flight:=true", "-p", f"formation_file:={formation_file}"]
-    if chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
-        router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
-    graph.start("router", "router", router_args)
 
-    client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
-    graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
-    stages["terrain_s"] = round(time.monotonic() - t0, 1)
-    print(f"mission: terrain ready after {stages['terrain_s']} s", flush=True)
-    graph.spin_until(lambda: len(announced) >= args.planners, "planner pool", POOL_WAIT_S)
-    t_plan = time.monotonic()
-    stages["pool_s"] = round(t_plan - t0, 1)
-    print(f"mission: {args.planners} planner(s) ready after {stages['pool_s']} s", flush=True)
+class MissionRun:
+    """One mission through the graph, stage by stage: start the planning graph, wait for the
+    plan, fly it, close the bag. Each stage waits for what the next needs, by topics,
+    services and the processes' status messages (sim_clock/status.py)."""
 
-    def planned():
-        if chaos is not None:
-            _chaos_while_planning(graph, chaos, terrain_args, announced)
-        return bool(plans)
-    graph.spin_until(planned, "router (mission plan)", args.timeout)
-    plan = plans[-1]
-    stages["planning_s"] = round(time.monotonic() - t_plan, 1)
-    print(f"mission: plan ready after {stages['planning_s']} s: {len(plan.routes)} routes, cost "
-          f"{plan.total_cost:.0f}, risk {plan.total_risk:.1f}, cache hit rate {plan.cache_hit_rate:.2f}", flush=True)
+    def __init__(self, graph, setup: MissionSetup, stages: dict, t0: float):
+        from sim_clock.qos import ANNOUNCE_QOS, LATCHED_QOS
+        from sim_clock.status import StatusBoard
+        from swarm_msgs.msg import MissionPlan, PlannerAnnounce
+        self.graph, self.setup, self.stages, self.t0 = graph, setup, stages, t0
+        self.announced = {}
+        self.plans = []
+        self.board = StatusBoard(graph.node)          # what the processes say they did
+        graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
+                                       lambda m: self.announced.__setitem__(m.name, m), ANNOUNCE_QOS)
+        graph.node.create_subscription(MissionPlan, "/mission/plan", self.plans.append, LATCHED_QOS)
+        # One formation file for every node and the bag: config/formation.yaml with the
+        # mission's simulation.formation overrides (the report rebuilds the slots from it).
+        self.formation_file = merged_formation_file(setup.args.formation, setup.sim.get("formation") or {},
+                                                    os.path.join(graph.log_dir, "formation.yaml"))
+        # in flight, the router re-tasks the swarm at the clock's checkpoints: for a mission with
+        # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
+        self.in_flight = (bool(setup.mission.in_flight_features()) or "adaptive" in setup.doc
+                          or setup.chaos is not None)
 
-    num_uavs = sum(r.num_uavs for r in plan.routes)
-    t_sim = time.monotonic()
-    common = ["--ros-args", "--params-file", formation_file]
-    hosts = []
-    per = -(-num_uavs // args.hosts)
-    for k, first in enumerate(range(0, num_uavs, per)):
-        hosts.append(graph.start("uav_agent", "agent_host", common + [
-            "-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}",
-            "-p", f"num_agents:={min(per, num_uavs - first)}"], name=f"agent_host_{k}"))
-    # The clock starts only once the recorder takes every UAV's states: a run of a few
-    # seconds would otherwise be over, and its early states beyond the writers' history,
-    # before the recorder's discovery had subscribed (the agents' ready acks are latched).
-    graph.spin_until(lambda: _recording_states(graph.node, num_uavs), "recorder (subscribing to every UAV's state)",
-                     120.0, allowed_exits=())
-    ticks = []
-    host_fault = chaos is not None and chaos.host is not None
-    if host_fault:
-        from sim_clock.qos import TICK_QOS
-        from swarm_msgs.msg import Tick
-        graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
-    # every tick reader matched before the first tick: each agent host, the recorder (a short
-    # run could otherwise end before the recorder heard of the clock), this launcher's own
-    readers = len(hosts) + 1 + (1 if host_fault else 0)
-    clock = graph.start("sim_clock", "sim_clock", common + [
-        "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration)}",
-        "-p", f"schedule:={schedule}", "-p", f"min_tick_readers:={readers}",
-        "-p", f"checkpoints:={'true' if in_flight else 'false'}"])
-    finished = [clock] + hosts + [recorder]
+    def run(self) -> str:
+        """The whole mission; returns the bag's path."""
+        self.start_planning_graph()
+        plan = self.wait_for_plan()
+        self.fly(plan)
+        return self.close_bag()
 
-    def flown():
-        if ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick and chaos.host < len(hosts):
-            graph.kill(hosts[chaos.host], f"at tick {ticks[-1]}")
-            chaos.injected.append(dict(fault="host", host=hosts[chaos.host].name, tick=ticks[-1]))
-        return not clock.alive()
-    graph.spin_until(flown, "simulation", args.timeout, allowed_exits=finished)
-    if clock.proc.returncode != 0:
-        raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
-    stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
-    graph.spin_until(lambda: board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED) is not None,
-                     "sim_clock (its run summary)", STATUS_WAIT_S, allowed_exits=finished, proc=clock)
-    stages["clock"] = board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
-    print(f"mission: simulation ended after {stages['simulation_s']} s", flush=True)
-    graph.spin_until(lambda: not recorder.alive(), "recorder (closing the bag)", 120.0, allowed_exits=finished)
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
-                     "recorder (closing its bag)", STATUS_WAIT_S, allowed_exits=finished, proc=recorder)
-    closed = board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED)
-    # counted by the recorder: a state its first reader missed and no refetch found
-    stages["states_never_recorded"] = closed["states_never_recorded"]
-    return closed["bag"]
+    def _waited(self, key, what):
+        self.stages[key] = round(time.monotonic() - self.t0, 1)
+        print(f"mission: {what} after {self.stages[key]} s", flush=True)
+
+    def start_planning_graph(self):
+        """The recorder, the terrain server and the planners at once (each planner waits for
+        the terrain server itself); the router once the recorder records, so that the bag has
+        the pool's announcements from the first."""
+        from swarm_msgs.msg import ProcessStatus
+        graph, s = self.graph, self.setup
+        args, mission = s.args, s.mission
+        self.recorder = graph.start("swarm_bringup", "recorder", [
+            "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={s.bag_name}",
+            "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={self.formation_file}"])
+        self.terrain_args = ["--ros-args", "--params-file", args.terrain_config]
+        if args.terrain:
+            self.terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
+        if mission.threats:
+            self.terrain_args += ["-p", f"threats_file:={s.threats_file}"]
+        graph.start("terrain_server", "terrain_server", self.terrain_args)
+        terrain_wait = ["-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]      # a real DEM's layers can take minutes
+        for i in range(args.planners):
+            graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
+                                                    "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
+        graph.spin_until(lambda: self.board.get("recorder", ProcessStatus.EVENT_RECORDING), "recorder", 120.0,
+                         proc=self.recorder)
+        router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
+                       "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
+                       "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]
+        if self.in_flight:
+            router_args += ["-p", "in_flight:=true", "-p", f"formation_file:={self.formation_file}"]
+        if s.chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
+            router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
+        graph.start("router", "router", router_args)
+
+    def wait_for_plan(self):
+        """The terrain server's service, the pool's announcements, then the router's plan
+        (the planning faults injected meanwhile, on progress)."""
+        from swarm_msgs.srv import GetTerrain
+        graph, s = self.graph, self.setup
+        client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
+        graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
+        self._waited("terrain_s", "terrain ready")
+        graph.spin_until(lambda: len(self.announced) >= s.args.planners, "planner pool", POOL_WAIT_S)
+        t_plan = time.monotonic()
+        self._waited("pool_s", f"{s.args.planners} planner(s) ready")
+
+        def planned():
+            if s.chaos is not None:
+                _chaos_while_planning(graph, s.chaos, self.terrain_args, self.announced)
+            return bool(self.plans)
+        graph.spin_until(planned, "router (mission plan)", s.args.timeout)
+        plan = self.plans[-1]
+        self.stages["planning_s"] = round(time.monotonic() - t_plan, 1)
+        print(f"mission: plan ready after {self.stages['planning_s']} s: {len(plan.routes)} routes, cost "
+              f"{plan.total_cost:.0f}, risk {plan.total_risk:.1f}, cache hit rate {plan.cache_hit_rate:.2f}",
+              flush=True)
+        return plan
+
+    def fly(self, plan):
+        """The agent hosts, then the clock once the recorder takes every UAV's states; until
+        the clock ends (the host fault injected meanwhile, on its tick)."""
+        from swarm_msgs.msg import ProcessStatus
+
+        from .swarm_graph import host_slices
+        graph, s = self.graph, self.setup
+        chaos = s.chaos
+        num_uavs = sum(r.num_uavs for r in plan.routes)
+        t_sim = time.monotonic()
+        common = ["--ros-args", "--params-file", self.formation_file]
+        hosts = []
+        for k, (first, count) in enumerate(host_slices(num_uavs, s.args.hosts)):
+            hosts.append(graph.start("uav_agent", "agent_host", common + [
+                "-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}",
+                "-p", f"num_agents:={count}"], name=f"agent_host_{k}"))
+        # The clock starts only once the recorder takes every UAV's states: a run of a few
+        # seconds would otherwise be over, and its early states beyond the writers' history,
+        # before the recorder's discovery had subscribed (the agents' ready acks are latched).
+        graph.spin_until(lambda: _recording_states(graph.node, num_uavs), "recorder (subscribing to every UAV's state)",
+                         120.0, allowed_exits=())
+        ticks = []
+        host_fault = chaos is not None and chaos.host is not None
+        if host_fault:
+            from sim_clock.qos import TICK_QOS
+            from swarm_msgs.msg import Tick
+            graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
+        # every tick reader matched before the first tick: each agent host, the recorder (a short
+        # run could otherwise end before the recorder heard of the clock), this launcher's own
+        readers = len(hosts) + 1 + (1 if host_fault else 0)
+        clock = graph.start("sim_clock", "sim_clock", common + [
+            "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(s.duration)}",
+            "-p", f"schedule:={s.schedule}", "-p", f"min_tick_readers:={readers}",
+            "-p", f"checkpoints:={'true' if self.in_flight else 'false'}"])
+        self.finished = [clock] + hosts + [self.recorder]
+
+        def flown():
+            if ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick and chaos.host < len(hosts):
+                graph.kill(hosts[chaos.host], f"at tick {ticks[-1]}")
+                chaos.injected.append(dict(fault="host", host=hosts[chaos.host].name, tick=ticks[-1]))
+            return not clock.alive()
+        graph.spin_until(flown, "simulation", s.args.timeout, allowed_exits=self.finished)
+        if clock.proc.returncode != 0:
+            raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
+        self.stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
+        graph.spin_until(lambda: self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED) is not None,
+                         "sim_clock (its run summary)", STATUS_WAIT_S, allowed_exits=self.finished, proc=clock)
+        self.stages["clock"] = self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
+        print(f"mission: simulation ended after {self.stages['simulation_s']} s", flush=True)
+
+    def close_bag(self) -> str:
+        """Wait for the recorder to close its bag; its path."""
+        from swarm_msgs.msg import ProcessStatus
+        graph = self.graph
+        graph.spin_until(lambda: not self.recorder.alive(), "recorder (closing the bag)", 120.0,
+                         allowed_exits=self.finished)
+        graph.spin_until(lambda: self.board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+                         "recorder (closing its bag)", STATUS_WAIT_S, allowed_exits=self.finished, proc=self.recorder)
+        closed = self.board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED)
+        # counted by the recorder: a state its first reader missed and no refetch found
+        self.stages["states_never_recorded"] = closed["states_never_recorded"]
+        return closed["bag"]
 
 
 def _chaos_while_planning(graph, chaos, terrain_args, announced):

@@ -6,8 +6,8 @@ that result, or runs it on the states of a bag recorded without one.
 A target counts as reached when a UAV of the sub-swarm whose route serves it passes within
 the mission's target_radius_m horizontally (its centre lane flies over the target). States
 of a rolled-back epoch are superseded by the later epoch's state of the same tick."""
-from dataclasses import asdict, dataclass
 import math
+from dataclasses import asdict, dataclass
 
 TARGET_RADIUS_M = 150.0
 MODE_FINISHED = 4               # UavState.MODE_FINISHED
@@ -81,7 +81,7 @@ class Accounting:
         for target in sorted(set(self.subswarm_of_target) | set(self.dropped)):
             firsts = []                          # each UAV's first tick within the radius
             near = []
-            for (t, uav), seen in self.passes.items():
+            for (t, _uav), seen in self.passes.items():
                 if t != target:
                     continue
                 near += [d for _, d in seen.values()]

@@ -19,30 +19,41 @@ clock's last tick:
 """
 import datetime
 import fnmatch
-from dataclasses import dataclass
 import math
 import os
 import sys
 import time
+from dataclasses import dataclass
 
 import rclpy
-from rclpy.experimental import EventsExecutor
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
-from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Float64
-from swarm_msgs.msg import (MissionPlan, MissionResult, ProcessStatus, Rollback, TargetOutcome, Tick, TickAck, UavLost, UavState,
-                            Waypoint)
+from visualization_msgs.msg import Marker, MarkerArray
+
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
 from sim_clock.status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
+from swarm_msgs.msg import (
+    MissionPlan,
+    MissionResult,
+    ProcessStatus,
+    Rollback,
+    TargetOutcome,
+    Tick,
+    TickAck,
+    UavLost,
+    UavState,
+    Waypoint,
+)
 from uav_agent import state_codec
 from uav_agent.ros_io import state_record, state_topic
-from visualization_msgs.msg import Marker, MarkerArray
-from geometry_msgs.msg import Point
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
 from .map_view import MapView
@@ -98,7 +109,7 @@ class Recorder(Node):
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
-        name = p["bag_name"] or (datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+        name = p["bag_name"] or (datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
                                  + f"_{p['mission_name']}")
         self.path = os.path.abspath(os.path.join(p["output_dir"], name))
         os.makedirs(p["output_dir"], exist_ok=True)

@@ -36,9 +36,10 @@ class Recording:
 
     def __init__(self, bag_path):
         from rclpy.serialization import deserialize_message
+        from visualization_msgs.msg import MarkerArray
+
         from swarm_msgs.msg import Checkpoint, MissionPlan, MissionResult, Tick, UavLost
         from uav_agent.ros_io import state_record
-        from visualization_msgs.msg import MarkerArray
 
         reader = open_reader(bag_path)
         self.path = bag_path
@@ -52,7 +53,7 @@ class Recording:
         self.checkpoints = []           # the router's Checkpoint verdicts (/mission/checkpoint)
         states = {}
         self.topics = {c.topic: c.msgtype for c in reader.connections}
-        for conn, stamp, data in reader.messages():
+        for conn, _, data in reader.messages():
             topic = conn.topic
             if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
                 rec = state_record(data)
@@ -247,6 +248,7 @@ def _write_animation(rec, out_dir, step_s, width_px=800):
     time in its URL fragment, for example animation.html#t=600."""
     import base64
     import io
+
     import matplotlib.pyplot as plt
     box = _mission_box(rec)
     x0, x1, y0, y1 = box
@@ -454,6 +456,7 @@ def _json_safe(value):
 def read_result(bag_path):
     """The /mission/result recorded in a bag, as a dict, or None."""
     from rclpy.serialization import deserialize_message
+
     from swarm_msgs.msg import MissionResult
     reader = open_reader(bag_path)
     try:

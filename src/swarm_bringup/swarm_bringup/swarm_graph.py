@@ -3,10 +3,10 @@ plus an observer in this process that records every UAV state (raw CDR, decoded 
 run so that it does not compete with the agents) and watches the live graph for the number
 of state subscriptions each agent holds. Used by the equivalence test and the scalability
 benchmark."""
-from dataclasses import dataclass, field
 import os
 import re
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,7 +27,9 @@ class GraphRun:
     logs: dict = field(default_factory=dict)
 
 
-def _hosts_args(num_uavs, hosts):
+def host_slices(num_uavs, hosts):
+    """(first UAV, UAVs) of each agent host: the swarm split as evenly as it goes, in id order
+    (the launcher's and this runner's one rule)."""
     per = -(-num_uavs // hosts)
     return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
 
@@ -75,7 +77,7 @@ def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockst
     # KEEP_LAST writer overwrites what a lagging reader (this observer) has not taken yet.
     depth = ["-p", f"history_depth:={RECORD_STEPS_MARGIN + int(duration_s / 0.1)}"] if record else []
     agent_hosts = []
-    for k, (first, count) in enumerate(_hosts_args(num_uavs, hosts)):
+    for k, (first, count) in enumerate(host_slices(num_uavs, hosts)):
         host_env, wrapper = place(f"agent_host_{k}", base_env)
         agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + depth + [
             "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={routes_file}", "-p", terrain_arg,

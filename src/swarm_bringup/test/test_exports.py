@@ -7,9 +7,16 @@ import numpy as np
 import pytest
 from lxml import etree
 
-from swarm_bringup.exports import (ALTITUDE_FRAME, MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_CMD_NAV_TAKEOFF,
-                                   MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, ExportMission, ExportRoute,
-                                   write_exports)
+from swarm_bringup.exports import (
+    ALTITUDE_FRAME,
+    MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    MAV_CMD_NAV_TAKEOFF,
+    MAV_CMD_NAV_WAYPOINT,
+    MAV_FRAME_GLOBAL,
+    ExportMission,
+    ExportRoute,
+    write_exports,
+)
 from terrain_server.geo import MapFrame
 from terrain_server.grid import Grid
 

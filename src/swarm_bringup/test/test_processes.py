@@ -4,8 +4,17 @@ import sys
 
 import pytest
 
-from swarm_processes import (CRASH_SAFE_PROFILE, DOMAINS, NodeProcess, crash_safe_env, executable, isolated_ros_env,
-                             lease_domain, release_domain, shared_memory_mapped)
+from swarm_processes import (
+    CRASH_SAFE_PROFILE,
+    DOMAINS,
+    NodeProcess,
+    crash_safe_env,
+    executable,
+    isolated_ros_env,
+    lease_domain,
+    release_domain,
+    shared_memory_mapped,
+)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 

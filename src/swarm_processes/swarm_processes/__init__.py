@@ -13,7 +13,6 @@ import subprocess
 import tempfile
 import time
 
-
 DOMAINS = range(30, 100)         # ROS_DOMAIN_IDs for isolated graphs (0-29 left to the user's own)
 LEASE_DIR = os.path.join(tempfile.gettempdir(), "swarm_ros_domains")
 _leases = {}                    # domain -> the open lock file that holds it for this process

@@ -3,6 +3,7 @@ the agent hosts do)."""
 import time
 
 import rclpy
+
 from swarm_msgs.srv import GetTerrain
 
 from .errors import TerrainInputError

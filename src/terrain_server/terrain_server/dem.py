@@ -9,9 +9,9 @@ filled by GDAL's FillNodata (inverse-distance interpolation from the nearest val
 search distance 100 source cells, no smoothing); voids farther than that from any valid
 cell take the lowest valid elevation of the file. Both counts are reported in `notes`.
 """
-from dataclasses import dataclass, field
 import hashlib
 import os
+from dataclasses import dataclass, field
 
 import numpy as np
 

@@ -5,8 +5,8 @@ A georeferenced planning grid lies in a projected CRS (the UTM zone of a geograp
 centre, or the DEM's own projected CRS); map (0, 0) is the point (crs_origin_x, crs_origin_y)
 of that CRS. Synthetic terrain has no CRS ("local"): there, positions are map metres only.
 Heights stay what the DEM gives: metres above mean sea level (AMSL), not ellipsoidal."""
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -10,19 +10,19 @@ Layers (float32, rows x cols):
 Per threat, the masked altitude over its range is kept too (`threat_masked_agl`), so that
 visibility queries can be answered for any clearance.
 """
-from dataclasses import dataclass
 import hashlib
 import json
 import os
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
+from . import viewshed
 from .dem import Terrain
 from .errors import TerrainInputError
 from .grid import Grid
 from .raster import segment_cells
-from . import viewshed
 
 LAYER_VERSION = "layers-v1"   # bump when a kernel changes what it computes
 

@@ -2,8 +2,8 @@
 
 The same function serves the node, the command-line tools and the benchmarks, so a
 setting means the same thing everywhere."""
-from dataclasses import dataclass
 import os
+from dataclasses import dataclass, fields
 
 import yaml
 
@@ -13,6 +13,21 @@ from .layers import LayerParams
 from .threats import parse_threats
 
 SYNTHETIC_SOURCES = ("synthetic", "fractal", "plateaus")
+PARAMETER_OF_FIELD = {"source": "terrain_source"}
+FIELD_TEXT = {
+    "source": "'synthetic' (seeded fractal), 'plateaus' (thesis 5.1.1) or a DEM file path",
+    "cell_size": "planning grid cell size, metres",
+    "synthetic_rows": "rows of a synthetic terrain",
+    "synthetic_cols": "columns of a synthetic terrain",
+    "synthetic_relief": "relief of the fractal terrain, metres",
+    "synthetic_base": "lowest elevation of the fractal terrain, metres MSL",
+    "synthetic_seed": "seed of the fractal terrain",
+    "threats_file": "YAML file with a 'threats:' list; empty for none",
+    "clearance": "set clearance of the vehicles, metres AGL",
+    "hideability_radius": "hideability radius R, metres",
+    "observer_height": "eye height of hideability observers, metres AGL",
+    "curvature_coeff": "earth curvature/refraction coefficient (0.75 = radio horizon)",
+}
 
 
 @dataclass
@@ -29,6 +44,27 @@ class TerrainSettings:
     hideability_radius: float = 7500.0
     observer_height: float = 2.0
     curvature_coeff: float = 0.75
+
+    @staticmethod
+    def parameters() -> dict:
+        """The node's parameter table: {name: (default, description)}, from these fields (the
+        one home of every default); a field's parameter name is PARAMETER_OF_FIELD's or its own."""
+        return {PARAMETER_OF_FIELD.get(f.name, f.name): (f.default, FIELD_TEXT[f.name]) for f in fields(TerrainSettings)}
+
+    @staticmethod
+    def from_parameters(values: dict) -> "TerrainSettings":
+        """Settings from parameter values (a params file's section, the node's parameters),
+        each cast to its field's type; other keys (cache_dir, frame_id) are left out."""
+        kwargs = {}
+        for f in fields(TerrainSettings):
+            name = PARAMETER_OF_FIELD.get(f.name, f.name)
+            if name in values:
+                try:
+                    kwargs[f.name] = type(f.default)(values[name])
+                except (TypeError, ValueError):
+                    raise TerrainInputError(f"{name}: expected a {type(f.default).__name__}, "
+                                            f"got {values[name]!r}") from None
+        return TerrainSettings(**kwargs)
 
     def layer_params(self) -> LayerParams:
         params = LayerParams(self.clearance, self.hideability_radius, self.observer_height,

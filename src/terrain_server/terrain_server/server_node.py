@@ -6,39 +6,27 @@ import sys
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from geometry_msgs.msg import Point
-from swarm_msgs.msg import GridInfo, Threat as ThreatMsg
-from swarm_msgs.srv import GetTerrain, QueryVisibility
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from sim_clock.status import EXIT_BAD_INPUT
 from sim_clock.qos import LATCHED_QOS
+from sim_clock.status import EXIT_BAD_INPUT
+from swarm_msgs.msg import GridInfo
+from swarm_msgs.msg import Threat as ThreatMsg
+from swarm_msgs.srv import GetTerrain, QueryVisibility
 
 from .errors import TerrainInputError
 from .layers import load_or_compute
 from .markers import static_transform, terrain_marker_array
 from .scenario import TerrainSettings, build_terrain, load_threats
 
-
-PARAMETERS = {
-    # name: (default, description)
-    "terrain_source": ("synthetic", "'synthetic' (seeded fractal), 'plateaus' (thesis 5.1.1) or a DEM file path"),
-    "cell_size": (750.0, "planning grid cell size, metres"),
-    "synthetic_rows": (120, "rows of a synthetic terrain"),
-    "synthetic_cols": (120, "columns of a synthetic terrain"),
-    "synthetic_relief": (1200.0, "relief of the fractal terrain, metres"),
-    "synthetic_base": (300.0, "lowest elevation of the fractal terrain, metres MSL"),
-    "synthetic_seed": (1, "seed of the fractal terrain"),
-    "threats_file": ("", "YAML file with a 'threats:' list; empty for none"),
-    "clearance": (60.0, "set clearance of the vehicles, metres AGL"),
-    "hideability_radius": (7500.0, "hideability radius R, metres"),
-    "observer_height": (2.0, "eye height of hideability observers, metres AGL"),
-    "curvature_coeff": (0.75, "earth curvature/refraction coefficient (0.75 = radio horizon)"),
+PARAMETERS = {       # name: (default, description); the terrain's own from TerrainSettings
+    **TerrainSettings.parameters(),
     "cache_dir": ("cache/terrain", "directory of the layer cache; empty disables it"),
     "frame_id": ("map", "frame of every published position"),
 }
@@ -62,13 +50,7 @@ class TerrainServer(Node):
         for name, (default, text) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text))
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
-        settings = TerrainSettings(
-            source=p["terrain_source"], cell_size=float(p["cell_size"]),
-            synthetic_rows=int(p["synthetic_rows"]), synthetic_cols=int(p["synthetic_cols"]),
-            synthetic_relief=float(p["synthetic_relief"]), synthetic_base=float(p["synthetic_base"]),
-            synthetic_seed=int(p["synthetic_seed"]), threats_file=p["threats_file"],
-            clearance=float(p["clearance"]), hideability_radius=float(p["hideability_radius"]),
-            observer_height=float(p["observer_height"]), curvature_coeff=float(p["curvature_coeff"]))
+        settings = TerrainSettings.from_parameters(p)
         self.frame_id = p["frame_id"]
         log = self.get_logger()
         terrain = build_terrain(settings)

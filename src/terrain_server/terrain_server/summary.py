@@ -20,13 +20,7 @@ def settings_from_yaml(path, node_name="terrain_server"):
         params = read_parameters(path, node_name)
     except ParamsFileError as exc:
         raise TerrainInputError(str(exc)) from None
-    keys = {"terrain_source": "source"}
-    settings = TerrainSettings()
-    for name, value in params.items():
-        attr = keys.get(name, name)
-        if hasattr(settings, attr):
-            setattr(settings, attr, value)
-    return settings, params.get("cache_dir", "cache/terrain")
+    return TerrainSettings.from_parameters(params), params.get("cache_dir", "cache/terrain")
 
 
 def main(argv=None):

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from terrain_server.dem import load_dem, synthetic_fractal, synthetic_plateaus, write_geotiff, FEET
+from terrain_server.dem import FEET, load_dem, synthetic_fractal, synthetic_plateaus, write_geotiff
 from terrain_server.errors import TerrainInputError
 
 

@@ -5,9 +5,10 @@ import pytest
 import rclpy
 from geometry_msgs.msg import Point
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
-from swarm_msgs.srv import GetTerrain, QueryVisibility
 from visualization_msgs.msg import MarkerArray
+
+from swarm_msgs.srv import GetTerrain, QueryVisibility
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
 PARAMS = """
 terrain_server:

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from swarm_msgs.msg import NeighbourInfo, UavState
 
+from swarm_msgs.msg import NeighbourInfo, UavState
 from uav_agent import state_codec as codec
 
 
@@ -16,7 +16,7 @@ def message(count, rng):
     msg.velocity.x, msg.velocity.y, msg.velocity.z = rng.normal(size=3)
     msg.heading, msg.climb_angle, msg.speed = 0.3, -0.01, 29.5
     msg.subswarm_id, msg.waypoint_index, msg.mode = 2, 4, UavState.MODE_TURN_SYNC
-    for k in range(count):
+    for _ in range(count):
         info = NeighbourInfo(uav_id=int(rng.integers(0, 1000)))
         info.position.x, info.position.y, info.position.z = rng.normal(size=3) * 100
         msg.neighbours.append(info)

@@ -19,12 +19,13 @@ import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
+
 from sim_clock.protocol import FLAG_WAITING
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
@@ -34,12 +35,20 @@ from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 
 from . import model as m
+from . import state_codec
 from .agent import AgentCore, warm_up
 from .formation import FORMATION_FIELDS, SwarmInputError, formation_from_dict
-from . import state_codec
 from .revision import revise
-from .ros_io import (elevation_from_response, message_defect, message_view, neighbour_state,
-                     revision_from_plan, routes_from_plan, state_bytes, state_topic)
+from .ros_io import (
+    elevation_from_response,
+    message_defect,
+    message_view,
+    neighbour_state,
+    revision_from_plan,
+    routes_from_plan,
+    state_bytes,
+    state_topic,
+)
 from .scenarios import load_routes
 from .swarm import build_swarm
 

@@ -2,8 +2,8 @@
 as the agent nodes, the same schedule as the sim clock; deterministic. Discovery "local" is
 the agents' rule (neighbours and their neighbours); "oracle" gives every UAV global knowledge
 (Kadrovach's model) and exists for comparison only."""
-from dataclasses import dataclass, field
 import time
+from dataclasses import dataclass, field
 
 import numba as nb
 import numpy as np

@@ -1,10 +1,12 @@
 """Formation parameters (Formation.par of 4.3.2, here config/formation.yaml) and the initial
 sausage-link layout: a stack of diamond tessellations, levels offset half a step, the
 leading rows forming the first sub-swarm (percentPath allocation)."""
-from dataclasses import dataclass, fields
 import math
+from dataclasses import dataclass, fields
 
 import numpy as np
+
+from sim_clock.protocol import SyncTiming
 from terrain_server.params_file import ParamsFileError, read_parameters
 
 from . import model as m
@@ -18,17 +20,17 @@ class SwarmInputError(ValueError):
 @dataclass
 class Formation:
     # The thesis' names (4.3.2).
-    NumInitUavs: int = 100
+    NumInitUavs: int = SyncTiming.NumInitUavs
     swarmHeight: int = 1            # vertical layers
     swarmWidth: int = 5             # UAVs across the centre layer
     swarmAltitude: float = 150.0    # m AGL of the centre layer
     swarmSeparation: float = 35.36  # m between members at 45 degrees (b / sqrt 2)
-    simTimeInterval: float = 0.5    # s per step
+    simTimeInterval: float = SyncTiming.simTimeInterval    # s per step
     uavSpeed: float = 30.0          # m/s cruise
     percentPath: tuple = (60.0, 10.0, 10.0, 10.0, 10.0)   # % of the swarm in each sub-swarm
     # Behaviour settings the thesis names in its text (3.5.2, 7.3).
-    syncPeriod: float = 30.0        # s between scheduled synchronisations
-    syncDuration: float = 5.0       # s a synchronisation lasts (swarmUnSync after it)
+    syncPeriod: float = SyncTiming.syncPeriod        # s between scheduled synchronisations
+    syncDuration: float = SyncTiming.syncDuration    # s a synchronisation lasts (swarmUnSync after it)
     syncAngle: float = 22.5         # deg of heading change that triggers a sync (pi/8)
     turnAngle: float = 22.5         # deg: a waypoint turning more than this is a turn point
     maxSpeedChange: float = 0.1     # fraction of the speed per step
@@ -100,17 +102,16 @@ class Formation:
         def need(ok, name, what):
             if not ok:
                 raise SwarmInputError(f"formation parameter {name}={getattr(self, name)!r}: {what}")
-        need(self.NumInitUavs >= 1, "NumInitUavs", "must be at least 1")
+        for name, what in SyncTiming(self.NumInitUavs, self.simTimeInterval, self.syncPeriod,
+                                     self.syncDuration).problems():
+            need(False, name, what)
         need(self.swarmHeight >= 1, "swarmHeight", "must be at least 1 layer")
         need(self.swarmWidth >= 1, "swarmWidth", "must be at least 1 UAV")
         need(self.swarmSeparation > 0, "swarmSeparation", "must be positive (metres)")
-        need(self.simTimeInterval > 0, "simTimeInterval", "must be positive (seconds)")
         need(0 < self.minSpeed <= self.uavSpeed <= self.maxSpeed, "uavSpeed",
              f"must lie within minSpeed {self.minSpeed} and maxSpeed {self.maxSpeed}")
         need(len(self.percentPath) >= 1 and all(p >= 0 for p in self.percentPath)
              and sum(self.percentPath) > 0, "percentPath", "needs non-negative shares, sum > 0")
-        need(self.syncPeriod >= self.simTimeInterval, "syncPeriod", "must be at least one step")
-        need(self.syncDuration >= self.simTimeInterval, "syncDuration", "must be at least one step")
         need(0 < self.maxSpeedChange <= 1, "maxSpeedChange", "must lie in (0, 1]")
         need(0 < self.maxBank < 89, "maxBank", "must lie in (0, 89) degrees")
         need(self.maxClimbRate > 0, "maxClimbRate", "must be positive")
@@ -158,7 +159,7 @@ class Formation:
         p[m.P_MIN_SPEED] = self.minSpeed
         p[m.P_MAX_SPEED] = self.maxSpeed
         p[m.P_MAX_SPEED_CHANGE] = self.maxSpeedChange
-        p[m.P_MAX_TURN_RATE] = 9.80665 * math.tan(math.radians(self.maxBank)) / self.uavSpeed
+        p[m.P_MAX_TURN_RATE] = m.GRAVITY * math.tan(math.radians(self.maxBank)) / self.uavSpeed
         p[m.P_MAX_CLIMB_RATE] = self.maxClimbRate
         p[m.P_ALTITUDE] = self.swarmAltitude
         p[m.P_B] = self.b

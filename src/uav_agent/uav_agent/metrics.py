@@ -11,8 +11,8 @@ recording), then
 - fan-out: RMS horizontal distance of each sub-swarm's members from its centroid, metres;
 - arrival times: first tick each UAV passed each turn waypoint and when it finished.
 """
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numba as nb
 import numpy as np

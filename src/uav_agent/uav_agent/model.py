@@ -11,7 +11,10 @@ import math
 
 import numba as nb
 import numpy as np
+
 from sim_clock import protocol
+
+from . import state_codec
 
 # --- state vector of one UAV -------------------------------------------------------------
 X, Y, Z = 0, 1, 2
@@ -112,7 +115,7 @@ REVERSAL_SUM = 0.1
 # Long enough that the UAV's own passage comes first wherever it flies the corner.
 REF_PASSAGE_GRACE_S = 120.0
 
-MAX_NEIGHBOURS = 13
+MAX_NEIGHBOURS = state_codec.MAX_NEIGHBOURS      # table 3.1's 13 (its home: the wire format's bound)
 
 # The 13 neighbour slots of table 3.1 in the body frame, in units of b:
 # co-planar left, right, front (b); front-left, front-right (b/sqrt 2); the plane above

@@ -13,8 +13,8 @@ these rules, so they keep flying the same trajectories.
 - At the tick, the members of a revised sub-swarm are on the new route's first leg
   (`switch_states`): waypoint 1, flying (a returning sub-swarm may be given new targets).
 """
-from dataclasses import dataclass, field, replace
 import math
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 

@@ -1,5 +1,6 @@
 """Messages <-> model arrays (the QoS of the swarm topics lives in sim_clock.qos)."""
 import numpy as np
+
 from swarm_msgs.msg import UavState, Waypoint
 
 from . import model as m

@@ -13,6 +13,8 @@ import struct
 
 import numpy as np
 
+from sim_clock import protocol
+
 ENCAPSULATION = b"\x00\x01\x00\x00"           # CDR, little-endian
 FRAME = b"map\x00"
 # Body offsets (alignment is relative to the body, after the 4-byte encapsulation).
@@ -44,7 +46,7 @@ def read_tick(data: bytes):
     return _TICK.unpack_from(data, 4 + 24)
 
 
-MAX_NEIGHBOURS = 13
+MAX_NEIGHBOURS = 13      # neighbours of a UAV (table 3.1), the one home: model.py takes it from here
 _CARRIED = [struct.Struct("<" + "I4x3d" * k) for k in range(MAX_NEIGHBOURS + 1)]   # id, pad, x, y, z
 
 
@@ -88,5 +90,4 @@ def read_record(data: bytes):
     return (f[4], f[5], f[6], f[7], f[8], f[9], f[13], f[16], f[17], f[18])
 
 
-def stamp_ns(tick: int, step_s: float) -> int:
-    return int(round(tick * step_s * 1e9))
+stamp_ns = protocol.stamp_ns     # the tick-to-stamp rule is the clock protocol's

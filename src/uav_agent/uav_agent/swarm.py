@@ -2,8 +2,8 @@
 the terrain: parameter vector, route tables, initial states and initial neighbourhoods.
 Each agent builds the same SwarmSetup from the same inputs (the plan is global knowledge),
 so its initial state is exactly the batch engine's."""
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numba as nb
 import numpy as np

@@ -3,8 +3,8 @@ timed targets get airspeeds within the envelope, and where the slowest is still 
 a path stretch before the target, so that the first UAV of each passes within the capture
 radius of its target at one sim time (the latest of their earliest arrivals) or at a time
 the mission sets. Every agent runs this on the same plan, so all agree on the result."""
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
