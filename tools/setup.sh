@@ -42,6 +42,13 @@ src_hash=$(find src -type f -not -path '*/__pycache__/*' -not -path '*/.pytest_c
   | xargs -0 sha256sum | sha256sum | cut -c1-16)
 mkdir -p "$STAMPS"
 if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_hash" ]]; then
+  # --symlink-install: the installed Python modules are the source files, so the numba caches
+  # the kernels' warm-up writes are the ones colcon test (which imports src) and the nodes load.
+  # A tree built without it cannot be switched in place: it is built again from scratch.
+  if [[ -d install/path_planner ]] && ! compgen -G "install/path_planner/lib/python3*/site-packages/*.egg-link" >/dev/null; then
+    echo "setup: the install tree was built without --symlink-install: building it again"
+    rm -rf build install
+  fi
   echo "setup: colcon build"
   set +e
   skip=()
@@ -49,7 +56,7 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   for pkg in tf2_msgs foxglove_msgs; do
     [[ $SYSTEM_ROS == 1 ]] && python3 -c "import $pkg" 2>/dev/null && skip+=(--packages-skip "$pkg")
   done
-  colcon --log-base log build "${skip[@]}" --event-handlers console_cohesion- status- \
+  colcon --log-base log build --symlink-install "${skip[@]}" --event-handlers console_cohesion- status- \
     --cmake-args -DBUILD_TESTING=ON -DPython3_EXECUTABLE="$(command -v $PY)" \
     2>&1 | grep -v -E "has no local_setup|doesn.t exist in the current|from the environment variable|byte-compiling is disabled|^$"
   rc=${PIPESTATUS[0]}
