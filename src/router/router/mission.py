@@ -8,6 +8,7 @@ import yaml
 
 from path_planner.problem import PlanningError, Weights
 from terrain_server.geo import POSITION_KEYS, WGS84, GeoError, MapFrame, position_of
+from uav_agent.targets import TARGET_RADIUS_M
 
 from .mission_geojson import SOURCE_KEY, mission_from_geojson
 
@@ -26,7 +27,7 @@ class Mission:
     subswarm_uavs: list
     weights: Weights             # the mission's, the rest Weights' defaults
     router: "RouterSettings" = None  # the mission's router: section (defaults: RouterSettings')
-    target_radius_m: float = 150.0   # a target is reached when a UAV of its sub-swarm passes this near
+    target_radius_m: float = TARGET_RADIUS_M   # reached when a UAV of its sub-swarm passes this near (targets.py)
     tot_targets: tuple = ()          # time on target (thesis 7.2): these targets' sub-swarms are timed
     tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
     value: np.ndarray = None         # (n,) what serving each target is worth (default 1)
@@ -239,7 +240,7 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
             raise MissionError(f"{where}: router.{k}: expected an integer >= {least[k]}, got {v!r}")
     if not isinstance(doc["name"], str) or not doc["name"]:
         raise MissionError(f"{where}: name: expected a non-empty string, got {doc['name']!r}")
-    radius = doc.get("target_radius_m", 150.0)
+    radius = doc.get("target_radius_m", TARGET_RADIUS_M)
     if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
         raise MissionError(f"{where}: target_radius_m: expected metres > 0, got {radius!r}")
     tot_targets, tot_time = _time_on_target(doc.get("time_on_target"), len(xy), len(uavs), where)

@@ -13,6 +13,8 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from uav_agent.targets import TARGET_RADIUS_M
+
 ALTITUDE_FRAME = "AMSL"             # metres above mean sea level (the DEM's heights)
 MAV_FRAME_GLOBAL = 0                # MAVLink: lat/lon WGS84, altitude AMSL
 MAV_CMD_NAV_WAYPOINT = 16
@@ -50,7 +52,7 @@ class ExportMission:
     targets: np.ndarray                 # (n, 2)
     routes: list                        # ExportRoute, take-off plan (revision 0) first
     threats: list = field(default_factory=list)   # dicts: name, x, y, detect_radius, kill_radius, lethality
-    target_radius_m: float = 150.0
+    target_radius_m: float = TARGET_RADIUS_M
     reached: dict = field(default_factory=dict)   # target id -> True / False (from the result)
     tracks: dict = field(default_factory=dict)    # uav -> (subswarm, (m, 3) positions)
     track_period_s: float = 10.0

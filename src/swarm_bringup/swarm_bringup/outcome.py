@@ -9,7 +9,8 @@ of a rolled-back epoch are superseded by the later epoch's state of the same tic
 import math
 from dataclasses import asdict, dataclass
 
-TARGET_RADIUS_M = 150.0
+from uav_agent.targets import TARGET_RADIUS_M, horizontal_miss, reached
+
 MODE_FINISHED = 4               # UavState.MODE_FINISHED
 NO_SUBSWARM = 4294967295        # a target no plan gave a sub-swarm (dropped before any served it)
 
@@ -64,7 +65,7 @@ class Accounting:
         for target, tx, ty, since in self.served_by.get(int(subswarm), ()):
             if tick < since:
                 continue
-            d = math.hypot(x - tx, y - ty)
+            d = float(horizontal_miss(x, y, tx, ty))
             self.closest[target] = min(self.closest[target], d)
             seen = self.passes.get((target, uav))
             if d > self.near and (seen is None or tick not in seen):
@@ -85,7 +86,7 @@ class Accounting:
                 if t != target:
                     continue
                 near += [d for _, d in seen.values()]
-                inside = [tick for tick, (_, d) in seen.items() if d <= self.radius]
+                inside = [tick for tick, (_, d) in seen.items() if reached(d, self.radius)]
                 if inside:
                     firsts.append(min(inside))
             # closest of the final states where any came near, else of every state (farther)

@@ -17,8 +17,10 @@ import sys
 import numpy as np
 import yaml
 
+from uav_agent.targets import TARGET_RADIUS_M
+
 from .bag import BagError, open_reader
-from .outcome import TARGET_RADIUS_M, Accounting, plan_routes, result_line, revision_of_plan
+from .outcome import Accounting, plan_routes, result_line, revision_of_plan
 
 
 def _custom_data(bag_path) -> dict:

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import model as m
 from .swarm import oracle_neighbours
+from .targets import horizontal_miss
 
 THRESHOLD = 0.2
 
@@ -30,7 +31,7 @@ def closest_passes(position, alive, subswarm, targets):
     out = []
     for route, tx, ty in targets:
         members = subswarm == route
-        d = np.hypot(position[:, members, 0] - tx, position[:, members, 1] - ty)
+        d = horizontal_miss(position[:, members, 0], position[:, members, 1], tx, ty)
         out.append(float(np.where(alive[:, members], d, np.inf).min(initial=np.inf)))
     return out
 

@@ -11,6 +11,7 @@ import numpy as np
 from . import model as m
 from .formation import SwarmInputError
 from .reference import sub_swarm_reference
+from .targets import TARGET_RADIUS_M
 
 SPEED_BAND = 0.2        # timed sub-swarms fly within +-20 % of uavSpeed (and the envelope)
 BISECTIONS = 24
@@ -23,7 +24,7 @@ class Timing:
     most one per route); the arrival time (nan: together) and the capture radius, m."""
     targets: list
     at: float = math.nan
-    radius_m: float = 150.0
+    radius_m: float = TARGET_RADIUS_M
 
 
 @dataclass
