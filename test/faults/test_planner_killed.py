@@ -93,6 +93,7 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=
                 if plans or not router.alive():
                     break
             assert plans, router.log_text()[-3000:]
+            router.wait_for_log("plan published", 30.0)     # logged just after publishing, with the pool's stats
             return plans[0], router.log_text()
         finally:
             node.destroy_node()

@@ -485,15 +485,32 @@ def _target_positions(plan) -> dict:
 
 
 def write_report(bag_path) -> str:
+    """report.html, its plots and summary.json in <bag>/report; returns the page's path."""
     import matplotlib
     matplotlib.use("Agg")
-    from uav_agent.formation import layout
-    from uav_agent.metrics import formation_metrics, swarm_metrics
     rec = Recording(bag_path)
     out_dir = os.path.join(bag_path, "report")
     os.makedirs(out_dir, exist_ok=True)
+    step_s = _formation(rec).simTimeInterval
+    images, animation, summary = _plots(rec, out_dir, step_s)
+    result = rec.result or {}
+    rows = _summary_rows(rec, result, summary, step_s)
+    page = os.path.join(out_dir, "report.html")
+    with open(page, "w") as handle:
+        handle.write(_page(bag_path, rows, result, _target_rows(rec, result), _revisions_table(rec, step_s),
+                           images, animation))
+    with open(os.path.join(out_dir, "summary.json"), "w") as handle:
+        json.dump(dict(rows=[list(map(str, r)) for r in rows], result=_json_safe(result), metrics=summary), handle,
+                  indent=1)
+    return page
+
+
+def _plots(rec, out_dir, step_s):
+    """The PNG plots (map, fronts, timeline, swarm metrics, formation measures) and the
+    animation: ([(file, caption)], the animation page or None, the metrics' summary)."""
+    from uav_agent.formation import layout
+    from uav_agent.metrics import formation_metrics, swarm_metrics
     formation = _formation(rec)
-    step_s = formation.simTimeInterval
     images = []
     _plot_map(rec, os.path.join(out_dir, "map.png"))
     images.append(("map.png", "Terrain, threats, routes and tracks"))
@@ -522,8 +539,11 @@ def write_report(bag_path) -> str:
         _plot_formation(fm, os.path.join(out_dir, "formation.png"))
         images.append(("formation.png", "Formation measures"))
         summary["formation"] = fm.summary()
-    result = rec.result or {}
-    reached = {t["target_id"]: t for t in result.get("targets", [])}
+    return images, animation, summary
+
+
+def _summary_rows(rec, result, summary, step_s):
+    """(label, value) rows of the summary table."""
     rows = [("Mission", rec.custom.get("mission_name", rec.plan.mission_name if rec.plan else "?")),
             ("UAVs", rec.num_uavs),
             ("Simulated time", f"{rec.ticks[-1] * step_s:.0f} s" if len(rec.ticks) else "none"),
@@ -551,7 +571,11 @@ def write_report(bag_path) -> str:
                  ("Lowest height above the terrain mesh", f"{f['min_agl_m']:.0f} m")]
     if result:
         rows.insert(1, ("Result", result_line(result)))
+    return rows
 
+
+def _target_rows(rec, result) -> str:
+    """The rows of the target table (HTML): position, sub-swarm, verdict, first and last UAV."""
     where = _target_positions(rec.plan)
 
     def cells(t, a):
@@ -562,26 +586,37 @@ def write_report(bag_path) -> str:
         values = (t, where.get(t, "-"), a["subswarm_id"], verdict, seconds(a["first_s"]),
                   seconds(a["last_s"]), a["uavs"], closest)
         return "<tr>" + "".join(f"<td>{v}</td>" for v in values) + "</tr>"
-    target_rows = "".join(cells(t, a) for t, a in sorted(reached.items()))
-    revision_rows = "".join(
+    reached = {t["target_id"]: t for t in result.get("targets", [])}
+    return "".join(cells(t, a) for t, a in sorted(reached.items()))
+
+
+def _revisions_table(rec, step_s) -> str:
+    """The plan revisions' section (HTML), empty for a mission planned once."""
+    if not rec.revisions:
+        return ""
+    rows = "".join(
         "<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in (
             r.revision, f"{r.in_force_tick * step_s:.0f} s", r.cause, list(r.revised_subswarms),
             list(r.gone_subswarms) or "-",
             ", ".join(f"{t} ({why})" for t, why in zip(r.dropped_targets, r.dropped_reasons)) or "-",
             f"{r.replan_latency_s:.2f} s")) + "</tr>" for r in rec.revisions)
-    revisions = ("<h2>Plan revisions</h2><p>Each in force from its sim time on; every agent switched at that "
-                 "tick.</p><table><tr><th>revision</th><th>in force from</th><th>cause</th><th>re-planned "
-                 "sub-swarms</th><th>gone</th><th>dropped targets</th><th>re-plan latency (wall)</th></tr>"
-                 + revision_rows + "</table>") if rec.revisions else ""
-    page = os.path.join(out_dir, "report.html")
-    with open(page, "w") as handle:
-        handle.write(
-            "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-            f"<title>Mission report: {html.escape(str(rows[0][1]))}</title>"
-            "<style>body{font-family:sans-serif;margin:2em;max-width:1000px}"
-            "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px}"
-            "img{max-width:100%;border:1px solid #ddd;margin:1em 0}</style></head><body>"
-            f"<h1>Mission report: {html.escape(str(rows[0][1]))}</h1>"
+    return ("<h2>Plan revisions</h2><p>Each in force from its sim time on; every agent switched at that "
+            "tick.</p><table><tr><th>revision</th><th>in force from</th><th>cause</th><th>re-planned "
+            "sub-swarms</th><th>gone</th><th>dropped targets</th><th>re-plan latency (wall)</th></tr>"
+            + rows + "</table>")
+
+
+PAGE_STYLE = ("body{font-family:sans-serif;margin:2em;max-width:1000px}"
+              "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px}"
+              "img{max-width:100%;border:1px solid #ddd;margin:1em 0}")
+
+
+def _page(bag_path, rows, result, target_rows, revisions, images, animation) -> str:
+    """The report page (HTML) from its parts."""
+    title = html.escape(str(rows[0][1]))
+    return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            f"<title>Mission report: {title}</title><style>{PAGE_STYLE}</style></head><body>"
+            f"<h1>Mission report: {title}</h1>"
             f"<p>Bag: <code>{html.escape(os.path.abspath(bag_path))}</code></p>"
             + ("<p><a href='animation.html'>Animation of the flight</a> (a time slider over the terrain)</p>"
                if animation else "")
@@ -594,10 +629,6 @@ def write_report(bag_path) -> str:
             + target_rows + "</table>" + revisions
             + "".join(f"<h2>{html.escape(cap)}</h2><img src='{src}' alt='{html.escape(cap)}'>" for src, cap in images)
             + "</body></html>")
-    with open(os.path.join(out_dir, "summary.json"), "w") as handle:
-        json.dump(dict(rows=[list(map(str, r)) for r in rows], result=_json_safe(result), metrics=summary), handle,
-                  indent=1)
-    return page
 
 
 def main(argv=None):
