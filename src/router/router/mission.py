@@ -7,7 +7,7 @@ import numpy as np
 import yaml
 
 from path_planner.problem import PlanningError, Weights
-from terrain_server.geo import POSITION_KEYS, WGS84, GeoError, MapFrame, position_of
+from terrain_server.geo import POSITION_KEYS, GeoError, MapFrame, position_of
 from uav_agent.targets import TARGET_RADIUS_M
 
 from .mission_geojson import SOURCE_KEY, mission_from_geojson
@@ -162,15 +162,11 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     frame = MapFrame.of(grid) if grid is not None else None
 
     def position(entry, label):
-        placed = {k: entry[k] for k in POSITION_KEYS if k in entry}
         try:
-            if grid is None and ("lat" in entry or "lon" in entry):
-                if not unplaced:
-                    raise GeoError(f"{label}: lat/lon given, but the mission is read without its terrain "
-                                   "(pass the planning grid) to place it")
-                position_of(placed, label, MapFrame(WGS84, 0.0, 0.0))     # the degrees' own checks
-                return math.nan, math.nan
-            return position_of(placed, label, frame, grid)
+            if grid is None and ("lat" in entry or "lon" in entry) and not unplaced:
+                raise GeoError(f"{label}: lat/lon given, but the mission is read without its terrain "
+                               "(pass the planning grid) to place it")
+            return position_of(entry, label, frame, grid, place=not unplaced)
         except GeoError as exc:
             raise MissionError(f"{where}: {exc}") from None
     for key in ("name", "depot", "targets", "vehicles", "subswarm_uavs"):

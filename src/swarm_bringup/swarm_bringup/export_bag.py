@@ -41,14 +41,22 @@ def depot_ground(plan) -> float:
     return float(first.position.z - first.clearance) if first is not None else float(plan.depot.z)
 
 
+def plan_mission(plan, routes, **flown) -> ExportMission:
+    """The ExportMission of a MissionPlan (its depot, targets, threats and target radius) with
+    `routes` (ExportRoutes) and what was flown (reached, tracks, track_period_s), if known."""
+    threats = [dict(name=t.name, x=t.position.x, y=t.position.y, detect_radius=t.detect_radius,
+                    kill_radius=t.kill_radius, lethality=t.lethality) for t in plan.threats]
+    return ExportMission(plan.mission_name, (plan.depot.x, plan.depot.y, depot_ground(plan)),
+                         np.array([(t.x, t.y) for t in plan.targets], float).reshape(-1, 2), routes, threats,
+                         float(plan.target_radius_m), **flown)
+
+
 def export_mission(recording, step_s, track_period_s=TRACK_PERIOD_S) -> ExportMission:
-    """The ExportMission of a report.Recording."""
+    """The ExportMission of a report.Recording: the take-off routes and every revision's."""
     plan = recording.plan
     routes = routes_of(plan)
     for rev in recording.revisions:
         routes += routes_of(rev, int(rev.revision), int(rev.in_force_tick), only=set(rev.revised_subswarms))
-    threats = [dict(name=t.name, x=t.position.x, y=t.position.y, detect_radius=t.detect_radius,
-                    kill_radius=t.kill_radius, lethality=t.lethality) for t in plan.threats]
     result = recording.result or {}
     reached = {int(t["target_id"]): bool(t["reached"]) for t in result.get("targets", [])}
     tracks = {}
@@ -58,18 +66,17 @@ def export_mission(recording, step_s, track_period_s=TRACK_PERIOD_S) -> ExportMi
         for u in range(recording.num_uavs):
             rows = keep & recording.alive[:, u]
             tracks[u] = (int(recording.subswarm[u]), recording.position[rows, u])
-    return ExportMission(plan.mission_name, (plan.depot.x, plan.depot.y, depot_ground(plan)),
-                         np.array([(t.x, t.y) for t in plan.targets], float).reshape(-1, 2), routes, threats,
-                         float(plan.target_radius_m), reached, tracks, track_period_s)
+    return plan_mission(plan, routes, reached=reached, tracks=tracks, track_period_s=track_period_s)
 
 
-def export_bag(bag_path, formats=FORMATS, out_dir=None) -> list:
+def export_bag(bag_path, formats=FORMATS, out_dir=None, recording=None) -> list:
     """Write the exports of a bag; returns the files written. ExportError when the bag has
-    no plan or its terrain has no geographic reference."""
+    no plan or its terrain has no geographic reference. recording: the bag's Recording when
+    the caller has read it already."""
     from terrain_server.geo import MapFrame
 
     from .report import Recording, _formation
-    recording = Recording(bag_path)
+    recording = recording or Recording(bag_path)
     if recording.plan is None:
         raise ExportError(f"{bag_path}: no /mission/plan in the bag")
     frame = MapFrame.of(recording.plan.grid)

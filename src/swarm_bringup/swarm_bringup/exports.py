@@ -67,6 +67,12 @@ def _lonlat(frame, xy):
     return np.column_stack([lon, lat])
 
 
+def _depot_lonlat(m, frame):
+    """(lon, lat) of the depot, home of every sub-swarm."""
+    (lon, lat), = _lonlat(frame, [m.depot[:2]])
+    return float(lon), float(lat)
+
+
 def _coords(frame, points):
     """[[lon, lat, alt], ...] of (n, 3) map points: degrees to 9 decimals (a tenth of a
     millimetre), altitudes exactly the plan's."""
@@ -93,7 +99,7 @@ def routes_geojson(m: ExportMission, frame) -> dict:
         (lon, lat), = _lonlat(frame, [(x, y)])
         features.append(_feature("Point", [round(lon, 9), round(lat, 9)], kind="target", target_id=t,
                                  radius_m=m.target_radius_m, reached=m.reached.get(t)))
-    (lon, lat), = _lonlat(frame, [m.depot[:2]])
+    lon, lat = _depot_lonlat(m, frame)
     features.append(_feature("Point", [round(lon, 9), round(lat, 9), float(m.depot[2])], kind="depot",
                              altitude_frame=ALTITUDE_FRAME))
     for threat in m.threats:
@@ -140,7 +146,7 @@ def routes_kml(m: ExportMission, frame) -> str:
     for t, (x, y) in enumerate(m.targets):
         (lon, lat), = _lonlat(frame, [(x, y)])
         parts.append(placemark(f"target {t}", f"<Point><coordinates>{lon:.9f},{lat:.9f}</coordinates></Point>"))
-    (lon, lat), = _lonlat(frame, [m.depot[:2]])
+    lon, lat = _depot_lonlat(m, frame)
     parts.append(placemark("depot", f"<Point><altitudeMode>absolute</altitudeMode><coordinates>{lon:.9f},{lat:.9f},"
                                     f"{float(m.depot[2])!r}</coordinates></Point>"))
     for threat in m.threats:
@@ -161,7 +167,7 @@ def mission_items(route: ExportRoute, m: ExportMission, frame):
     lat, lon, alt AMSL): take-off over home to the route's first altitude, every route
     waypoint (a target's with the target radius as its acceptance radius), return to launch."""
     ll = _lonlat(frame, route.points[:, :2])
-    (home_lon, home_lat), = _lonlat(frame, [m.depot[:2]])
+    home_lon, home_lat = _depot_lonlat(m, frame)
     items = [(MAV_CMD_NAV_TAKEOFF, MAV_FRAME_GLOBAL, (0.0, 0.0, 0.0, 0.0), home_lat, home_lon, float(route.points[0, 2]))]
     for (lon, lat), z, target in zip(ll, route.points[:, 2], route.target_at):
         acceptance = float(m.target_radius_m) if target >= 0 else 0.0
@@ -172,7 +178,7 @@ def mission_items(route: ExportRoute, m: ExportMission, frame):
 
 def mavlink_waypoints(route: ExportRoute, m: ExportMission, frame) -> str:
     """QGC WPL 110: line 0 is home (AMSL ground at the depot), then the mission items."""
-    (home_lon, home_lat), = _lonlat(frame, [m.depot[:2]])
+    home_lon, home_lat = _depot_lonlat(m, frame)
     rows = [(0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0.0, 0.0, 0.0, 0.0, home_lat, home_lon, float(m.depot[2]), 1)]
     for k, (cmd, fr, params, lat, lon, alt) in enumerate(mission_items(route, m, frame), start=1):
         rows.append((k, 0, fr, cmd, *params, lat, lon, alt, 1))
@@ -185,7 +191,7 @@ def mavlink_waypoints(route: ExportRoute, m: ExportMission, frame) -> str:
 
 def qgc_plan(route: ExportRoute, m: ExportMission, frame, cruise_speed=None) -> dict:
     """A QGroundControl .plan (JSON) of one sub-swarm's take-off route, altitudes absolute."""
-    (home_lon, home_lat), = _lonlat(frame, [m.depot[:2]])
+    home_lon, home_lat = _depot_lonlat(m, frame)
     items = []
     for k, (cmd, fr, params, lat, lon, alt) in enumerate(mission_items(route, m, frame), start=1):
         located = cmd != MAV_CMD_NAV_RETURN_TO_LAUNCH

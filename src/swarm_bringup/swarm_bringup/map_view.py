@@ -9,8 +9,8 @@ from sensor_msgs.msg import NavSatFix, NavSatStatus
 from foxglove_msgs.msg import GeoJSON
 from terrain_server.geo import MapFrame
 
-from .export_bag import depot_ground, routes_of
-from .exports import ExportMission, routes_geojson
+from .export_bag import plan_mission, routes_of
+from .exports import routes_geojson
 
 
 class MapView:
@@ -25,12 +25,7 @@ class MapView:
 
     def geojson(self, plan) -> GeoJSON:
         """The routes in force (every route of this plan or revision), targets, depot, threats."""
-        threats = [dict(name=t.name, x=t.position.x, y=t.position.y, detect_radius=t.detect_radius,
-                        kill_radius=t.kill_radius, lethality=t.lethality) for t in plan.threats]
-        mission = ExportMission(plan.mission_name, (plan.depot.x, plan.depot.y, depot_ground(plan)),
-                                np.array([(t.x, t.y) for t in plan.targets], float).reshape(-1, 2),
-                                routes_of(plan, int(plan.revision), int(plan.in_force_tick)), threats,
-                                float(plan.target_radius_m))
+        mission = plan_mission(plan, routes_of(plan, int(plan.revision), int(plan.in_force_tick)))
         return GeoJSON(geojson=json.dumps(routes_geojson(mission, self.frame)))
 
     def fixes(self, states, stamp):

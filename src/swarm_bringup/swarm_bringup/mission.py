@@ -274,15 +274,17 @@ def run_mission(args):
     with open(os.path.join(bag_path, "stages.json"), "w") as handle:
         json.dump(stages, handle, indent=1)
     print(f"mission: bag {bag_path}", flush=True)
+    from .report import Recording
+    recording = None if args.no_report and args.no_export else Recording(bag_path)   # read once, for both
     if not args.no_report:
         from .report import write_report
         t = time.monotonic()
-        page = write_report(bag_path)
+        page = write_report(bag_path, recording)
         print(f"mission: report {page} ({time.monotonic() - t:.1f} s)", flush=True)
     if not args.no_export:
         from .export_bag import ExportError, export_bag
         try:
-            files = export_bag(bag_path)
+            files = export_bag(bag_path, recording=recording)
             print(f"mission: exports: {len(files)} files in {os.path.join(bag_path, 'export')} "
                   "(GeoJSON, KML, QGroundControl .plan, MAVLink waypoints)", flush=True)
         except ExportError as exc:

@@ -484,11 +484,12 @@ def _target_positions(plan) -> dict:
     return {t: f"{a:.6f}, {b:.6f}" for t, (b, a) in enumerate(zip(lon, lat))}
 
 
-def write_report(bag_path) -> str:
-    """report.html, its plots and summary.json in <bag>/report; returns the page's path."""
+def write_report(bag_path, recording=None) -> str:
+    """report.html, its plots and summary.json in <bag>/report; returns the page's path.
+    recording: the bag's Recording when the caller has read it already."""
     import matplotlib
     matplotlib.use("Agg")
-    rec = Recording(bag_path)
+    rec = recording or Recording(bag_path)
     out_dir = os.path.join(bag_path, "report")
     os.makedirs(out_dir, exist_ok=True)
     step_s = _formation(rec).simTimeInterval

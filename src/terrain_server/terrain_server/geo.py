@@ -68,10 +68,12 @@ def _metres(value, label):
 POSITION_KEYS = ("x", "y", "lat", "lon")
 
 
-def position_of(entry: dict, label: str, frame, grid: Grid = None):
-    """(x, y) map metres of a mapping with x/y (map metres) or lat/lon (WGS84 degrees).
-    frame: the terrain's MapFrame, or None on synthetic terrain (lat/lon refused there);
-    grid: when given, a position off it is refused. Raises GeoError naming `label`."""
+def position_of(entry: dict, label: str, frame, grid: Grid = None, place: bool = True):
+    """(x, y) map metres of a mapping with x/y (map metres) or lat/lon (WGS84 degrees); its
+    other keys are ignored. frame: the terrain's MapFrame, or None on synthetic terrain
+    (lat/lon refused there); grid: when given, a position off it is refused; place=False
+    (the terrain not known yet): lat/lon is checked as degrees only and gives (nan, nan).
+    Raises GeoError naming `label`."""
     has_xy, has_ll = ("x" in entry or "y" in entry), ("lat" in entry or "lon" in entry)
     if has_xy and has_ll:
         raise GeoError(f"{label}: give x/y (map metres) or lat/lon (degrees), not both")
@@ -85,6 +87,8 @@ def position_of(entry: dict, label: str, frame, grid: Grid = None):
             raise GeoError(f"{label}: needs both lat and lon (degrees)")
         lat = _degrees(entry["lat"], f"{label}.lat", 90.0)
         lon = _degrees(entry["lon"], f"{label}.lon", 180.0)
+        if not place:
+            return math.nan, math.nan
         if frame is None:
             raise GeoError(f"{label}: lat/lon given but the terrain is synthetic (no geographic reference); "
                            "use x/y map metres, or fly on a DEM")

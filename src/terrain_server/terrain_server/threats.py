@@ -4,7 +4,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .errors import TerrainInputError
-from .geo import POSITION_KEYS, MapFrame, position_of
+from .geo import MapFrame, position_of
 from .grid import Grid
 
 
@@ -57,7 +57,7 @@ def parse_threats(entries, grid: Grid, where: str = "threats"):
             raise TerrainInputError(f"{label}.antenna_height: must be >= 0 m, got {values['antenna_height']}")
         if not 0.0 <= values["lethality"] <= 1.0:
             raise TerrainInputError(f"{label}.lethality: must be in [0, 1], got {values['lethality']}")
-        x, y = position_of({k: entry[k] for k in POSITION_KEYS if k in entry}, label, frame, grid)
+        x, y = position_of(entry, label, frame, grid)
         threats.append(Threat(name=name, x=x, y=y, **values))
     names = [t.name for t in threats]
     if len(set(names)) != len(names):
