@@ -3,6 +3,7 @@ have done: swarm_msgs/ProcessStatus on /process_status, one writer (StatusWriter
 reader (StatusBoard), so that no process's log text is ever parsed for control; and the exit
 statuses every executable of the mission uses."""
 import json
+import time
 
 from rclpy.duration import Duration
 
@@ -27,11 +28,17 @@ class StatusWriter:
         self.publisher = node.create_publisher(ProcessStatus, STATUS_TOPIC, EVENT_QOS)
 
     def send(self, event: str, deliver_s: float = 0.0, **detail):
-        """Publish `event` with its figures; deliver_s > 0 waits that long at most until every
-        reader has it (a process about to exit: its writer goes with it)."""
+        """Publish `event` with its figures; deliver_s > 0 (a process about to exit: its writer
+        goes with it) waits that long at most until a reader has matched (a run of a second or
+        two can end before discovery has matched the launcher's reader, which then gets the
+        event from this writer's history) and every matched reader has acknowledged it."""
         self.publisher.publish(ProcessStatus(node=self.node.get_name(), event=event, detail=json.dumps(detail)))
-        if deliver_s > 0:
-            self.publisher.wait_for_all_acked(Duration(seconds=deliver_s))
+        if deliver_s <= 0:
+            return
+        deadline = time.monotonic() + deliver_s
+        while self.publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        self.publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
 
 class StatusBoard:
