@@ -1,6 +1,7 @@
 """System test of the adaptive mission through the ROS graph: a short mission whose swarm
-finds a target of opportunity and loses a sub-swarm, re-tasked in flight by the router at
-the clock's checkpoints (plan revisions on /mission/revisions), in both clock schedules. The
+finds a target of opportunity, meets a pop-up threat, has UAVs shot down by a known threat
+(attrition) and loses a sub-swarm, re-tasked in flight by the router at the clock's
+checkpoints (plan revisions on /mission/revisions), in both clock schedules. The
 batch engine, given the bag's take-off plan, revisions and losses at their ticks, flies the
 same trajectories (every UAV, every recorded step), and the result names what was dropped."""
 import json
@@ -26,7 +27,11 @@ MISSION = {
     "vehicles": {"capacity": 4}, "subswarm_uavs": [8, 6],
     "weights": {"alpha": 1.0, "beta": 1.0, "delta": 1000.0, "lambda_kill": 3000.0, "omega": 1.0},
     "router": {"population": 6, "generations": 3, "seed": 1},
-    "adaptive": {"sensor_range_m": 1500.0},
+    "adaptive": {"sensor_range_m": 1500.0, "attrition": True},
+    "threats": [{"name": "popup", "x": 5200.0, "y": 7600.0, "antenna_height": 10.0, "detect_radius": 1800.0,
+                 "kill_radius": 600.0, "lethality": 0.8, "hidden": True},
+                {"name": "guard", "x": 9500.0, "y": 3000.0, "antenna_height": 10.0, "detect_radius": 2500.0,
+                 "kill_radius": 1200.0, "lethality": 0.9}],
     "events": [{"kind": "lose_subswarm", "subswarm": 1, "at_s": 200.0}],
     "simulation": {"schedule": "warp", "duration_s": 1200.0, "formation": {"swarmHeight": 1}},
 }
@@ -70,7 +75,13 @@ def test_the_swarm_is_re_tasked_in_flight(flight):
     result = read_result(flight["bag"])
     found = [t for t in result["targets"] if t["target_id"] == 5]
     assert found and (found[0]["reached"] or found[0]["dropped"]), result["targets"]
-    assert result["uavs_lost"] == MISSION["subswarm_uavs"][1]
+    assert result["uavs_lost_event"] == MISSION["subswarm_uavs"][1]        # the scripted loss of sub-swarm 1
+    assert result["uavs_lost"] == result["uavs_lost_event"] + result["uavs_lost_threat"] and not result["uavs_lost_host"]
+    assert result["uavs_lost_threat"] > 0, "no UAV was shot down near the guard threat"     # attrition in the graph
+    assert any("threat_revealed" in c for c in causes), causes                             # the pop-up threat
+    assert [t.name for t in rec.plan.threats] == ["guard"]              # the take-off plan knows no pop-up
+    revealed = [r for r in rec.revisions if "threat_revealed" in r.cause]
+    assert "popup" in [t.name for t in revealed[0].threats]
     last = proc.stdout.strip().splitlines()[-1]
     assert last.startswith("mission: result: ")
     with open(os.path.join(flight["bag"], "stages.json")) as handle:

@@ -24,12 +24,12 @@ from sim_clock.qos import ANNOUNCE_QOS
 from sim_clock.status import EXIT_BAD_INPUT
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletSolution
-from terrain_server.client import fetch_terrain
+from terrain_server.client import fetch_terrain, layers_of
 from terrain_server.errors import TerrainInputError
 
 from .config import PARAMETERS, planner_config, settings_hash
 from .planner import plan_triplet
-from .problem import PlanningError
+from .problem import PlanningError, Surface
 from .ros_convert import fill_result, goal_problem, surface_from_response
 
 
@@ -64,9 +64,13 @@ class PlannerNode(Node):
 
     def _fetch_terrain(self, service, timeout):
         try:
-            surface = surface_from_response(fetch_terrain(self, service, timeout))
+            response = fetch_terrain(self, service, timeout)
+            surface = surface_from_response(response)
+            # every threat's mask: the layers of a pop-up threat a goal says is revealed
+            self.layers = layers_of(response)
         except TerrainInputError as exc:
             raise PlanningError(str(exc)) from None
+        self.revealed_surfaces = {}
         self.get_logger().info(f"layers {surface.rows} x {surface.cols} at {surface.cell_size:g} m, "
                                f"hash {surface.content_hash[:12]}")
         return surface
@@ -83,6 +87,28 @@ class PlannerNode(Node):
         except PlanningError as exc:   # a degenerate map: the first goal compiles instead
             self.get_logger().warn(f"warm-up skipped: {exc}")
         self.get_logger().info(f"kernels ready in {time.perf_counter() - t0:.1f} s")
+
+    def surface_for(self, goal) -> Surface:
+        """The surface a goal is planned on: the terrain server's (the threats known at
+        take-off), or with the hidden threats it names revealed (Layers.planned)."""
+        revealed = tuple(sorted({int(k) for k in goal.revealed_threats}))
+        if not revealed:
+            return self.surface
+        threats = self.layers.threats
+        wrong = [k for k in revealed if k >= len(threats) or not threats[k].hidden]
+        if wrong:
+            raise PlanningError(f"revealed_threats: {wrong} name no hidden threat of the terrain server's "
+                                f"{len(threats)} (hidden: {[k for k, t in enumerate(threats) if t.hidden]})")
+        margin = float(goal.avoid_margin_m)
+        if not math.isfinite(margin) or margin < 0:
+            raise PlanningError(f"avoid_margin_m: must be >= 0 m, got {goal.avoid_margin_m}")
+        key = (revealed, margin)
+        if key not in self.revealed_surfaces:
+            known = self.layers.visible_threats() + list(revealed)
+            self.revealed_surfaces[key] = Surface.from_layers(self.layers.planned(known, margin))
+            self.get_logger().info(f"threats {list(revealed)} revealed: layers derived, hash "
+                                   f"{self.revealed_surfaces[key].content_hash[:12]}")
+        return self.revealed_surfaces[key]
 
     def announce(self, state):
         msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name,
@@ -121,14 +147,15 @@ class PlannerNode(Node):
         t0 = time.perf_counter()
         try:
             weights, vehicle, settings = goal_problem(goal, self.weights, self.vehicle, self.settings)
+            surface = self.surface_for(goal)
             feedback = PlanTriplets.Feedback(jobs_total=len(goal.jobs))
             for job in goal.jobs:
                 solution = TripletSolution(job_id=job.job_id)
                 points = [(p.x, p.y) for p in (job.start, job.mid, job.end)]
                 try:
-                    triplet = plan_triplet(self.surface, *points, weights, vehicle, settings, job.seed,
+                    triplet = plan_triplet(surface, *points, weights, vehicle, settings, job.seed,
                                            None, lambda: goal_handle.is_cancel_requested)
-                    fill_result(solution, self.surface, triplet, None, with_pareto=not goal.omit_pareto)
+                    fill_result(solution, surface, triplet, None, with_pareto=not goal.omit_pareto)
                     self._log_solved(job.job_id, solution, triplet)
                 except PlanningError as exc:
                     if goal_handle.is_cancel_requested:
@@ -182,6 +209,7 @@ class PlannerNode(Node):
             return result
         try:
             weights, vehicle, settings = goal_problem(goal, self.weights, self.vehicle, self.settings)
+            surface = self.surface_for(goal)
             points = [(p.x, p.y) for p in (goal.start, goal.mid, goal.end)]
             feedback = PlanTriplet.Feedback()
 
@@ -196,9 +224,9 @@ class PlannerNode(Node):
                 feedback.archive_size = archive_size
                 goal_handle.publish_feedback(feedback)
 
-            triplet = plan_triplet(self.surface, *points, weights, vehicle, settings, goal.seed, report,
+            triplet = plan_triplet(surface, *points, weights, vehicle, settings, goal.seed, report,
                                    lambda: goal_handle.is_cancel_requested)
-            fill_result(result, self.surface, triplet, self.planner_name, with_pareto=not goal.omit_pareto)
+            fill_result(result, surface, triplet, self.planner_name, with_pareto=not goal.omit_pareto)
             goal_handle.succeed()
             self.goals_done += 1
             self._log_solved(goal.job_id, result, triplet)

@@ -3,6 +3,7 @@ import os
 import textwrap
 import time
 
+import numpy as np
 import pytest
 import rclpy
 from geometry_msgs.msg import Point
@@ -21,9 +22,15 @@ terrain_server:
     synthetic_rows: 60
     synthetic_cols: 60
     synthetic_seed: 3
-    threats_file: ""
+    threats_file: {threats}
     hideability_radius: 3000.0
     cache_dir: {cache}
+"""
+
+# a pop-up threat: in no layer the terrain server serves, known to a goal that names it revealed
+POPUP = """threats:
+  - {name: popup, x: 22000.0, y: 22000.0, antenna_height: 10.0, detect_radius: 8000.0, kill_radius: 4000.0,
+     lethality: 1.0, hidden: true}
 """
 
 
@@ -31,7 +38,8 @@ terrain_server:
 def graph(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("planner_node")
     env = isolated_ros_env()
-    (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
+    (tmp / "threats.yaml").write_text(POPUP)
+    (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache", threats=tmp / "threats.yaml")))
     repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
                          env=env, log_path=str(tmp / "terrain.log"))]
@@ -159,3 +167,22 @@ def test_a_batch_with_bad_shared_settings_is_aborted_with_a_clear_message(graph)
                        name="plan_triplets")
     assert not response.result.success and response.result.code == PlanTriplets.Result.CODE_BAD_GOAL
     assert "population" in response.result.message and procs[1].alive()
+
+
+def test_a_goal_naming_a_revealed_pop_up_threat_is_planned_around_its_kill_ring(graph):
+    node, procs = graph
+    points = ((4000.0, 21000.0), (40000.0, 23000.0), (22000.0, 42000.0))     # the first leg crosses the threat
+    unaware, _ = send(node, goal(*points, omit_pareto=True))
+    aware, _ = send(node, goal(*points, omit_pareto=True, revealed_threats=[0], avoid_margin_m=500.0))
+    assert unaware.result.success and aware.result.success, aware.result.message
+    assert unaware.result.measures.kill == 0.0         # the served layers know no threat
+
+    def closest(result):
+        xy = np.array([(p.x, p.y) for p in result.waypoints])
+        t = np.linspace(0.0, 1.0, 50)[:, None, None]
+        along = (xy[:-1] + t * (xy[1:] - xy[:-1])).reshape(-1, 2)     # every leg, sampled
+        return float(np.hypot(along[:, 0] - 22000.0, along[:, 1] - 22000.0).min())
+    assert closest(unaware.result) < 4000.0 < 4500.0 < closest(aware.result)
+    assert aware.result.measures.kill == 0.0
+    wrong, _ = send(node, goal(*points, revealed_threats=[1]))
+    assert not wrong.result.success and "revealed_threats: [1]" in wrong.result.message and procs[1].alive()

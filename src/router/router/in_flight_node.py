@@ -2,9 +2,12 @@
 
 At every checkpoint tick the sim clock asks (/mission/checkpoint_request, with the UAVs still
 live); the router judges the interval with the mission monitor over the references every agent
-flies (the same SwarmSetup, built from the plan, the formation and the terrain), re-plans when
-a sub-swarm is gone or a target of opportunity is found (triplets bought from the planner
-pool, the 45 degree limit held from each sub-swarm's pose), publishes the revision on
+flies (the same SwarmSetup, built from the plan, the formation and the terrain) and the
+terrain server's masks of every threat (pop-up ones too: the mission's truth), removes the
+UAVs shot down (attrition) or lost, re-plans when a sub-swarm is gone, a target of
+opportunity is found or a pop-up threat reveals itself (triplets bought from the planner
+pool, told which pop-up threats are known; the 45 degree limit held from each sub-swarm's
+pose), publishes the revision on
 /mission/revisions (every revision kept) and then its verdict (/mission/checkpoint: the
 revision in force, the UAVs lost). The clock grants the tick only after the verdict."""
 import math
@@ -16,7 +19,7 @@ from geometry_msgs.msg import Point
 from path_planner.problem import PlanningError
 from sim_clock.qos import EVENT_QOS
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
-from terrain_server.client import fetch_terrain
+from terrain_server.client import fetch_terrain, layers_of
 from terrain_server.errors import TerrainInputError
 from uav_agent import model as m
 from uav_agent.batch import checkpoint_steps
@@ -26,7 +29,7 @@ from uav_agent.ros_io import elevation_from_response, routes_from_plan
 from uav_agent.swarm import build_swarm
 
 from .goals import triplet_goal
-from .inflight import InFlight
+from .inflight import InFlight, KnownSurfaces, avoid_margin, mission_layout
 from .mission import MissionError
 from .monitor import Monitor, World
 from .replan import TripletPaths
@@ -38,27 +41,32 @@ class InFlightRouter:
         self.plan = plan
         p = node.p
         mission = node.full_mission
-        if mission.hidden_threats or mission.adaptive.attrition:
-            raise MissionError("in flight, the graph re-tasks on losses and targets of opportunity; pop-up "
-                               "threats and attrition are flown by the batch engine only (swarm_bringup.adaptive)")
         try:
             response = fetch_terrain(node, p["terrain_service"], p["terrain_timeout"], include_layers=True)
+            layers = layers_of(response)       # every threat's mask, pop-up threats too (the monitor's truth)
         except TerrainInputError as exc:
             raise MissionError(str(exc)) from None
         elevation, grid = elevation_from_response(response)
         self.clearance = float(response.clearance)
+        self.threat_msgs = list(response.threats)
         formation = load_formation(p["formation_file"], {"NumInitUavs": int(sum(r.num_uavs for r in plan.routes))})
         routes, sizes, fly_over, timing = routes_from_plan(plan)
         self.setup = build_swarm(formation, routes, (elevation, grid), sizes, fly_over, timing)
-        world = World(mission.targets, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m, [],
-                      np.zeros(0, dtype=bool), np.zeros((0, grid.rows, grid.cols), np.float32), grid,
-                      float(response.clearance), False, mission.adaptive.seed,
+        every = load_formation(p["formation_file"], {"NumInitUavs": int(sum(mission.subswarm_uavs))})
+        self.surfaces = KnownSurfaces(layers, avoid_margin(mission_layout(every, mission.subswarm_uavs, mission.depot),
+                                                           grid.cell_size))
+        hidden = np.array([t.hidden for t in layers.threats], dtype=bool)
+        world = World(mission.targets, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m,
+                      layers.threats, hidden, layers.threat_masked_agl, grid, self.clearance,
+                      mission.adaptive.attrition, mission.adaptive.seed,
                       [e for e in mission.events if e.kind != "lose_subswarm" or e.subswarm < len(plan.routes)])
         monitor = Monitor(world, checkpoint_steps(formation), formation.simTimeInterval)
         serving = {int(r.subswarm_id): list(r.target_ids) for r in plan.routes}
-        self.paths = TripletPaths(self._solve, lambda x, y: _cell(grid, x, y), node.seed)
-        self.inflight = InFlight(mission, monitor, serving, lambda known: self.paths.paths, grid.cell_size,
-                                 replanning=mission.adaptive.replan, progress=node.get_logger().info)
+        self.cell_of = lambda x, y: _cell(grid, x, y)
+        self.paths = {}                # revealed threats -> TripletPaths bought from the pool
+        self.inflight = InFlight(mission, monitor, serving, self._paths_for, grid.cell_size,
+                                 replanning=mission.adaptive.replan, progress=node.get_logger().info,
+                                 exposure_for=self.surfaces.exposure)
         self.revision_pub = node.create_publisher(MissionPlan, "/mission/revisions", EVENT_QOS)
         self.verdict_pub = node.create_publisher(Checkpoint, "/mission/checkpoint", EVENT_QOS)
         self.requests = []
@@ -96,7 +104,7 @@ class InFlightRouter:
         lost_causes = []
         for uav in decision.lost:
             kind = next((h.kind for h in decision.happened if uav in h.uavs), "lost")
-            lost_causes.append("shot down by a threat" if kind == "shot_down" else "lost (mission event)")
+            lost_causes.append(UavLost.CAUSE_THREAT if kind == "shot_down" else UavLost.CAUSE_EVENT)
         self.verdict_pub.publish(Checkpoint(tick=tick, plan_revision=number, lost_uavs=[int(u) for u in decision.lost],
                                             lost_causes=lost_causes))
 
@@ -104,7 +112,9 @@ class InFlightRouter:
         """The plan in force from the revision's tick: the take-off plan's fields, every route,
         the revised ones replaced (starting at their references' poses)."""
         base = self.plan
-        msg = MissionPlan(mission_name=base.mission_name, terrain_hash=base.terrain_hash, grid=base.grid, threats=base.threats,
+        known = sorted(self.inflight.monitor.known_threats)
+        msg = MissionPlan(mission_name=base.mission_name, terrain_hash=base.terrain_hash, grid=base.grid,
+                          threats=[self.threat_msgs[k] for k in known],
                           depot=base.depot, targets=base.targets, target_radius_m=base.target_radius_m,
                           revision=revision.number, in_force_tick=revision.tick, cause=revision.cause,
                           revised_subswarms=[r.subswarm for r in revision.routes],
@@ -136,9 +146,17 @@ class InFlightRouter:
         planner's waypoints have it), so that Foxglove draws the route in force above the terrain."""
         return float(m.ground(self.setup.terrain, self.setup.params, float(x), float(y))) + self.clearance
 
-    def _solve(self, jobs):
+    def _paths_for(self, known):
+        """router.replan's `paths` with the threats `known` known: the pool's planners are
+        told which pop-up threats have revealed themselves."""
+        revealed = self.surfaces.revealed(known)
+        if revealed not in self.paths:
+            self.paths[revealed] = TripletPaths(lambda jobs: self._solve(jobs, revealed), self.cell_of, self.node.seed)
+        return self.paths[revealed].paths
+
+    def _solve(self, jobs, revealed):
         """TripletPaths' solve through the planner pool."""
-        goals = {key: triplet_goal(a, b, c, self.node.mission.weights, seed, key)
+        goals = {key: triplet_goal(a, b, c, self.node.mission.weights, seed, key, revealed, self.surfaces.margin_m)
                  for key, (a, b, c, seed) in jobs.items()}
         results, errors = self.node.pool.solve(goals)
         out = {key: ([(p.x, p.y) for p in r.waypoints], int(r.mid_index)) for key, r in results.items()}

@@ -12,13 +12,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from path_planner.problem import Surface
 from uav_agent import model as m
 from uav_agent.reference import centred_slots, turn_limits
 from uav_agent.revision import reference_pose
-from uav_agent.swarm import subswarm_body
+from uav_agent.swarm import build_swarm, subswarm_body
 
 from .replan import Fleet, replan, revision_of
-from .retask import DROP_UNREACHABLE
+from .retask import DROP_UNREACHABLE, exposure_matrix
 
 REPLAN_ON = ("target_found", "threat_revealed")     # and a sub-swarm gone
 LOSS_CAUSE = {"shot_down": "threat", "lost": "scripted", "host": "host"}
@@ -145,3 +146,45 @@ def turn_radius(setup, s, cruise):
     kappa, _ = turn_limits(fore, lane, cruise, low + margin, high - margin,
                            math.radians(f.maxBank), f.maxAccel)
     return 1.0 / kappa
+
+
+def mission_layout(formation, subswarm_uavs, depot):
+    """A SwarmSetup of every sub-swarm of the mission laid out at the depot (slots only;
+    the routes are placeholders): what each sub-swarm's formation looks like."""
+    route = [tuple(depot), (depot[0] + 1000.0, depot[1])]
+    return build_swarm(formation, [route] * len(subswarm_uavs), None, list(subswarm_uavs))
+
+
+def avoid_margin(layout_setup, cell_size):
+    """How far beyond a revealed threat's kill radius its ring is avoided: the widest
+    formation's half-width (its outer slots must stay out too) and a cell."""
+    return max(half_width(layout_setup, s) for s in range(len(layout_setup.route_len))) + cell_size
+
+
+class KnownSurfaces:
+    """The planner's surface for each set of known threats (terrain_server Layers.planned
+    over the layers of every threat, hidden ones too), cached; and the exposure function of
+    router.replan on it. The batch engine and the router node in flight use the same."""
+
+    def __init__(self, layers, margin_m):
+        self.layers, self.margin_m = layers, margin_m
+        self.surfaces = {}
+
+    @staticmethod
+    def key(known):
+        return tuple(sorted(int(k) for k in known))
+
+    def revealed(self, known) -> tuple:
+        """The hidden threats among `known` (what a planner must be told)."""
+        return tuple(k for k in self.key(known) if self.layers.threats[k].hidden)
+
+    def __call__(self, known) -> Surface:
+        key = self.key(known)
+        if key not in self.surfaces:
+            self.surfaces[key] = Surface.from_layers(self.layers.planned(key, self.margin_m))
+        return self.surfaces[key]
+
+    def exposure(self, known):
+        surface = self(known)
+        return lambda points: exposure_matrix(points, surface.kill, surface.cell_size,
+                                              (surface.origin_x, surface.origin_y))

@@ -294,14 +294,14 @@ def _list(section, name, where):
 
 def _threats(section, where):
     """Mission threats as dicts for terrain_server.threats.parse_threats (which checks them
-    against the grid), and the names of the hidden ones (pop-up threats)."""
+    against the grid and reads `hidden`), and the names of the hidden ones (pop-up threats)."""
     entries, hidden = [], []
     for i, t in enumerate(_list(section, "threats", where)):
         if not isinstance(t, dict):
             raise MissionError(f"{where}: threats[{i}]: expected a mapping")
         entry = dict(t)
         entry.setdefault("name", f"mission_threat_{i}")
-        h = entry.pop("hidden", False)
+        h = entry.get("hidden", False)
         if not isinstance(h, bool):
             raise MissionError(f"{where}: threats[{i}].hidden: expected true or false, got {h!r}")
         if h:

@@ -45,7 +45,13 @@ OUTCOME_OF_CODE = {PlanTriplets.Result.CODE_SOLVED: Outcome.SOLVED,
 
 # what a batch's goals share (the weights and settings); the rest is per job
 SHARED_FIELDS = ("alpha", "beta", "delta", "lambda_kill", "omega", "turn_limit", "population",
-                 "generations", "selection_rule", "omit_pareto")
+                 "generations", "selection_rule", "omit_pareto", "revealed_threats", "avoid_margin_m")
+
+
+def shared_of(goal) -> tuple:
+    """A goal's SHARED_FIELDS, hashable (a sequence field as a tuple): goals with the same go in one batch."""
+    values = (getattr(goal, f) for f in SHARED_FIELDS)
+    return tuple(tuple(v) if not isinstance(v, (str, bytes)) and hasattr(v, "__len__") else v for v in values)
 
 
 def outcome_of(result, jobs) -> Outcome:
@@ -128,7 +134,7 @@ class PlannerPool:
         self._batches = {}              # batch id -> [(key, goal)]
         groups = {}
         for key, goal in jobs.items():
-            groups.setdefault(tuple(getattr(goal, f) for f in SHARED_FIELDS), []).append((key, goal))
+            groups.setdefault(shared_of(goal), []).append((key, goal))
         planners = max(1, len([s for s in self.slots.values() if s.alive]))
         batch_ids = []
         for members in groups.values():

@@ -21,9 +21,8 @@ from rclpy.node import Node
 from sim_clock.qos import LATCHED_QOS
 from sim_clock.status import EXIT_BAD_INPUT
 from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
-from terrain_server.client import fetch_terrain
+from terrain_server.client import fetch_terrain, grid_of
 from terrain_server.errors import TerrainInputError
-from terrain_server.grid import Grid
 from uav_agent.formation import SwarmInputError
 
 from .cvrplib import rounded_distances
@@ -78,8 +77,7 @@ class RouterNode(Node):
             raise MissionError(str(exc)) from None
         self.grid_msg = g = response.grid
         self.threats, self.clearance = list(response.threats), float(response.clearance)
-        self.grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y),
-                         str(g.crs), float(g.crs_origin_x), float(g.crs_origin_y))
+        self.grid = grid_of(g)
         self.full_mission = load_mission(self.p["mission_file"], self.grid)
         # the take-off plan serves the targets known at take-off; target_ids maps back to the mission's ids
         self.mission, self.target_ids = self.full_mission.take_off()
@@ -170,7 +168,7 @@ class RouterNode(Node):
                            total_cost=assembled.total_cost, total_risk=assembled.total_risk)
         plan.header.frame_id = self.p["frame_id"]
         plan.grid = self.grid_msg
-        plan.threats = self.threats
+        plan.threats = [t for t in self.threats if not t.hidden]    # what the plan knows (pop-ups reveal in flight)
         plan.header.stamp = Time()      # sim time 0: the plan holds from the mission's start
         plan.triplets = [ParetoPoint(cost=t["cost"], risk=t["risk"], waypoints=[
             Point(x=p[0], y=p[1], z=p[2]) for p in t["waypoints"]]) for t in assembled.triplets]

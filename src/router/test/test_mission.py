@@ -97,7 +97,7 @@ def test_an_adaptive_mission_loads(tmp_path):
     assert m.value.tolist() == [2.5, 1.0] and m.hidden.tolist() == [False, True]
     assert m.adaptive.attrition and m.adaptive.sensor_range_m == 900.0 and m.adaptive.replan
     assert [e.kind for e in m.events] == ["lose_subswarm", "lose_uavs"] and m.events[1].uavs == (1, 3)
-    assert m.hidden_threats == ("popup",) and "hidden" not in m.threats[0]
+    assert m.hidden_threats == ("popup",) and m.threats[0]["hidden"] is True
 
 
 def test_weights_the_mission_leaves_out_take_the_one_default_in_the_node_and_offline(tmp_path):

@@ -46,6 +46,8 @@ PARAMETERS = {
                             "a reader matched after a short run ended would miss all of it"),
 }
 
+LOSS_REASONS = {UavLost.CAUSE_THREAT: "shot down by a threat", UavLost.CAUSE_EVENT: "lost (mission event)"}
+
 
 class ClockError(ValueError):
     pass
@@ -132,7 +134,7 @@ class SimClock(Node):
         self.awaiting = None
         for uav, cause in zip(msg.lost_uavs, msg.lost_causes):
             if uav in self.schedule.live:
-                self._declare_lost(int(uav), int(msg.tick), cause)
+                self._declare_lost(int(uav), int(msg.tick), LOSS_REASONS.get(int(cause), "lost"), int(cause))
                 self.schedule.remove(int(uav))
         self.plan_revision = int(msg.plan_revision)
         self._next()
@@ -175,9 +177,9 @@ class SimClock(Node):
             self.last_report = now
             self._progress()
 
-    def _declare_lost(self, uav, tick, reason):
+    def _declare_lost(self, uav, tick, reason, cause=UavLost.CAUSE_HOST):
         self.lost.append(uav)
-        self.lost_pub.publish(UavLost(uav_id=uav, tick=tick, sim_time=self._time(tick), reason=reason))
+        self.lost_pub.publish(UavLost(uav_id=uav, tick=tick, sim_time=self._time(tick), cause=cause, reason=reason))
         self.get_logger().warning(f"UAV {uav} lost at tick {tick}: {reason}")
 
     # --- the schedule -----------------------------------------------------------------------

@@ -21,19 +21,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from path_planner.problem import Surface
-from router.inflight import InFlight, half_width, turn_radius
+from router.inflight import InFlight, KnownSurfaces, avoid_margin, half_width, mission_layout, turn_radius
 from router.mission import MissionError
 from router.monitor import Monitor, World
 from router.offline import route_mission, swarm_routes
 from router.replan import Fleet, TripletPaths, flight_s, replan
-from router.retask import DROP_CAPACITY, exposure_matrix
+from router.retask import DROP_CAPACITY
 from uav_agent import model as m
 from uav_agent.batch import Checkpoint, checkpoint_steps, run_batch
 from uav_agent.swarm import build_swarm
 
 POLICIES = ("adaptive", "frozen", "clairvoyant")
-POPUP_AVOID_WEIGHT = 20.0   # a revealed pop-up threat: its kill zone is avoided, not traded against path length
 
 
 @dataclass
@@ -81,7 +79,7 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     mission = load_mission(mission_file, terrain.grid) if isinstance(mission_file, str) else mission_file
     threats = load_threats(settings.threats_file, terrain)
     extra = mission_threats(mission, terrain.grid, threats)
-    hidden = np.array([False] * len(threats) + [t.name in mission.hidden_threats for t in extra], dtype=bool)
+    hidden = np.array([t.hidden for t in threats + extra], dtype=bool)
     layers = load_or_compute(terrain, threats + extra, settings.layer_params(), cache_dir)
     for t in np.flatnonzero(~terrain.grid.contains(mission.targets[:, 0], mission.targets[:, 1])):
         raise MissionError(f"mission {mission.name}: targets[{t}] ({mission.targets[t, 0]:.0f}, "
@@ -103,32 +101,20 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     weights = mission.weights          # the mission's objective, as the router node plans it
     everything = policy == "clairvoyant"
     known = range(len(layers.threats)) if everything else np.flatnonzero(~inputs.hidden_threats)
-    surfaces = {}
-
-    def surface_of(threats):
-        """The planner's layers with these threats known; a pop-up threat's kill zone weighs
-        POPUP_AVOID_WEIGHT times its lethality once known (to the clairvoyant from take-off)."""
-        key = tuple(sorted(int(k) for k in threats))
-        if key not in surfaces:
-            revealed = [k for k in key if inputs.hidden_threats[k]]
-            surfaces[key] = Surface.from_layers(layers.known(key, revealed, POPUP_AVOID_WEIGHT, avoid_margin))
-        return surfaces[key]
-
+    grid = layers.grid
+    cell = grid.cell_size
+    probe = mission_layout(f, mission.subswarm_uavs, mission.depot)
+    # the planner's layers per set of known threats: a pop-up's kill ring avoided once known
+    # (to the clairvoyant from take-off)
+    surface_of = KnownSurfaces(layers, avoid_margin(probe, cell))
     paths = {}
 
     def paths_of(threats):
-        key = tuple(sorted(int(k) for k in threats))
+        key = KnownSurfaces.key(threats)
         if key not in paths:
             paths[key] = TripletPaths.in_process(surface_of(key), weights, vehicle, settings, mission.router.seed)
         return paths[key]
 
-    grid = layers.grid
-    cell = grid.cell_size
-    sizes_all = mission.subswarm_uavs
-    # every sub-swarm of the mission laid out (slots only; the routes are placeholders)
-    probe = build_swarm(f, [[mission.depot, (mission.depot[0] + 1000.0, mission.depot[1])]] * len(sizes_all), None,
-                        sizes_all)
-    avoid_margin = max(half_width(probe, s) for s in range(len(sizes_all))) + cell
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
     serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
@@ -154,12 +140,9 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
         monitor.known_targets = set(range(len(xy)))
         monitor.known_threats = set(range(len(layers.threats)))
     say = (lambda text: progress(f"{policy}: {text}")) if progress else None
-    def exposure_of(known):
-        surface = surface_of(known)
-        return lambda points: exposure_matrix(points, surface.kill, cell, (surface.origin_x, surface.origin_y))
     inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
                         replanning=policy != "frozen" and mission.adaptive.replan, progress=say,
-                        exposure_for=exposure_of)
+                        exposure_for=surface_of.exposure)
 
     def checkpoint(tick, states, flying, now_setup):
         decision = inflight.decide(tick, flying, now_setup)

@@ -86,11 +86,6 @@ def read_mission(path, grid=None):
         doc = load_mission_doc(path)
     except MissionError as exc:
         raise MissionFailed(str(exc)) from None
-    batch_only = [f for f in mission.in_flight_features() if f in ("pop-up threats", "adaptive.attrition")]
-    if batch_only:
-        raise MissionFailed(f"mission {path}: {', '.join(batch_only)}: the ROS graph re-tasks on losses and targets "
-                            "of opportunity only so far; pop-up threats and attrition are flown by the batch engine "
-                            "(swarm_bringup.adaptive, make bench-adaptive)")
     sim = doc.get("simulation") or {}
     where = f"mission {path}: simulation"
     if not isinstance(sim, dict) or set(sim) - SIMULATION_KEYS:
@@ -217,8 +212,8 @@ def graph_env(args, chaos):
 
 def mission_threats_file(mission, terrain, terrain_threats, base_file, path):
     """The terrain server's threats file for this mission: the terrain's threats and the
-    mission's own (known at take-off), written to `path`; the terrain's file when the
-    mission has none."""
+    mission's own (hidden ones marked: pop-up threats the terrain server serves in no layer
+    at take-off), written to `path`; the terrain's file when the mission has none."""
     from router.mission import MissionError, mission_threats
     if not mission.threats:
         return base_file

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 from uav_agent.targets import TARGET_RADIUS_M, horizontal_miss, reached
 
 MODE_FINISHED = 4               # UavState.MODE_FINISHED
+LOSS_CAUSES = ("host", "threat", "event")   # by UavLost.CAUSE_HOST, CAUSE_THREAT, CAUSE_EVENT
 NO_SUBSWARM = 4294967295        # a target no plan gave a sub-swarm (dropped before any served it)
 
 
@@ -40,7 +41,7 @@ class Accounting:
         self.revise(0, routes)
         self.passes = {}                        # (target, uav) -> {tick: (epoch, distance)}, within near
         self.last = {}                          # uav -> (tick, epoch, mode)
-        self.lost = set()
+        self.lost = {}                          # uav -> cause (LOSS_CAUSES)
 
     def revise(self, tick, routes, dropped=None):
         """A plan revision in force from `tick` (routes as plan_routes gives them): a target a
@@ -74,8 +75,9 @@ class Accounting:
             if tick not in seen or epoch >= seen[tick][0]:
                 seen[tick] = (epoch, d)
 
-    def declare_lost(self, uav):
-        self.lost.add(int(uav))
+    def declare_lost(self, uav, cause=0):
+        """cause: a UavLost.CAUSE_* code (the first declaration of a UAV counts)."""
+        self.lost.setdefault(int(uav), LOSS_CAUSES[cause] if 0 <= cause < len(LOSS_CAUSES) else "host")
 
     def targets(self, step_s):
         out = []
@@ -110,6 +112,7 @@ class Accounting:
                     tot_arrival_spread_s=spread, tot_arrival_error_s=error,
                     targets_total=len(targets), targets_reached=reached, uavs_total=len(self.last),
                     uavs_home=home, uavs_lost=len(self.lost), lost_uav_ids=sorted(self.lost),
+                    **{f"uavs_lost_{cause}": sum(c == cause for c in self.lost.values()) for cause in LOSS_CAUSES},
                     targets=[asdict(t) for t in targets])
 
 
@@ -135,6 +138,15 @@ def _ranges(ids) -> str:
     return "UAVs " + ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in runs)
 
 
+def _causes(result) -> str:
+    """'; host 40, threat 5' when the losses have more than one cause or one other than a host."""
+    counts = [(c, result.get(f"uavs_lost_{c}", 0)) for c in LOSS_CAUSES]
+    counts = [(c, n) for c, n in counts if n]
+    if not counts or [c for c, _ in counts] == ["host"]:
+        return ""
+    return "; " + ", ".join(f"{c} {n}" for c, n in counts)
+
+
 def succeeded(result) -> bool:
     """The mission did its job: every target reached and no UAV lost."""
     return bool(result["all_targets_reached"] and not result["uavs_lost"])
@@ -152,7 +164,7 @@ def result_line(result) -> str:
             + (f" (not reached: {missed})" if missed else "")
             + "".join(f"; dropped for {why}: {ids}" for why, ids in sorted(dropped.items()))
             + f", {result['uavs_home']}/{result['uavs_total']} UAVs home, {result['uavs_lost']} lost"
-            + (f" ({_ranges(result['lost_uav_ids'])})" if result.get("lost_uav_ids") else "")
+            + (f" ({_ranges(result['lost_uav_ids'])}{_causes(result)})" if result.get("lost_uav_ids") else "")
             + (f"; time on target: first arrivals within {result['tot_arrival_spread_s']:.1f} s of each other"
                if math.isfinite(result.get("tot_arrival_spread_s", math.nan)) else "")
             + (f", {result['tot_arrival_error_s']:.1f} s from the set time"

@@ -241,10 +241,10 @@ class Recorder(Node):
             self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
             self._write_geojson(revision)
         elif topic == "/swarm/lost":
-            lost = deserialize_message(data, UavLost).uav_id
-            self.lost_uavs.add(lost)
+            lost = deserialize_message(data, UavLost)
+            self.lost_uavs.add(lost.uav_id)
             if self.accounting is not None:
-                self.accounting.declare_lost(lost)
+                self.accounting.declare_lost(lost.uav_id, lost.cause)
 
     def _account(self, data):
         uav, tick, epoch, x, y, _, _, subswarm, _, mode = state_record(data)

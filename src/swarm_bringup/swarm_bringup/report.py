@@ -95,7 +95,7 @@ class Recording:
         for (uav, tick), rec in sorted(states.items()):
             accounting.observe(uav, rec[7], tick, rec[2], rec[3], rec[4], rec[9])
         for lost in self.lost:
-            accounting.declare_lost(lost.uav_id)
+            accounting.declare_lost(lost.uav_id, lost.cause)
         return accounting.result(_formation(self).simTimeInterval, tuple(self.plan.tot_targets), self.plan.tot_time_s)
 
     def _arrays(self, states):
@@ -436,7 +436,8 @@ def _finish_time_plot(fig, axes, title, path):
 def result_dict(msg) -> dict:
     """A MissionResult message as outcome.Accounting.result() gives it."""
     fields = ("target_radius_m", "all_targets_reached", "targets_total", "targets_reached", "uavs_total",
-              "uavs_home", "uavs_lost", "tot_arrival_spread_s", "tot_arrival_error_s")
+              "uavs_home", "uavs_lost", "uavs_lost_host", "uavs_lost_threat", "uavs_lost_event",
+              "tot_arrival_spread_s", "tot_arrival_error_s")
     out = {k: getattr(msg, k) for k in fields}
     out["lost_uav_ids"] = [int(u) for u in msg.lost_uav_ids]
     out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",

@@ -63,8 +63,25 @@ def test_a_revision_moves_a_target_and_the_result_names_what_was_dropped():
 
 
 def test_the_outcomes_constants_are_the_messages():
-    """outcome.py is ROS-free, so it copies two message constants: they must stay equal."""
+    """outcome.py is ROS-free, so it copies message constants: they must stay equal."""
     from swarm_bringup import outcome
-    from swarm_msgs.msg import UavState, Waypoint
+    from swarm_msgs.msg import UavLost, UavState, Waypoint
     assert outcome.MODE_FINISHED == UavState.MODE_FINISHED
     assert outcome.NO_SUBSWARM == Waypoint.TARGET_NONE == 2 ** 32 - 1
+    assert [outcome.LOSS_CAUSES.index(c) for c in ("host", "threat", "event")] == [
+        UavLost.CAUSE_HOST, UavLost.CAUSE_THREAT, UavLost.CAUSE_EVENT]
+
+
+def test_losses_are_counted_by_cause_and_named_in_the_result_line():
+    acc = Accounting([(0, [(0, 1000.0, 0.0)])], radius_m=150.0)
+    for uav, cause in ((0, 1), (1, 1), (2, 2), (1, 0)):       # UAV 1 twice: its first cause counts
+        acc.observe(uav, 0, 10, 0, 0.0, 0.0, 0)
+        acc.declare_lost(uav, cause)
+    result = acc.result(0.5)
+    assert (result["uavs_lost"], result["uavs_lost_host"], result["uavs_lost_threat"], result["uavs_lost_event"]) == (
+        3, 0, 2, 1)
+    assert "3 lost (UAVs 0-2; threat 2, event 1)" in result_line(result)
+    only_host = Accounting([(0, [(0, 1000.0, 0.0)])], radius_m=150.0)
+    only_host.observe(0, 0, 10, 0, 0.0, 0.0, 0)
+    only_host.declare_lost(0)
+    assert result_line(only_host.result(0.5)).endswith("1 lost (UAVs 0)")

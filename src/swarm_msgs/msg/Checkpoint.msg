@@ -3,4 +3,4 @@
 uint64 tick
 uint32 plan_revision                # the latest revision, in force from its own tick
 uint32[] lost_uavs                  # UAVs lost in the interval (scripted losses, shot down)
-string[] lost_causes                # why, one per UAV
+uint8[] lost_causes                 # why, one per UAV: UavLost.CAUSE_THREAT or CAUSE_EVENT

@@ -1,5 +1,9 @@
-# The sim clock declared an agent lost (no ack within its timeout); /swarm/lost.
+# The sim clock declared a UAV lost; /swarm/lost.
+uint8 CAUSE_HOST = 0                # its agent stopped answering (no ack within the timeout: a host killed or crashed)
+uint8 CAUSE_THREAT = 1              # shot down by a threat (attrition, judged by the router at a checkpoint)
+uint8 CAUSE_EVENT = 2               # a scripted loss (the mission's events)
 uint32 uav_id                       # lost UAV
-uint64 tick                         # tick it failed to acknowledge
+uint64 tick                         # tick at which it was lost
 builtin_interfaces/Time sim_time    # sim time of that tick
-string reason                       # human-readable cause, e.g. "no ack within 5.0 s"
+uint8 cause                         # one of CAUSE_*
+string reason                       # human-readable detail, e.g. "no ack within 5.0 s"

@@ -25,6 +25,7 @@ from .grid import Grid
 from .raster import segment_cells
 
 LAYER_VERSION = "layers-v1"   # bump when a kernel changes what it computes
+POPUP_AVOID_WEIGHT = 20.0     # a revealed pop-up threat: its kill zone is avoided, not traded against path length
 
 
 @dataclass(frozen=True)
@@ -145,6 +146,19 @@ class Layers:
                       self.elevation, detect, kill, self.terrain, masked.astype(np.float32),
                       self.threat_masked_agl[indices])
 
+    def visible_threats(self) -> list:
+        """Indices of the threats known at take-off (not hidden)."""
+        return [i for i, t in enumerate(self.threats) if not t.hidden]
+
+    def planned(self, known, avoid_margin_m=0.0) -> "Layers":
+        """The layers a plan is made on when the threats `known` are known: the hidden
+        (pop-up) ones among them have their kill rings avoided (POPUP_AVOID_WEIGHT, widened
+        by avoid_margin_m). One rule for the terrain server's take-off layers, the planners'
+        goals and the batch engine."""
+        known = sorted(int(k) for k in known)
+        revealed = [k for k in known if self.threats[k].hidden]
+        return self.known(known, revealed, POPUP_AVOID_WEIGHT, avoid_margin_m)
+
     def _min_masked(self, rows, cols):
         if len(self.threats) == 0:
             return np.full(len(rows), np.inf)
@@ -153,7 +167,7 @@ class Layers:
 
 def content_hash(terrain: Terrain, threats, params: LayerParams) -> str:
     recipe = dict(version=LAYER_VERSION, source_hash=terrain.source_hash, grid=terrain.grid.as_dict(),
-                  threats=[t.as_dict() for t in threats], params=params.__dict__)
+                  threats=[t.layer_dict() for t in threats], params=params.__dict__)
     return hashlib.sha256(json.dumps(recipe, sort_keys=True).encode()).hexdigest()
 
 

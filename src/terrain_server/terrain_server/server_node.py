@@ -40,7 +40,8 @@ def grid_info(grid):
 
 def threat_msgs(threats):
     return [ThreatMsg(name=t.name, position=Point(x=t.x, y=t.y), antenna_height=t.antenna_height,
-                      detect_radius=t.detect_radius, kill_radius=t.kill_radius, lethality=t.lethality)
+                      detect_radius=t.detect_radius, kill_radius=t.kill_radius, lethality=t.lethality,
+                      hidden=t.hidden)
             for t in threats]
 
 
@@ -59,6 +60,13 @@ class TerrainServer(Node):
         threats = load_threats(settings.threats_file, terrain)
         self.layers = load_or_compute(terrain, threats, settings.layer_params(), p["cache_dir"], log.info)
         log.info(self.layers.summary())
+        # what planners plan on at take-off: the layers of the threats known then (a pop-up
+        # threat's are derived from its mask, sent too, once it reveals itself)
+        self.served = self.layers
+        if any(t.hidden for t in threats):
+            self.served = self.layers.planned(self.layers.visible_threats())
+            log.info(f"{len(threats) - len(self.served.threats)} hidden (pop-up) threats: served layers of "
+                     f"the other {len(self.served.threats)}, hash {self.served.content_hash[:12]}")
 
         self.create_service(GetTerrain, "~/get_terrain", self.on_get_terrain)
         self.create_service(QueryVisibility, "~/query_visibility", self.on_query_visibility)
@@ -72,7 +80,7 @@ class TerrainServer(Node):
         log.info("ready: serving ~/get_terrain and ~/query_visibility")
 
     def on_get_terrain(self, request, response):
-        L = self.layers
+        L = self.served
         response.success = True
         response.message = L.summary()
         response.grid = grid_info(L.grid)
@@ -80,10 +88,11 @@ class TerrainServer(Node):
         response.clearance = L.params.clearance
         response.hideability_radius = L.params.hideability_radius
         response.observer_height = L.params.observer_height
-        response.threats = threat_msgs(L.threats)
+        response.threats = threat_msgs(self.layers.threats)
         if request.include_layers:
             for name in ("elevation", "detect", "kill", "terrain", "masked_agl"):
                 setattr(response, name, np.ascontiguousarray(getattr(L, name), np.float32).ravel())
+            response.threat_masked_agl = np.ascontiguousarray(self.layers.threat_masked_agl, np.float32).ravel()
         return response
 
     def on_query_visibility(self, request, response):

@@ -17,9 +17,14 @@ class Threat:
     detect_radius: float      # metres
     kill_radius: float        # metres
     lethality: float          # [0, 1]
+    hidden: bool = False      # a pop-up threat: unknown to the plan until a UAV it sees reveals it
 
     def as_dict(self):
         return asdict(self)
+
+    def layer_dict(self):
+        """What decides the threat's layers (hidden does not: it decides who knows them)."""
+        return {k: v for k, v in asdict(self).items() if k != "hidden"}
 
 
 REQUIRED = ("antenna_height", "detect_radius", "kill_radius", "lethality")
@@ -57,8 +62,11 @@ def parse_threats(entries, grid: Grid, where: str = "threats"):
             raise TerrainInputError(f"{label}.antenna_height: must be >= 0 m, got {values['antenna_height']}")
         if not 0.0 <= values["lethality"] <= 1.0:
             raise TerrainInputError(f"{label}.lethality: must be in [0, 1], got {values['lethality']}")
+        hidden = entry.get("hidden", False)
+        if not isinstance(hidden, bool):
+            raise TerrainInputError(f"{label}.hidden: expected true or false, got {hidden!r}")
         x, y = position_of(entry, label, frame, grid)
-        threats.append(Threat(name=name, x=x, y=y, **values))
+        threats.append(Threat(name=name, x=x, y=y, hidden=hidden, **values))
     names = [t.name for t in threats]
     if len(set(names)) != len(names):
         raise TerrainInputError(f"{where}: threat names must be unique, got {names}")

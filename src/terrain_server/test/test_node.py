@@ -1,6 +1,7 @@
 """The terrain_server node over real rclpy/Fast DDS, in its own process and ROS domain."""
 import textwrap
 
+import numpy as np
 import pytest
 import rclpy
 from geometry_msgs.msg import Point
@@ -9,6 +10,7 @@ from visualization_msgs.msg import MarkerArray
 
 from swarm_msgs.srv import GetTerrain, QueryVisibility
 from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from terrain_server.client import layers_of
 
 PARAMS = """
 terrain_server:
@@ -89,6 +91,30 @@ def test_services_and_latched_markers(tmp_path, ros_env):
                 break
         namespaces = {m.ns for m in received[0].markers}
         assert {"terrain", "detect_ring", "kill_ring"} <= namespaces
+    finally:
+        node.destroy_node()
+        assert server.stop() == 0
+
+
+def test_a_pop_up_threat_is_in_no_served_layer_but_its_mask_is_sent(tmp_path, ros_env):
+    popup = THREATS + ("  - {name: popup, x: 5000.0, y: 15000.0, antenna_height: 10.0, detect_radius: 4000.0, "
+                       "kill_radius: 2000.0, lethality: 0.9, hidden: true}\n")
+    server = NodeProcess("terrain_server", "terrain_server",
+                         ["--ros-args", "--params-file", str(write_config(tmp_path, popup))],
+                         env=ros_env, log_path=str(tmp_path / "server.log"))
+    node = rclpy.create_node("terrain_test_client")
+    try:
+        assert server.wait_for_log("ready", timeout=60), server.log_text()
+        terrain = call(node, node.create_client(GetTerrain, "/terrain_server/get_terrain"),
+                       GetTerrain.Request(include_layers=True))
+        assert [(t.name, t.hidden) for t in terrain.threats] == [("radar", False), ("popup", True)]
+        masks = np.asarray(terrain.threat_masked_agl).reshape(2, 40, 40)
+        seen = masks <= terrain.clearance
+        assert seen[1].any()                                     # the pop-up sees cells ...
+        detect = np.asarray(terrain.detect).reshape(40, 40)
+        assert np.array_equal(detect, seen[0].astype(np.float32))   # ... counted in no served layer
+        layers = layers_of(terrain)
+        assert np.array_equal(layers.planned([0, 1]).detect, seen.sum(axis=0).astype(np.float32))
     finally:
         node.destroy_node()
         assert server.stop() == 0

@@ -124,11 +124,10 @@ def revision_from_plan(plan):
 
 def elevation_from_response(response):
     """(elevation array, Grid) of a GetTerrain response (include_layers=True)."""
-    from terrain_server.grid import Grid
+    from terrain_server.client import grid_of
     g = response.grid
     data = np.asarray(response.elevation, dtype=np.float64)
     if data.size != g.rows * g.cols:
         raise SwarmInputError(f"GetTerrain: elevation has {data.size} values, expected "
                               f"{g.rows} x {g.cols}")
-    grid = Grid(int(g.rows), int(g.cols), float(g.cell_size), float(g.origin_x), float(g.origin_y))
-    return data.reshape(g.rows, g.cols), grid
+    return data.reshape(g.rows, g.cols), grid_of(g)
