@@ -95,16 +95,8 @@ class Monitor:
         return happened
 
     def _sees(self, k, xy, agl, radius):
-        """(len(xy),) bool: threat k sees a vehicle `agl` m above the ground at xy within `radius`."""
         w = self.world
-        threat = w.threats[k]
-        inside = np.hypot(xy[:, 0] - threat.x, xy[:, 1] - threat.y) <= radius
-        inside &= w.grid.contains(xy[:, 0], xy[:, 1])
-        out = np.zeros(len(xy), dtype=bool)
-        if inside.any():
-            rows, cols = w.grid.cell_of(xy[inside, 0], xy[inside, 1])
-            out[inside] = w.threat_masked_agl[k][rows, cols] <= agl
-        return out
+        return sees(w.threats[k], w.threat_masked_agl[k], w.grid, xy, agl, radius)
 
     def _attrition(self, tick, setup, flying, ticks):
         w = self.world
@@ -155,3 +147,15 @@ def _reference_xy(setup, s, ticks, fore=0.0, lane=0.0):
 
 def _nearest(xy, point):
     return float(np.hypot(xy[:, 0] - point[0], xy[:, 1] - point[1]).min()) if len(xy) else math.inf
+
+
+def sees(threat, masked_agl, grid, xy, agl, radius):
+    """(len(xy),) bool: the threat (its masked_agl, rows x cols) sees a vehicle `agl` m above
+    the ground at each point xy (k, 2) within `radius` of it."""
+    inside = np.hypot(xy[:, 0] - threat.x, xy[:, 1] - threat.y) <= radius
+    inside &= grid.contains(xy[:, 0], xy[:, 1])
+    out = np.zeros(len(xy), dtype=bool)
+    if inside.any():
+        rows, cols = grid.cell_of(xy[inside, 0], xy[inside, 1])
+        out[inside] = masked_agl[rows, cols] <= agl
+    return out

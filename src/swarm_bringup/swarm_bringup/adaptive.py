@@ -21,9 +21,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from router.inflight import InFlight, KnownSurfaces, avoid_margin, half_width, mission_layout, turn_radius
+from router.inflight import InFlight, KnownSurfaces, avoid_margin, mission_layout, turn_radius
 from router.mission import MissionError
-from router.monitor import Monitor, World
+from router.monitor import Monitor, World, sees
 from router.offline import route_mission, swarm_routes
 from router.replan import Fleet, TripletPaths, flight_s, replan
 from router.retask import DROP_CAPACITY
@@ -166,9 +166,10 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
                                                                       for s in sv) else DROP_CAPACITY)
     value = float(sum(mission.value[t] for t, e in targets.items() if e["served"]))
     statuses = result.states[:, m.STATUS]
-    reach = max(half_width(setup, s) for s in range(len(sizes))) + grid.cell_size
-    avoid, unavoidable = _killzone_steps(monitor, layers, ticks, position, alive, revisions,
-                                         np.vstack([depot[None, :], xy]), world, reach)
+    reach = surface_of.margin_m         # the formation's half-width and a cell, as the plan avoids the ring
+    reveals = [(h.threat, h.tick) for h in monitor.log if h.kind == "threat_revealed"]
+    avoid, unavoidable = killzone_steps(reveals, [r["tick"] for r in revisions], layers, ticks, position, alive,
+                                        np.vstack([depot[None, :], xy]), reach)
     return Flight(policy, value, float(mission.value.sum()), targets, revisions, lost_by,
                   int(np.sum(statuses == m.STATUS_FINISHED)), setup.num_uavs, avoid, unavoidable,
                   sum(p.solved for p in paths.values()), time.perf_counter() - t0,
@@ -247,23 +248,23 @@ def _served(history, ticks, position, alive, subswarm, xy, radius):
     return out
 
 
-def _killzone_steps(monitor, layers, ticks, position, alive, revisions, points, world, reach):
-    """UAV-steps inside a revealed threat's kill radius, over a cell it sees, after the first
-    revision at or after its reveal: (avoidable, unavoidable). Unavoidable: a point the swarm
+def killzone_steps(reveals, revision_ticks, layers, ticks, position, alive, points, reach):
+    """UAV-steps inside a revealed threat's kill radius, over a cell it sees at the layers'
+    clearance, after the first revision at or after its reveal: (avoidable, unavoidable).
+    reveals: [(threat index in layers.threats, tick)]; ticks (T,), position (T, n, 2+),
+    alive (T, n): the flown track (the batch's, or a bag's). Unavoidable: a point the swarm
     must fly over (the depot, a target) lies within the kill radius plus `reach` (the
     formation's half-width and a cell), so some slot passes inside whatever the route."""
     avoid = unavoidable = 0
-    for h in monitor.log:
-        if h.kind != "threat_revealed":
-            continue
-        after = [r["tick"] for r in revisions if r["tick"] >= h.tick]
+    for k, tick in reveals:
+        after = [t for t in revision_ticks if t >= tick]
         if not after:
             continue
-        k = h.threat
         threat = layers.threats[k]
         rows = ticks > after[0]
         flat = position[rows][alive[rows]][:, :2]
-        count = int(monitor._sees(k, flat, world.altitude_agl, threat.kill_radius).sum()) if len(flat) else 0
+        count = int(sees(threat, layers.threat_masked_agl[k], layers.grid, flat, layers.params.clearance,
+                         threat.kill_radius).sum()) if len(flat) else 0
         near = np.hypot(points[:, 0] - threat.x, points[:, 1] - threat.y) <= threat.kill_radius + reach
         if near.any():
             unavoidable += count
