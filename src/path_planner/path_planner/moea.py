@@ -378,23 +378,24 @@ def generation(population, nxt, arch, tri, layers, vehicle, ops, ws):
 
 
 @njit(cache=True)
-def _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas):
-    path_measures(pts, 0, n - 1, elev, detect, kill, terrain, cell_size, buf_r, buf_c, buf_l, meas)
+def _weighted(pts, n, layers, w, ws, meas):
+    path_measures(pts, 0, n - 1, layers.elevation, layers.detect, layers.kill, layers.terrain, layers.cell_size,
+                  ws.buf_r, ws.buf_c, ws.buf_l, meas)
     c, r = cost_risk(meas, w)
     return c + r
 
 
 @njit(cache=True)
-def polish(pts, n, mid, elev, detect, kill, terrain, cell_size, w, limit, min_leg, max_passes, reach,
-           buf_r, buf_c, buf_l, tmp):
+def polish(pts, n, mid, layers, vehicle, ws, max_passes, reach):
     """Local search on the weighted sum cost + risk (beyond the thesis): move each free
     waypoint to a cell within `reach`, delete it, or bend a leg through a new point within
     `reach` of its midpoint, keeping a
     change only if the path stays feasible and gets cheaper. Start, mid and end stay.
-    Returns the new (n, mid)."""
-    rows, cols = elev.shape
+    layers, vehicle, ws: the MOEA's Layers, Vehicle and Work. Returns the new (n, mid)."""
+    rows, cols = layers.elevation.shape
+    w, limit, min_leg, tmp = vehicle.weights, vehicle.limit, vehicle.min_leg, ws.tmp
     meas = np.zeros(5)
-    best = _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+    best = _weighted(pts, n, layers, w, ws, meas)
     for _ in range(max_passes):
         improved = False
         # move
@@ -410,7 +411,7 @@ def polish(pts, n, mid, elev, detect, kill, terrain, cell_size, w, limit, min_le
                     pts[i, 0] = r0 + dr
                     pts[i, 1] = c0 + dc
                     if first_violation(pts, n, limit, min_leg, rows, cols) < 0:
-                        v = _weighted(pts, n, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                        v = _weighted(pts, n, layers, w, ws, meas)
                         if v < best - 1e-9:
                             best = v
                             r0 = pts[i, 0]
@@ -425,7 +426,7 @@ def polish(pts, n, mid, elev, detect, kill, terrain, cell_size, w, limit, min_le
                 tmp[:n] = pts[:n]
                 k = _remove(tmp, n, i)
                 if first_violation(tmp, k, limit, min_leg, rows, cols) < 0:
-                    v = _weighted(tmp, k, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                    v = _weighted(tmp, k, layers, w, ws, meas)
                     if v < best - 1e-9:
                         best = v
                         pts[:k] = tmp[:k]
@@ -446,7 +447,7 @@ def polish(pts, n, mid, elev, detect, kill, terrain, cell_size, w, limit, min_le
                     tmp[:n] = pts[:n]
                     k = _insert(tmp, n, s + 1, mr + dr, mc + dc)
                     if first_violation(tmp, k, limit, min_leg, rows, cols) < 0:
-                        v = _weighted(tmp, k, elev, detect, kill, terrain, cell_size, w, buf_r, buf_c, buf_l, meas)
+                        v = _weighted(tmp, k, layers, w, ws, meas)
                         if v < best - 1e-9:
                             best = v
                             best_dr = dr

@@ -179,9 +179,7 @@ def _polish(archive, window, model, ws, settings):
     ranked = np.argsort(AOBJ[:count, 0] + AOBJ[:count, 1])[:settings.polish_paths]
     candidates = [(AP[a].copy(), AN[a], AM[a]) for a in ranked]
     for pts, n, mid_at in candidates:
-        n, mid_at = moea.polish(pts, n, mid_at, *window, model.weights, model.limit, model.min_leg,
-                                settings.polish_passes, settings.polish_reach, ws.buf_r, ws.buf_c,
-                                ws.buf_l, ws.tmp)
+        n, mid_at = moea.polish(pts, n, mid_at, window, model, ws, settings.polish_passes, settings.polish_reach)
         meas = np.zeros(5)
         path_measures(pts, 0, n - 1, *window, ws.buf_r, ws.buf_c, ws.buf_l, meas)
         moea.archive_add(AP, AN, AM, AMEAS, AOBJ, acount, pts, n, mid_at, meas,
