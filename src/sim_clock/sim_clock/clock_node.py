@@ -25,7 +25,7 @@ from rosgraph_msgs.msg import Clock
 
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
 
-from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, STOP_FLAGS, SyncTiming, lost_at_timeout, stamp_ns, steps
+from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, SyncTiming, cuts_window, lost_at_timeout, stamp_ns, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
 from .status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
@@ -201,7 +201,7 @@ class SimClock(Node):
         g = self.grant
         self.wall_per_mode[MODE_NAMES[g.mode]] += time.monotonic() - self.grant_started
         acks, self.acks = self.acks, {}
-        stops = {u: a.reached for u, a in acks.items() if a.flags & STOP_FLAGS}
+        stops = {u: a.reached for u, a in acks.items() if cuts_window(a.flags)}
         outcome = self.schedule.complete(acks)
         if outcome.rollback:
             cause = min(stops, key=lambda u: (stops[u], u)) if stops else 0

@@ -13,7 +13,7 @@ FLAG_SYNC_REQUESTED = 1     # heading moved more than syncAngle since the last s
 FLAG_WAYPOINT_REACHED = 2   # passed a turn waypoint of the route
 FLAG_FINISHED = 4           # passed the last waypoint: removed from the simulation
 ALL_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED | FLAG_FINISHED
-STOP_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED   # an agent stops its window there
+STOP_FLAGS = FLAG_SYNC_REQUESTED | FLAG_WAYPOINT_REACHED   # the schedule cuts an optimistic window there (cuts_window)
 # Not a step's flag: an agent that has waited a while for its neighbours' states says so
 # (about once a second), so that the clock does not take it for dead with them.
 FLAG_WAITING = 128
@@ -67,9 +67,17 @@ def ack_flags(events: float) -> int:
     return int(events) & ALL_FLAGS
 
 
-def warp_stops(flags: int) -> bool:
-    """Whether an agent ends its optimistic window after a step with these flags."""
-    return bool(flags)
+def warp_stops(flags):
+    """Whether an agent ends its optimistic window after a step with these flags: at any
+    event (an int, or an integer array: elementwise)."""
+    return flags != 0
+
+
+def cuts_window(flags):
+    """Whether a step with these flags is where the schedule cuts an optimistic window (every
+    agent past it rolls back): STOP_FLAGS (an int, or an integer array: elementwise). A
+    finished UAV only leaves; the others fly on."""
+    return (flags & STOP_FLAGS) != 0
 
 
 def lost_at_timeout(missing, heard_waiting, now, grant_started, timeout):

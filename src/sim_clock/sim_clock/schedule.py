@@ -28,6 +28,7 @@ from .protocol import (  # noqa: F401
     SYNC,
     TURN_SYNC,
     WARP,
+    cuts_window,
 )
 
 
@@ -164,7 +165,7 @@ class Schedule:
         """complete() with the acks as arrays, one entry per acking UAV in ascending id order
         (the batch engine: no object per UAV and step)."""
         g = self._grant
-        stopping = (flags & STOP_FLAGS) != 0
+        stopping = cuts_window(flags)
         next_tick = int(reached[stopping].min()) if stopping.any() else g.tick + g.window
         rollback = bool((reached > next_tick).any())
         if rollback:

@@ -1,4 +1,6 @@
 """The protocol's numbers are the messages' numbers (one home: sim_clock/protocol.py)."""
+import numpy as np
+
 from sim_clock import protocol
 from swarm_msgs.msg import Tick, TickAck, UavState
 
@@ -17,6 +19,14 @@ def test_step_arithmetic_and_event_flags():
     assert protocol.steps(30.0, 0.5) == 60 and protocol.steps(0.1, 0.5) == 1
     assert protocol.ack_flags(7.0) == 7 and protocol.ack_flags(8.0) == 0
     assert protocol.warp_stops(protocol.FLAG_FINISHED) and not protocol.warp_stops(0)
+
+
+def test_an_agent_stops_its_window_at_any_event_but_only_a_turn_or_sync_cuts_it_for_all():
+    """One rule for the agent (an int) and the batch engine (an array per step)."""
+    flags = np.array([0, protocol.FLAG_SYNC_REQUESTED, protocol.FLAG_WAYPOINT_REACHED, protocol.FLAG_FINISHED])
+    assert protocol.warp_stops(flags).tolist() == [False, True, True, True]
+    assert protocol.cuts_window(flags).tolist() == [False, True, True, False]
+    assert protocol.cuts_window(protocol.FLAG_WAYPOINT_REACHED) and not protocol.cuts_window(protocol.FLAG_FINISHED)
 
 
 def test_an_agent_heard_waiting_is_not_declared_lost_with_the_dead_it_waits_for():

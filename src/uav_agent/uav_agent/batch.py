@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
-from sim_clock.protocol import ALL_FLAGS, STOP_FLAGS, TURN_SYNC, WARP, steps
+from sim_clock.protocol import ALL_FLAGS, TURN_SYNC, WARP, cuts_window, steps, warp_stops
 from sim_clock.schedule import Schedule
 
 from . import model as m
@@ -260,8 +260,8 @@ def _warp_window(g, states, nxt, active, nb_ids, nb_req, nb_count, args):
         step = step_flags(states, uavs)
         reached[uavs], flags[uavs] = tick + 1, step
         turns[uavs] = states[uavs, m.TURNS]
-        running[uavs[step != 0]] = False      # an agent ends its window at any event
-        if (step & STOP_FLAGS).any() and tick + 1 < end:
+        running[uavs[warp_stops(step)]] = False      # an agent ends its window at any event
+        if cuts_window(step).any() and tick + 1 < end:
             reached[running] = tick + 2       # they would fly on and be rolled back to here
             break
         if not running.any():
