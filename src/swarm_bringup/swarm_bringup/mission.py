@@ -20,9 +20,10 @@ from dataclasses import dataclass
 import yaml
 
 from sim_clock.status import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
-from swarm_processes import CRASH_SAFE_PROFILE, NodeProcess, crash_safe_env, isolated_ros_env, release_domain
+from swarm_processes import CRASH_SAFE_PROFILE, crash_safe_env, isolated_ros_env, release_domain
 
 from .chaos import FAULTS, ChaosError, chaos_plan
+from .graph import Graph, agent_host_args, clock_args, host_slices
 from .outcome import result_line, succeeded
 
 TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
@@ -104,62 +105,6 @@ def read_mission(path, grid=None):
     except SwarmInputError as exc:
         raise MissionFailed(f"{where}.formation: {exc}") from None
     return mission, doc, sim
-
-
-def log_tail(proc) -> str:
-    """The end of a process's log, for an error that names the process."""
-    return f"its log ({proc.log_path}):\n{proc.log_text()[-4000:]}"
-
-
-class Graph:
-    """The mission's processes and a launcher node that watches topics and services."""
-
-    def __init__(self, env, log_dir, timeout):
-        self.env = env
-        self.log_dir = log_dir
-        self.deadline = time.monotonic() + timeout
-        self.procs = []
-        self.killed = set()             # processes the launcher killed on purpose (chaos)
-        self.node = None
-
-    def start(self, package, executable, args, name=None):
-        label = name or executable
-        proc = NodeProcess(package, executable, args, env=self.env,
-                           log_path=os.path.join(self.log_dir, f"{label}.log"))
-        proc.name = label
-        self.procs.append(proc)
-        print(f"mission: started {label} (pid {proc.pid})", flush=True)
-        return proc
-
-    def check(self, allowed_exits=()):
-        """Raise with the log of any process that died (except those allowed to finish)."""
-        for p in self.procs:
-            code = p.proc.poll()
-            if code is not None and p not in self.killed and (p not in allowed_exits or code != 0):
-                raise MissionFailed(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; {log_tail(p)}")
-        if time.monotonic() > self.deadline:
-            raise MissionFailed("the mission exceeded its --timeout")
-
-    def spin_until(self, done, what, timeout, allowed_exits=(), proc=None):
-        """Spin until done(); on timeout, fail with `proc`'s log if given (the process waited for)."""
-        import rclpy
-        end = time.monotonic() + timeout
-        while not done():
-            rclpy.spin_once(self.node, timeout_sec=0.1)
-            self.check(allowed_exits)
-            if time.monotonic() > end:
-                log = f"; {log_tail(proc)}" if proc is not None else ""
-                raise MissionFailed(f"{what}: not ready after {timeout:.0f} s{log}")
-
-    def kill(self, proc, why):
-        self.killed.add(proc)
-        proc.kill()
-        print(f"mission: chaos: killed {proc.name} (pid {proc.pid}, SIGKILL) {why}", flush=True)
-
-    def stop_all(self):
-        for p in reversed(self.procs):
-            code = p.stop()
-            print(f"mission: stopped {p.name} (pid {p.pid}, exit {code})", flush=True)
 
 
 def _recording_states(node, num_uavs) -> bool:
@@ -248,7 +193,7 @@ def run_mission(args):
     env = graph_env(args, chaos)
     print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
-    graph = Graph(env, log_dir, args.timeout)
+    graph = Graph(env, log_dir, args.timeout, error=MissionFailed, say=lambda text: print(f"mission: {text}", flush=True))
     stages = {}
     t0 = time.monotonic()
     import rclpy
@@ -402,7 +347,6 @@ class MissionRun:
         the clock ends (the host fault injected meanwhile, on its tick)."""
         from swarm_msgs.msg import ProcessStatus
 
-        from .swarm_graph import host_slices
         graph, s = self.graph, self.setup
         chaos = s.chaos
         num_uavs = sum(r.num_uavs for r in plan.routes)
@@ -410,9 +354,8 @@ class MissionRun:
         common = ["--ros-args", "--params-file", self.formation_file]
         hosts = []
         for k, (first, count) in enumerate(host_slices(num_uavs, s.args.hosts)):
-            hosts.append(graph.start("uav_agent", "agent_host", common + [
-                "-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}",
-                "-p", f"num_agents:={count}"], name=f"agent_host_{k}"))
+            hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count),
+                                     name=f"agent_host_{k}"))
         # The clock starts only once the recorder takes every UAV's states: a run of a few
         # seconds would otherwise be over, and its early states beyond the writers' history,
         # before the recorder's discovery had subscribed (the agents' ready acks are latched).
@@ -427,10 +370,8 @@ class MissionRun:
         # every tick reader matched before the first tick: each agent host, the recorder (a short
         # run could otherwise end before the recorder heard of the clock), this launcher's own
         readers = len(hosts) + 1 + (1 if host_fault else 0)
-        clock = graph.start("sim_clock", "sim_clock", common + [
-            "-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(s.duration)}",
-            "-p", f"schedule:={s.schedule}", "-p", f"min_tick_readers:={readers}",
-            "-p", f"checkpoints:={'true' if self.in_flight else 'false'}"])
+        clock = graph.start("sim_clock", "sim_clock", clock_args(common, num_uavs, s.duration, s.schedule, [
+            "-p", f"min_tick_readers:={readers}", "-p", f"checkpoints:={'true' if self.in_flight else 'false'}"]))
         self.finished = [clock] + hosts + [self.recorder]
 
         def flown():

@@ -10,7 +10,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env, release_domain
+from swarm_processes import in_ros_env, isolated_ros_env, release_domain
+
+from .graph import Graph, agent_host_args, clock_args, host_slices
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
 STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
@@ -27,151 +29,174 @@ class GraphRun:
     logs: dict = field(default_factory=dict)
 
 
-def host_slices(num_uavs, hosts):
-    """(first UAV, UAVs) of each agent host: the swarm split as evenly as it goes, in id order
-    (the launcher's and this runner's one rule)."""
-    per = -(-num_uavs // hosts)
-    return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
-
-
 RECORD_STEPS_MARGIN = 64    # history beyond one state per 0.1 s of the run (steps >= 0.1 s)
 DRAIN_IDLE_S = 1.0          # after the run, the observer stops once this long passes with no state
 DRAIN_MAX_S = 60.0          # and at most this long after the clock ended (hosts wait <= 10 s for acks)
 
 
-def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, schedule="lockstep", hosts=2,
-                    formation_file=None, overrides=(), terrain_params_file=None, record=True,
-                    monitor=True, timeout_s=900.0, domain_id=None, place=None, attach=None):
-    """Run one simulation; raise RuntimeError with the failing process's log on failure.
+@dataclass
+class GraphSpec:
+    """One harness run: the swarm, its routes and timing, where it runs and what is watched.
     place(label, env) -> (env, wrapper) puts each process on a host: "sim_clock",
-    "agent_host_K", "terrain_server", and "observer" (this process's own node, whose
-    wrapper is ignored): its environment and the command it runs under (for example
-    `ip netns exec NAMESPACE` for a host on the far side of an emulated link). attach(node)
-    is called with the observer's node before the clock starts, for a test's own entities
-    (a fault injector following the agents' states); they are spun with the observer, and
-    if it returns a callable, the clock starts only once that returns True."""
-    import rclpy
-    from rclpy.node import Node
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    "agent_host_K", "terrain_server", and "observer" (this process's own node, whose wrapper
+    is ignored): its environment and the command it runs under (for example `ip netns exec
+    NAMESPACE` for a host on the far side of an emulated link). attach(node) is called with
+    the observer's node before the clock starts, for a test's own entities (a fault injector
+    following the agents' states); they are spun with the observer, and if it returns a
+    callable, the clock starts only once that returns True."""
+    num_uavs: int
+    duration_s: float
+    routes_file: str
+    log_dir: str
+    schedule: str = "lockstep"
+    hosts: int = 2
+    formation_file: str = None
+    overrides: tuple = ()
+    terrain_params_file: str = None
+    record: bool = True
+    monitor: bool = True
+    timeout_s: float = 900.0
+    domain_id: int = None
+    place: object = None
+    attach: object = None
 
-    launched = time.time()
-    formation_file = formation_file or os.path.join(ROOT, "config", "formation.yaml")
-    base_env = isolated_ros_env(domain_id)
-    place = place or (lambda label, env: (env, ()))
-    env = place("observer", base_env)[0]
-    os.makedirs(log_dir, exist_ok=True)
-    common = ["--ros-args", "--params-file", formation_file]
-    for key, value in overrides:
-        common += ["-p", f"{key}:={value}"]
-    procs = []
-    if terrain_params_file:
-        terrain_env, wrapper = place("terrain_server", base_env)
-        procs.append(NodeProcess("terrain_server", "terrain_server",
-                                 ["--ros-args", "--params-file", terrain_params_file], env=terrain_env,
-                                 log_path=os.path.join(log_dir, "terrain_server.log"), cwd=ROOT,
-                                 wrapper=wrapper))
-    terrain_arg = "terrain_service:=/terrain_server/get_terrain" if terrain_params_file else "terrain_service:=''"
-    clock_args = common + ["-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
-                           "-p", f"schedule:={schedule}"]
-    # A recorded run keeps every state of the run in each writer's history: a reliable
-    # KEEP_LAST writer overwrites what a lagging reader (this observer) has not taken yet.
-    depth = ["-p", f"history_depth:={RECORD_STEPS_MARGIN + int(duration_s / 0.1)}"] if record else []
-    agent_hosts = []
-    for k, (first, count) in enumerate(host_slices(num_uavs, hosts)):
-        host_env, wrapper = place(f"agent_host_{k}", base_env)
-        agent_hosts.append(NodeProcess("uav_agent", "agent_host", common + depth + [
-            "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={routes_file}", "-p", terrain_arg,
-            "-p", f"first_uav:={first}", "-p", f"num_agents:={count}"], env=host_env,
-            log_path=os.path.join(log_dir, f"agent_host_{k}.log"), wrapper=wrapper))
-    procs += agent_hosts
-    raw = {}
-    last_taken = [time.monotonic()]         # when the observer last took a state
-    max_subs = 0
 
-    def take(data, uav):
-        raw.setdefault(uav, []).append(data)
-        last_taken[0] = time.monotonic()
+def run_swarm_graph(num_uavs, duration_s, routes_file, log_dir, **options) -> GraphRun:
+    """Run one simulation (GraphSpec's fields as keywords); raise RuntimeError with the
+    failing process's log on failure."""
+    return HarnessRun(GraphSpec(num_uavs, duration_s, routes_file, log_dir, **options)).run()
 
-    try:
-        with in_ros_env(env):
-            rclpy.init()
-            try:
-                from rclpy.experimental import EventsExecutor
-                node = Node("swarm_observer")
-                # the observer takes every state of the swarm (tens of thousands in a warp
-                # window's burst): spin_once's per-call wait set would fall seconds behind
-                executor = EventsExecutor()
-                executor.add_node(node)
-                from sim_clock.status import StatusBoard
-                board = StatusBoard(node)     # the clock's summary, the hosts' subscription counts
-                qos = QoSProfile(depth=max(4096, RECORD_STEPS_MARGIN + int(duration_s / 0.1)),
-                                 reliability=ReliabilityPolicy.RELIABLE,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
-                from swarm_msgs.msg import ProcessStatus, UavState
-                subs = []
-                if record:
-                    for uav in range(num_uavs):
-                        subs.append(node.create_subscription(
-                            UavState, f"/swarm/uav_{uav}/state",
-                            lambda data, u=uav: take(data, u), qos, raw=True))
-                attached_ready = (attach(node) if attach else None) or (lambda: True)
-                deadline = time.monotonic() + timeout_s
-                # the clock starts only once the observer hears every agent: a state published
-                # before its reader matched could be overwritten in the writer's history
-                while not (all(s.get_publisher_count() > 0 for s in subs) and attached_ready()):
-                    executor.spin_once(timeout_sec=0.05)
-                    dead = [p for p in procs if not p.alive()]
-                    if dead or time.monotonic() > deadline:
-                        what = f"{dead[0].label} exited:\n{dead[0].log_text()[-3000:]}" if dead else "timeout"
-                        raise RuntimeError(f"agents never appeared on their state topics ({what})")
-                clock_env, wrapper = place("sim_clock", base_env)
-                clock = NodeProcess("sim_clock", "sim_clock", clock_args, env=clock_env,
-                                    log_path=os.path.join(log_dir, "sim_clock.log"), wrapper=wrapper)
-                procs.append(clock)
-                last_poll = 0.0
-                while clock.alive():
-                    executor.spin_once(timeout_sec=0.05)
-                    now = time.monotonic()
-                    if monitor and now - last_poll > 0.5:
-                        last_poll = now
-                        max_subs = max(max_subs, _most_state_subscriptions(node))
-                    if now > deadline:
-                        raise RuntimeError(f"swarm run exceeded {timeout_s:.0f} s")
-                    dead = [p for p in procs if p is not clock and not p.alive() and p.proc.returncode]
-                    if dead:
-                        raise RuntimeError(f"{dead[0].label} exited with {dead[0].proc.returncode}:\n"
-                                           + dead[0].log_text()[-3000:])
-                # drain: the hosts leave once this reader has acknowledged all their states,
-                # then what is still queued is taken until a second passes with nothing new
-                drain_end = min(deadline, time.monotonic() + DRAIN_MAX_S)
-                while time.monotonic() < drain_end and (
-                        any(p.alive() for p in agent_hosts) or time.monotonic() - last_taken[0] < DRAIN_IDLE_S):
-                    executor.spin_once(timeout_sec=0.05)
-                executor.remove_node(node)
-                node.destroy_node()
-            finally:
-                rclpy.try_shutdown()
-        for p in agent_hosts:
-            p.proc.wait(timeout=120)
-    finally:
-        for p in procs:
-            p.stop()
-        if domain_id is None:           # leased here; a given domain is its caller's to keep
-            release_domain(base_env)
-    logs = {p.label + str(i): p.log_text() for i, p in enumerate(procs)}
-    if clock.proc.returncode != 0:
-        raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
-    summary = board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
-    if summary is None:
-        raise RuntimeError("sim_clock did not report the end of the simulation:\n" + clock.log_text()[-3000:])
-    for done in board.of_event(ProcessStatus.EVENT_HOST_DONE).values():
-        max_subs = max(max_subs, int(done["most_state_subscriptions"]))
-    started = summary.get("started_unix")
-    run = GraphRun(summary["wall_s"], summary, started - launched if started else float("nan"),
-                   time.time() - launched, max_subs, logs=logs)
-    if record:
-        run.positions = _decode(raw, num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"])
-    return run
+
+class HarnessRun:
+    """The harness's run in its parts: the hosts started, the observer taking every state
+    while the clock runs, the states drained, and the run's figures."""
+
+    def __init__(self, spec: GraphSpec):
+        self.spec = spec
+        self.launched = time.time()
+        self.base_env = isolated_ros_env(spec.domain_id)
+        self.place = spec.place or (lambda label, env: (env, ()))
+        os.makedirs(spec.log_dir, exist_ok=True)
+        self.graph = Graph(self.place("observer", self.base_env)[0], spec.log_dir, spec.timeout_s,
+                           what="the swarm run")
+        self.graph.spin_s = 0.05
+        formation_file = spec.formation_file or os.path.join(ROOT, "config", "formation.yaml")
+        self.common = ["--ros-args", "--params-file", formation_file]
+        for key, value in spec.overrides:
+            self.common += ["-p", f"{key}:={value}"]
+        self.raw = {}                       # uav -> raw CDR states, decoded after the run
+        self.last_taken = time.monotonic()  # when the observer last took a state
+        self.max_subs = 0
+        self.hosts, self.clock, self.board = [], None, None
+
+    def run(self) -> GraphRun:
+        import rclpy
+        try:
+            self.start_hosts()
+            with in_ros_env(self.graph.env):
+                rclpy.init()
+                try:
+                    self.observe()
+                finally:
+                    rclpy.try_shutdown()
+            for p in self.hosts:
+                p.proc.wait(timeout=120)
+        finally:
+            self.graph.stop_all()
+            if self.spec.domain_id is None:     # leased here; a given domain is its caller's to keep
+                release_domain(self.base_env)
+        return self.figures()
+
+    def _start(self, label, package, executable, args, cwd=None):
+        env, wrapper = self.place(label, self.base_env)
+        return self.graph.start(package, executable, args, name=label, env=env, wrapper=wrapper, cwd=cwd)
+
+    def start_hosts(self):
+        """The terrain server (when the run has one) and the agent hosts."""
+        s = self.spec
+        if s.terrain_params_file:
+            self._start("terrain_server", "terrain_server", "terrain_server",
+                        ["--ros-args", "--params-file", s.terrain_params_file], cwd=ROOT)
+        terrain_arg = "terrain_service:=/terrain_server/get_terrain" if s.terrain_params_file else "terrain_service:=''"
+        # A recorded run keeps every state of the run in each writer's history: a reliable
+        # KEEP_LAST writer overwrites what a lagging reader (this observer) has not taken yet.
+        depth = ["-p", f"history_depth:={self._history()}"] if s.record else []
+        for k, (first, count) in enumerate(host_slices(s.num_uavs, s.hosts)):
+            self.hosts.append(self._start(f"agent_host_{k}", "uav_agent", "agent_host", agent_host_args(
+                self.common + depth, k, first, count, ["-p", f"routes_file:={s.routes_file}", "-p", terrain_arg])))
+
+    def _history(self):
+        return RECORD_STEPS_MARGIN + int(self.spec.duration_s / 0.1)
+
+    def _take(self, data, uav):
+        self.raw.setdefault(uav, []).append(data)
+        self.last_taken = time.monotonic()
+
+    def observe(self):
+        """The observer: every state taken (raw), the clock started once every agent is heard,
+        the run watched until the clock ends, then what is still queued drained."""
+        from rclpy.experimental import EventsExecutor
+        from rclpy.node import Node
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+        from sim_clock.status import StatusBoard
+        from swarm_msgs.msg import UavState
+        s, graph = self.spec, self.graph
+        node = graph.node = Node("swarm_observer")
+        # the observer takes every state of the swarm (tens of thousands in a warp window's
+        # burst): spin_once's per-call wait set would fall seconds behind
+        executor = EventsExecutor()
+        executor.add_node(node)
+        graph.spin = executor.spin_once
+        self.board = StatusBoard(node)     # the clock's summary, the hosts' subscription counts
+        qos = QoSProfile(depth=max(4096, self._history()), reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        subs = [node.create_subscription(UavState, f"/swarm/uav_{uav}/state", lambda data, u=uav: self._take(data, u),
+                                         qos, raw=True) for uav in range(s.num_uavs)] if s.record else []
+        attached_ready = (s.attach(node) if s.attach else None) or (lambda: True)
+        # the clock starts only once the observer hears every agent: a state published
+        # before its reader matched could be overwritten in the writer's history
+        graph.spin_until(lambda: all(sub.get_publisher_count() > 0 for sub in subs) and attached_ready(),
+                         "the agents on their state topics", s.timeout_s)
+        self.clock = self._start("sim_clock", "sim_clock", "sim_clock",
+                                 clock_args(self.common, s.num_uavs, s.duration_s, s.schedule))
+        last_poll = [0.0]
+
+        def clock_ended():
+            now = time.monotonic()
+            if s.monitor and now - last_poll[0] > 0.5:
+                last_poll[0] = now
+                self.max_subs = max(self.max_subs, _most_state_subscriptions(node))
+            return not self.clock.alive()
+        graph.spin_until(clock_ended, "the simulation", s.timeout_s, allowed_exits=graph.procs)
+        # drain: the hosts leave once this reader has acknowledged all their states, then
+        # what is still queued is taken until a second passes with nothing new
+        drain_end = min(graph.deadline, time.monotonic() + DRAIN_MAX_S)
+        while time.monotonic() < drain_end and (
+                any(p.alive() for p in self.hosts) or time.monotonic() - self.last_taken < DRAIN_IDLE_S):
+            executor.spin_once(timeout_sec=0.05)
+        executor.remove_node(node)
+        node.destroy_node()
+
+    def figures(self) -> GraphRun:
+        """The run's figures from the clock's and the hosts' status messages, and the states."""
+        from swarm_msgs.msg import ProcessStatus
+        s, clock = self.spec, self.clock
+        logs = {p.name + str(i): p.log_text() for i, p in enumerate(self.graph.procs)}
+        if clock.proc.returncode != 0:
+            raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
+        summary = self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
+        if summary is None:
+            raise RuntimeError("sim_clock did not report the end of the simulation:\n" + clock.log_text()[-3000:])
+        max_subs = self.max_subs
+        for done in self.board.of_event(ProcessStatus.EVENT_HOST_DONE).values():
+            max_subs = max(max_subs, int(done["most_state_subscriptions"]))
+        started = summary.get("started_unix")
+        run = GraphRun(summary["wall_s"], summary, started - self.launched if started else float("nan"),
+                       time.time() - self.launched, max_subs, logs=logs)
+        if s.record:
+            run.positions = _decode(self.raw, s.num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"])
+        return run
 
 
 def deviation_from_batch(positions, track, num_uavs):

@@ -1,0 +1,94 @@
+"""The processes of a node graph and the node in this process that watches them, one class
+for the mission launcher (swarm_bringup.mission) and the test harness (swarm_graph): start
+each process (its log file, its host's environment and wrapper), spin until a condition
+holds while failing with the log of any process that dies unexpectedly, kill one on purpose
+(chaos) and stop them all by PID. Also the agent hosts' and the clock's command lines, which
+both build alike."""
+import os
+import time
+
+from swarm_processes import NodeProcess
+
+
+def log_tail(proc) -> str:
+    """The end of a process's log, for an error that names the process."""
+    return f"its log ({proc.log_path}):\n{proc.log_text()[-4000:]}"
+
+
+class Graph:
+    """error: the exception class raised (the launcher's MissionFailed, else RuntimeError);
+    say(text): where "started ..." and "stopped ..." lines go (None: nowhere); spin(timeout_sec):
+    how the watching node is spun (default rclpy.spin_once of self.node)."""
+
+    def __init__(self, env, log_dir, timeout, error=RuntimeError, say=None, what="the mission"):
+        self.env = env
+        self.log_dir = log_dir
+        self.timeout = timeout
+        self.deadline = time.monotonic() + timeout
+        self.error = error
+        self.say = say or (lambda text: None)
+        self.what = what
+        self.procs = []
+        self.killed = set()             # processes killed on purpose (chaos)
+        self.node = None
+        self.spin = None                # spin(timeout_sec); None: rclpy.spin_once of self.node
+        self.spin_s = 0.1
+
+    def start(self, package, executable, args, name=None, env=None, wrapper=(), cwd=None):
+        label = name or executable
+        proc = NodeProcess(package, executable, args, env=env or self.env,
+                           log_path=os.path.join(self.log_dir, f"{label}.log"), cwd=cwd, wrapper=wrapper)
+        proc.name = label
+        self.procs.append(proc)
+        self.say(f"started {label} (pid {proc.pid})")
+        return proc
+
+    def check(self, allowed_exits=()):
+        """Raise with the log of any process that died (except those allowed to finish with 0)."""
+        for p in self.procs:
+            code = p.proc.poll()
+            if code is not None and p not in self.killed and (p not in allowed_exits or code != 0):
+                raise self.error(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; {log_tail(p)}")
+        if time.monotonic() > self.deadline:
+            raise self.error(f"{self.what} exceeded its time-out ({self.timeout:.0f} s)")
+
+    def spin_until(self, done, what, timeout, allowed_exits=(), proc=None):
+        """Spin until done(); on timeout, fail with `proc`'s log if given (the process waited for)."""
+        import rclpy
+        spin = self.spin or (lambda timeout_sec: rclpy.spin_once(self.node, timeout_sec=timeout_sec))
+        end = time.monotonic() + timeout
+        while not done():
+            spin(timeout_sec=self.spin_s)
+            self.check(allowed_exits)
+            if time.monotonic() > end:
+                log = f"; {log_tail(proc)}" if proc is not None else ""
+                raise self.error(f"{what}: not ready after {timeout:.0f} s{log}")
+
+    def kill(self, proc, why):
+        self.killed.add(proc)
+        proc.kill()
+        self.say(f"chaos: killed {proc.name} (pid {proc.pid}, SIGKILL) {why}")
+
+    def stop_all(self):
+        for p in reversed(self.procs):
+            code = p.stop()
+            self.say(f"stopped {p.name} (pid {p.pid}, exit {code})")
+
+
+def host_slices(num_uavs, hosts):
+    """(first UAV, UAVs) of each agent host: the swarm split as evenly as it goes, in id order
+    (the launcher's and the harness's one rule)."""
+    per = -(-num_uavs // hosts)
+    return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
+
+
+def agent_host_args(common, k, first, count, extra=()):
+    """Agent host k's arguments: UAVs first .. first + count - 1 (host_slices)."""
+    return common + ["-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}", "-p", f"num_agents:={count}",
+                     *extra]
+
+
+def clock_args(common, num_uavs, duration_s, schedule, extra=()):
+    """The sim clock's arguments."""
+    return common + ["-p", f"num_uavs:={num_uavs}", "-p", f"duration_s:={float(duration_s)}",
+                     "-p", f"schedule:={schedule}", *extra]
