@@ -110,3 +110,16 @@ def test_an_avoided_threat_weighs_its_whole_widened_ring(terrain):
     assert np.all(avoided.kill[ring] >= 10.0 * threats[1].lethality - 1e-6)     # masked cells too
     assert np.array_equal(avoided.kill[~ring], full.known([0]).kill[~ring])
     assert avoided.content_hash != full.content_hash
+
+
+def test_the_planned_layers_know_a_hidden_threat_only_when_told_and_then_avoid_it(terrain):
+    from terrain_server.layers import POPUP_AVOID_WEIGHT
+    entries = [dict(THREATS[0]), dict(THREATS[1], hidden=True)]
+    full = compute_layers(terrain, parse_threats(entries, terrain.grid), LayerParams(clearance=50.0,
+                                                                                     hideability_radius=2500.0))
+    assert full.visible_threats() == [0]
+    take_off = full.planned(full.visible_threats())
+    assert np.array_equal(take_off.kill, full.known([0]).kill) and np.array_equal(take_off.detect, full.known([0]).detect)
+    revealed = full.planned([0, 1], avoid_margin_m=300.0)
+    wanted = full.known([0, 1], avoid=[1], avoid_weight=POPUP_AVOID_WEIGHT, avoid_margin_m=300.0)
+    assert np.array_equal(revealed.kill, wanted.kill) and revealed.content_hash == wanted.content_hash

@@ -1,0 +1,93 @@
+"""The router in flight (router.inflight) without ROS: a checkpoint's losses and the plan
+revision they call for, re-planning switched off, the layers a plan has per set of known
+threats (a pop-up threat's ring avoided), and the formation's avoid margin."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from path_planner.problem import PlannerSettings, Surface, VehicleModel, Weights
+from router.inflight import InFlight, KnownSurfaces, avoid_margin, crosses, half_width, mission_layout
+from router.monitor import Monitor, World
+from router.replan import TripletPaths
+from terrain_server.dem import synthetic_fractal
+from terrain_server.grid import Grid
+from terrain_server.layers import POPUP_AVOID_WEIGHT, LayerParams, compute_layers
+from terrain_server.threats import Threat
+from uav_agent.batch import checkpoint_steps
+from uav_agent.formation import Formation
+from uav_agent.swarm import build_swarm
+
+GRID = Grid(160, 160, 100.0, -5000.0, -5000.0)
+DEPOT = (0.0, 0.0)
+TARGETS = np.array([[0.0, 3000.0], [3000.0, 3000.0], [-2500.0, 4000.0]])
+ROUTES = [np.array([DEPOT, (0.0, 3000.0), (0.0, 6000.0), DEPOT]), np.array([DEPOT, (3000.0, 3000.0), DEPOT])]
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return build_swarm(Formation(NumInitUavs=10), ROUTES, sizes=[6, 4])
+
+
+@pytest.fixture(scope="module")
+def paths():
+    flat = Surface(*(np.zeros((GRID.rows, GRID.cols)) for _ in range(4)), cell_size=GRID.cell_size,
+                   origin_x=GRID.origin_x, origin_y=GRID.origin_y)
+    return TripletPaths.in_process(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=8), 3)
+
+
+def inflight(setup, paths, replanning=True):
+    mission = SimpleNamespace(targets=TARGETS, demand=np.array([0, 1, 1, 1]), value=np.array([1.0, 1.0, 2.0]),
+                              capacity=3, endurance_s=math.inf, depot=DEPOT)
+    world = World(TARGETS, np.zeros(3, dtype=bool), 150.0, 500.0, [], np.zeros(0, dtype=bool),
+                  np.zeros((0, GRID.rows, GRID.cols), np.float32), GRID, 60.0)
+    monitor = Monitor(world, checkpoint_steps(setup.formation), setup.formation.simTimeInterval)
+    return InFlight(mission, monitor, {0: [0], 1: [1]}, lambda known: paths.paths, GRID.cell_size,
+                    replanning=replanning)
+
+
+def test_a_subswarm_gone_is_re_planned_over_the_one_still_flying(setup, paths):
+    router = inflight(setup, paths)
+    tick = 2 * checkpoint_steps(setup.formation)
+    flying = setup.layout.subswarm == 0                    # sub-swarm 1 lost (its host killed)
+    decision = router.decide(tick, flying, setup, declared=list(np.flatnonzero(~flying)))
+    revision = decision.revision
+    assert revision is not None and revision.tick == tick and revision.cause == "subswarm_gone"
+    assert revision.gone == (1,) and [r.subswarm for r in revision.routes] == [0]
+    assert set(router.serving[0]) >= {1, 2} and router.lost_by == {"host": 4}    # the survivor takes the rest
+    assert router.decide(tick + checkpoint_steps(setup.formation), flying, setup).revision is None   # nothing new
+
+
+def test_without_re_planning_the_losses_are_counted_and_the_plan_stays(setup, paths):
+    router = inflight(setup, paths, replanning=False)
+    flying = setup.layout.subswarm == 0
+    decision = router.decide(checkpoint_steps(setup.formation), flying, setup, declared=[6, 7, 8, 9])
+    assert decision.revision is None and router.revisions == [] and router.lost_by == {"host": 4}
+    assert router.serving == {0: [0], 1: []} and router.gone == {1}    # the lost sub-swarm serves nothing more
+
+
+def test_a_plan_knows_a_pop_up_threat_only_once_revealed_and_then_avoids_its_ring():
+    terrain = synthetic_fractal(rows=40, cols=40, cell_size=500.0, relief=300.0, seed=2)
+    threats = [Threat("known", 5000.0, 5000.0, 10.0, 4000.0, 2000.0, 0.5),
+               Threat("popup", 15000.0, 15000.0, 10.0, 6000.0, 3000.0, 1.0, hidden=True)]
+    layers = compute_layers(terrain, threats, LayerParams(clearance=50.0, hideability_radius=2500.0))
+    surfaces = KnownSurfaces(layers, 400.0)
+    take_off = surfaces(layers.visible_threats())
+    assert surfaces.revealed([0]) == () and surfaces.revealed([1, 0]) == (1,)
+    assert np.array_equal(take_off.kill, layers.known([0]).kill.astype(np.float64))
+    revealed = surfaces([0, 1])
+    assert surfaces([1, 0]) is revealed                    # one surface per set of known threats
+    assert revealed.kill.max() >= POPUP_AVOID_WEIGHT * 1.0 - 1e-6
+    legs = surfaces.exposure([0, 1])(np.array([[1000.0, 15000.0], [19000.0, 15000.0]]))
+    assert legs[0, 1] > 3000.0 and surfaces.exposure([0])(np.array([[1000.0, 15000.0], [19000.0, 15000.0]]))[
+        0, 1] == 0.0                                       # the leg through the pop-up's ring, unknown then
+    assert crosses(np.array([[1000.0, 15000.0], [19000.0, 15000.0]]), [threats[1]])
+    assert not crosses(np.array([[1000.0, 1000.0], [1000.0, 2000.0]]), [threats[1]])
+
+
+def test_the_avoid_margin_is_the_widest_formations_half_width_and_a_cell():
+    layout = mission_layout(Formation(NumInitUavs=30), [20, 10], DEPOT)
+    widest = max(half_width(layout, 0), half_width(layout, 1))
+    assert half_width(layout, 0) > half_width(layout, 1) > 0
+    assert avoid_margin(layout, 250.0) == pytest.approx(widest + 250.0)
