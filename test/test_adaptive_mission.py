@@ -96,6 +96,6 @@ def test_the_batch_engine_given_the_same_revisions_flies_the_same_trajectories(f
     rec = Recording(flight["bag"])
     batch = replay(rec, (elevation, terrain.grid), optimistic=flight["schedule"] == "warp")
     assert len(batch.revisions) == len(rec.revisions) >= 2
-    worst, compared = graph_deviation(rec, batch)
-    assert compared > 1000
+    worst, compared, missing = graph_deviation(rec, batch)
+    assert compared > 1000 and missing == 0
     assert worst == 0.0, f"graph and batch differ by {worst} m"

@@ -294,16 +294,20 @@ def replay(recording, terrain, optimistic=False):
 
 
 def graph_deviation(recording, batch):
-    """Largest distance (m, any axis) between the bag's states and the batch track at every
-    tick both have, over the UAVs flying in the batch."""
+    """(largest distance (m, any axis) between the bag's states and the batch track, states
+    compared, states missing): at every tick of the batch track, over the UAVs flying in the
+    batch; a state the bag lacks at the latest epoch (recorder's states_never_recorded) is
+    counted missing, not compared."""
     index = {int(t): i for i, t in enumerate(recording.ticks)}
-    worst, compared = 0.0, 0
+    worst, compared, missing = 0.0, 0, 0
     for tick, position, alive in zip(batch.track.ticks, batch.track.position, batch.track.alive):
         i = index.get(int(tick))
         if i is None:
+            missing += int(alive.sum())
             continue
-        got = recording.position[i][alive]
-        ok = np.isfinite(got).all(axis=1)
-        worst = max(worst, float(np.abs(got[ok] - position[alive][ok]).max(initial=0.0)))
+        ok = recording.recorded[i][alive]
+        got = recording.position[i][alive][ok]
+        worst = max(worst, float(np.abs(got - position[alive][ok]).max(initial=0.0)))
         compared += int(ok.sum())
-    return worst, compared
+        missing += int((~ok).sum())
+    return worst, compared, missing

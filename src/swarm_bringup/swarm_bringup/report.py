@@ -33,6 +33,17 @@ def _custom_data(bag_path) -> dict:
         return {}
 
 
+def _voided_after(rollbacks) -> dict:
+    """epoch -> the tick after which a rollback voided that epoch's states (sim_clock's
+    Rollback: every agent restores its state at to_tick, and a later epoch begins): the
+    lowest to_tick of the rollbacks to a later epoch."""
+    out = {}
+    for to_tick, new_epoch in rollbacks:
+        for epoch in range(new_epoch):
+            out[epoch] = min(out.get(epoch, to_tick), to_tick)
+    return out
+
+
 class Recording:
     """What the report reads from a bag."""
 
@@ -40,7 +51,7 @@ class Recording:
         from rclpy.serialization import deserialize_message
         from visualization_msgs.msg import MarkerArray
 
-        from swarm_msgs.msg import Checkpoint, MissionPlan, MissionResult, Tick, UavLost
+        from swarm_msgs.msg import Checkpoint, MissionPlan, MissionResult, Rollback, Tick, UavLost
         from uav_agent.ros_io import state_record
 
         reader = open_reader(bag_path)
@@ -53,6 +64,7 @@ class Recording:
         self.grants = []                # (tick, mode, window) of every /swarm/tick
         self.revisions = []             # MissionPlan of every plan revision (/mission/revisions)
         self.checkpoints = []           # the router's Checkpoint verdicts (/mission/checkpoint)
+        rollbacks = []                  # (to_tick, new epoch) of every /swarm/rollback
         states = {}
         self.topics = {c.topic: c.msgtype for c in reader.connections}
         for conn, _, data in reader.messages():
@@ -72,6 +84,9 @@ class Recording:
                 self.terrain_markers = deserialize_message(data, MarkerArray)
             elif topic == "/swarm/lost":
                 self.lost.append(deserialize_message(data, UavLost))
+            elif topic == "/swarm/rollback":
+                r = deserialize_message(data, Rollback)
+                rollbacks.append((int(r.to_tick), int(r.epoch)))
             elif topic == "/swarm/tick":
                 t = deserialize_message(data, Tick)
                 self.grants.append((t.tick, t.mode, t.window))
@@ -83,6 +98,13 @@ class Recording:
         if os.path.exists(stages_path):
             with open(stages_path) as handle:
                 self.stages = json.load(handle)
+        # a state a rollback voided whose replacement the bag lacks (the recorder counts those
+        # as never recorded) is no position of the flight: left out, its tick marked unrecorded
+        voided = _voided_after(rollbacks)
+        stale = [k for k, rec in states.items() if k[1] > voided.get(rec[2], k[1])]
+        for key in stale:
+            del states[key]
+        self.states_superseded = len(stale)
         if self.result is None and self.plan is not None and states:
             self.result = self._account(states)
         self._arrays(states)
@@ -115,8 +137,10 @@ class Recording:
         self.alive = np.zeros((T, n), dtype=bool)
         self.waypoint = np.zeros((T, n), dtype=int)
         self.subswarm = np.zeros(n, dtype=int)
+        self.recorded = np.zeros((T, n), dtype=bool)     # a state of this tick is in the bag (not filled in)
         for (uav, tick), rec in states.items():
             i = index[tick]
+            self.recorded[i, uav] = True
             self.position[i, uav] = rec[3:6]
             self.heading[i, uav] = rec[6]
             self.subswarm[uav] = rec[7]
