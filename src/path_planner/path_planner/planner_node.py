@@ -8,7 +8,6 @@ run time on any host of the DDS domain. Start several with distinct names:
 import dataclasses
 import math
 import socket
-import sys
 import threading
 import time
 
@@ -16,12 +15,11 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
 from sim_clock.qos import ANNOUNCE_QOS
-from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletSolution
 from terrain_server.client import fetch_terrain, layers_of
@@ -247,25 +245,15 @@ class PlannerNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = PlannerNode()
-    except (PlanningError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
-        print(f"planner: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
+    node = node_or_exit("planner", PlannerNode, (PlanningError,), args)
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
+
+    def leave():
         if rclpy.ok():   # after an external shutdown the context is gone
             node.announce(PlannerAnnounce.STATE_SHUTDOWN)
         executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_until_shutdown(node, executor.spin, leave)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,6 @@ It reads a mission (config/missions/*.yaml), finds the planners on /planner_pool
 runs the GA, buying every generation's missing triplets at once (figure 3.18: one goal per
 planner, the next to whichever finishes first; goals of a planner that dies or times out
 go to another), persists the triplet cache, and latches the plan."""
-import sys
 import time
 from dataclasses import asdict
 
@@ -14,12 +13,10 @@ import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from sim_clock.qos import LATCHED_QOS
-from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
 from terrain_server.client import fetch_terrain, grid_of
 from terrain_server.errors import TerrainInputError
@@ -187,28 +184,13 @@ class RouterNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
+    def planned():
         node = RouterNode()
         plan = node.run()
-        flight = InFlightRouter(node, plan) if node.p["in_flight"] else None
-    except (MissionError, SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
-        print(f"router: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        rclpy.try_shutdown()
-        return
-    try:
-        if flight is not None:
-            flight.spin(rclpy)
-        else:
-            rclpy.spin(node)   # keep the latched plan available
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+        return node, InFlightRouter(node, plan) if node.p["in_flight"] else None
+    node, flight = node_or_exit("router", planned, (MissionError, SwarmInputError), args)
+    # in flight: serve checkpoints; else keep the latched plan available
+    spin_until_shutdown(node, (lambda: flight.spin(rclpy)) if flight is not None else (lambda: rclpy.spin(node)))
 
 
 if __name__ == "__main__":

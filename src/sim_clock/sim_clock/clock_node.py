@@ -17,8 +17,6 @@ from dataclasses import fields
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -28,7 +26,7 @@ from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollbac
 from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, SyncTiming, cuts_window, lost_at_timeout, stamp_ns, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
-from .status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
+from .status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
 
 PARAMETERS = {
     # the formation's timing (config/formation.yaml): defaults and checks from SyncTiming
@@ -259,27 +257,17 @@ class SimClock(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = SimClock()
-    except (ClockError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
-        print(f"sim_clock: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
+    node = node_or_exit("sim_clock", SimClock, (ClockError,), args)
     executor = EventsExecutor()
     executor.add_node(node)
-    try:
+
+    def spin():
         while rclpy.ok() and not node.finished:
             executor.spin_once(timeout_sec=0.5)
         end = time.monotonic() + 1.0                # let the last tick reach the agents
         while rclpy.ok() and time.monotonic() < end:
             executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_until_shutdown(node, spin, executor.shutdown)
     sys.exit(0 if node.schedule.tick > 0 else 1)
 
 

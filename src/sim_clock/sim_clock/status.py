@@ -3,6 +3,7 @@ have done: swarm_msgs/ProcessStatus on /process_status, one writer (StatusWriter
 reader (StatusBoard), so that no process's log text is ever parsed for control; and the exit
 statuses every executable of the mission uses."""
 import json
+import sys
 import time
 
 from rclpy.duration import Duration
@@ -20,6 +21,42 @@ EXIT_INTERRUPTED = 130          # the launcher: Ctrl-C or SIGTERM, every process
 
 STATUS_TOPIC = "/process_status"
 STATUS_DELIVERY_S = 5.0      # a process about to exit waits this long at most for its readers
+
+
+def node_or_exit(label, make, errors=(), args=None):
+    """rclpy.init(args) and the node make() builds; on bad parameters or input (one of
+    `errors`, or rclpy's parameter errors) one line `label: error: ...` on stderr and exit
+    EXIT_BAD_INPUT, never a traceback; interrupted while starting, exit EXIT_OK quietly.
+    Every node's main starts so."""
+    import rclpy
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    try:
+        return make()
+    except (*errors, InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        print(f"{label}: error: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(EXIT_BAD_INPUT)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        rclpy.try_shutdown()
+        sys.exit(EXIT_OK)
+
+
+def spin_until_shutdown(node, spin, before_destroy=None):
+    """spin() until it returns, Ctrl-C or an external shutdown; then before_destroy() (if
+    given), the node destroyed and rclpy shut down. Every node's main ends so."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    try:
+        spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if before_destroy is not None:
+            before_destroy()
+        node.destroy_node()
+        rclpy.try_shutdown()
 
 
 class StatusWriter:

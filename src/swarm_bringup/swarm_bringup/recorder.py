@@ -21,7 +21,6 @@ import datetime
 import fnmatch
 import math
 import os
-import sys
 import time
 from dataclasses import dataclass
 
@@ -29,7 +28,6 @@ import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -39,7 +37,7 @@ from std_msgs.msg import ColorRGBA, Float64
 from visualization_msgs.msg import Marker, MarkerArray
 
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
-from sim_clock.status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
+from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import (
     MissionPlan,
     MissionResult,
@@ -449,26 +447,16 @@ def uav_markers(states, stamp) -> MarkerArray:
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = Recorder()
-    except (BagError, OSError) as exc:
-        print(f"recorder: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
+    node = node_or_exit("recorder", Recorder, (BagError, OSError), args)
     # a mission's state topics deliver thousands of messages per warp window: spin_once's
     # per-call wait set falls behind where the events executor keeps up
     executor = EventsExecutor()
     executor.add_node(node)
-    try:
+
+    def spin():
         while rclpy.ok() and not node.closed:
             executor.spin_once(timeout_sec=0.2)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_until_shutdown(node, spin, node.close)
 
 
 if __name__ == "__main__":

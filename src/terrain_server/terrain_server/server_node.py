@@ -1,21 +1,18 @@
 """terrain_server node: loads or computes the layers, serves GetTerrain and QueryVisibility,
 and latches a MarkerArray of the terrain and threats with /tf_static for Foxglove."""
 import math
-import sys
 
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from sim_clock.qos import LATCHED_QOS
-from sim_clock.status import EXIT_BAD_INPUT
+from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import GridInfo
 from swarm_msgs.msg import Threat as ThreatMsg
 from swarm_msgs.srv import GetTerrain, QueryVisibility
@@ -123,20 +120,8 @@ class TerrainServer(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    try:
-        node = TerrainServer()
-    except (TerrainInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
-        print(f"terrain_server: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node = node_or_exit("terrain_server", TerrainServer, (TerrainInputError,), args)
+    spin_until_shutdown(node, lambda: rclpy.spin(node))
 
 
 if __name__ == "__main__":

@@ -20,7 +20,6 @@ import time
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -29,7 +28,7 @@ from rclpy.serialization import deserialize_message
 from sim_clock.protocol import FLAG_WAITING
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
-from sim_clock.status import EXIT_BAD_INPUT, STATUS_DELIVERY_S, StatusWriter
+from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit
 from swarm_msgs.msg import MissionPlan, ProcessStatus, Tick, TickAck, UavState
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
@@ -323,14 +322,8 @@ class AgentHost(Node):
 
 
 def run(single: bool, args=None):
-    rclpy.init(args=args)
     name = "uav_agent" if single else "agent_host"
-    try:
-        host = AgentHost(single)
-    except (SwarmInputError, InvalidParameterTypeException, InvalidParameterValueException) as exc:
-        print(f"{name}: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(EXIT_BAD_INPUT)
+    host = node_or_exit(name, lambda: AgentHost(single), (SwarmInputError,), args)
     status = StatusWriter(host)         # matched with the launcher's reader long before the end
     executor = EventsExecutor()
     executor.add_node(host)
