@@ -4,6 +4,7 @@ each process (its log file, its host's environment and wrapper), spin until a co
 holds while failing with the log of any process that dies unexpectedly, kill one on purpose
 (chaos) and stop them all by PID. Also the agent hosts' and the clock's command lines, which
 both build alike."""
+import math
 import os
 import time
 
@@ -73,6 +74,17 @@ class Graph:
         for p in reversed(self.procs):
             code = p.stop()
             self.say(f"stopped {p.name} (pid {p.pid}, exit {code})")
+
+
+RECORD_STEPS_MARGIN = 64    # states beyond one per step of the run (rollbacks publish some ticks again)
+
+
+def record_history_depth(duration_s, step_s=0.1):
+    """Each agent's state history in a recorded run: every state of the run (one a step,
+    steps of at least step_s) and a margin. A reliable KEEP_LAST writer overwrites what a
+    lagging reader (the recorder, an observer) has not taken yet, and the recorder's replay
+    of a missed state finds it only while the writer still holds it."""
+    return RECORD_STEPS_MARGIN + int(math.ceil(duration_s / step_s))
 
 
 def host_slices(num_uavs, hosts):

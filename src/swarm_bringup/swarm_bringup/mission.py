@@ -23,7 +23,7 @@ from sim_clock.status import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXI
 from swarm_processes import CRASH_SAFE_PROFILE, crash_safe_env, isolated_ros_env, release_domain
 
 from .chaos import FAULTS, ChaosError, chaos_plan
-from .graph import Graph, agent_host_args, clock_args, host_slices
+from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
 from .outcome import result_line, succeeded
 
 TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
@@ -353,8 +353,11 @@ class MissionRun:
         t_sim = time.monotonic()
         common = ["--ros-args", "--params-file", self.formation_file]
         hosts = []
+        from uav_agent.formation import load_formation
+        step_s = load_formation(self.formation_file).simTimeInterval
+        history = ["-p", f"history_depth:={record_history_depth(s.duration, step_s)}"]   # the recorder misses none
         for k, (first, count) in enumerate(host_slices(num_uavs, s.args.hosts)):
-            hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count),
+            hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count, history),
                                      name=f"agent_host_{k}"))
         # The clock starts only once the recorder takes every UAV's states: a run of a few
         # seconds would otherwise be over, and its early states beyond the writers' history,

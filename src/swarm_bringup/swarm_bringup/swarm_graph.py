@@ -12,7 +12,7 @@ import numpy as np
 
 from swarm_processes import in_ros_env, isolated_ros_env, release_domain
 
-from .graph import Graph, agent_host_args, clock_args, host_slices
+from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
 STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
@@ -29,7 +29,6 @@ class GraphRun:
     logs: dict = field(default_factory=dict)
 
 
-RECORD_STEPS_MARGIN = 64    # history beyond one state per 0.1 s of the run (steps >= 0.1 s)
 DRAIN_IDLE_S = 1.0          # after the run, the observer stops once this long passes with no state
 DRAIN_MAX_S = 60.0          # and at most this long after the clock ended (hosts wait <= 10 s for acks)
 
@@ -126,7 +125,7 @@ class HarnessRun:
                 self.common + depth, k, first, count, ["-p", f"routes_file:={s.routes_file}", "-p", terrain_arg])))
 
     def _history(self):
-        return RECORD_STEPS_MARGIN + int(self.spec.duration_s / 0.1)
+        return record_history_depth(self.spec.duration_s)     # steps of at least 0.1 s
 
     def _take(self, data, uav):
         self.raw.setdefault(uav, []).append(data)
