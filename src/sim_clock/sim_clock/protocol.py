@@ -80,6 +80,18 @@ def cuts_window(flags):
     return (flags & STOP_FLAGS) != 0
 
 
+def voided_after(rollbacks) -> dict:
+    """epoch -> the tick after which a rollback voided that epoch's states, for rollbacks
+    [(to_tick, new epoch)] (swarm_msgs/Rollback: every agent restores its state at to_tick
+    and a later epoch begins): the lowest to_tick of the rollbacks to a later epoch. A state
+    of (tick, epoch) with tick > voided_after[epoch] is no state of the flight."""
+    out = {}
+    for to_tick, new_epoch in rollbacks:
+        for epoch in range(new_epoch):
+            out[epoch] = min(out.get(epoch, to_tick), to_tick)
+    return out
+
+
 def lost_at_timeout(missing, heard_waiting, now, grant_started, timeout):
     """The agents to declare lost among those `missing` from a grant's acks: once `timeout`
     (s) has passed since the grant, those not heard waiting (FLAG_WAITING; heard_waiting maps

@@ -39,3 +39,10 @@ def test_an_agent_heard_waiting_is_not_declared_lost_with_the_dead_it_waits_for(
     # all missing say they wait (for one that acked, then died): all of them after 3 x timeout
     assert protocol.lost_at_timeout([5, 6], {5: 29.5, 6: 29.9}, 29.9, 0.0, 10.0) == []
     assert protocol.lost_at_timeout([5, 6], {5: 30.5, 6: 30.9}, 31.0, 0.0, 10.0) == [5, 6]
+
+
+def test_a_rollback_voids_the_earlier_epochs_states_after_its_tick():
+    # epoch 0 rolled back to tick 100 (epoch 1 begins), epoch 1 to tick 90 (epoch 2); epoch 2 stands
+    voided = protocol.voided_after([(100, 1), (90, 2)])
+    assert voided == {0: 90, 1: 90} and 2 not in voided
+    assert protocol.voided_after([]) == {}

@@ -17,6 +17,7 @@ import sys
 import numpy as np
 import yaml
 
+from sim_clock.protocol import voided_after
 from uav_agent.targets import TARGET_RADIUS_M
 
 from .bag import BagError, open_reader
@@ -31,17 +32,6 @@ def _custom_data(bag_path) -> dict:
         return dict(info.get("custom_data") or {})
     except (OSError, yaml.YAMLError, AttributeError, TypeError, ValueError):
         return {}
-
-
-def _voided_after(rollbacks) -> dict:
-    """epoch -> the tick after which a rollback voided that epoch's states (sim_clock's
-    Rollback: every agent restores its state at to_tick, and a later epoch begins): the
-    lowest to_tick of the rollbacks to a later epoch."""
-    out = {}
-    for to_tick, new_epoch in rollbacks:
-        for epoch in range(new_epoch):
-            out[epoch] = min(out.get(epoch, to_tick), to_tick)
-    return out
 
 
 class Recording:
@@ -100,7 +90,7 @@ class Recording:
                 self.stages = json.load(handle)
         # a state a rollback voided whose replacement the bag lacks (the recorder counts those
         # as never recorded) is no position of the flight: left out, its tick marked unrecorded
-        voided = _voided_after(rollbacks)
+        voided = voided_after(rollbacks)
         stale = [k for k, rec in states.items() if k[1] > voided.get(rec[2], k[1])]
         for key in stale:
             del states[key]

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim_clock.protocol import voided_after
 from swarm_processes import in_ros_env, isolated_ros_env, release_domain
 
 from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
@@ -84,6 +85,7 @@ class HarnessRun:
         for key, value in spec.overrides:
             self.common += ["-p", f"{key}:={value}"]
         self.raw = {}                       # uav -> raw CDR states, decoded after the run
+        self.rollbacks = []                 # (to_tick, new epoch) of every /swarm/rollback
         self.last_taken = time.monotonic()  # when the observer last took a state
         self.max_subs = 0
         self.hosts, self.clock, self.board = [], None, None
@@ -138,8 +140,9 @@ class HarnessRun:
         from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+        from sim_clock.qos import EVENT_QOS
         from sim_clock.status import StatusBoard
-        from swarm_msgs.msg import UavState
+        from swarm_msgs.msg import Rollback, UavState
         s, graph = self.spec, self.graph
         node = graph.node = Node("swarm_observer")
         # the observer takes every state of the swarm (tens of thousands in a warp window's
@@ -152,6 +155,8 @@ class HarnessRun:
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
         subs = [node.create_subscription(UavState, f"/swarm/uav_{uav}/state", lambda data, u=uav: self._take(data, u),
                                          qos, raw=True) for uav in range(s.num_uavs)] if s.record else []
+        node.create_subscription(Rollback, "/swarm/rollback",
+                                 lambda r: self.rollbacks.append((int(r.to_tick), int(r.epoch))), EVENT_QOS)
         attached_ready = (s.attach(node) if s.attach else None) or (lambda: True)
         # the clock starts only once the observer hears every agent: a state published
         # before its reader matched could be overwritten in the writer's history
@@ -194,7 +199,8 @@ class HarnessRun:
         run = GraphRun(summary["wall_s"], summary, started - self.launched if started else float("nan"),
                        time.time() - self.launched, max_subs, logs=logs)
         if s.record:
-            run.positions = _decode(self.raw, s.num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"])
+            run.positions = _decode(self.raw, s.num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"],
+                                    voided_after(self.rollbacks))
         return run
 
 
@@ -225,11 +231,13 @@ def _most_state_subscriptions(node) -> int:
     return most
 
 
-def _decode(raw, num_uavs, end_tick, last_epoch):
+def _decode(raw, num_uavs, end_tick, last_epoch, voided=None):
     """(uav, tick) -> position of the latest epoch, from the agents' states alone: a state
     that is not one of theirs (another UAV's id, not finite, past the end or of an epoch the
-    clock never granted, as a rogue publisher sends) is left out, and of two states of one
+    clock never granted, as a rogue publisher sends) is left out, so is a state a rollback
+    voided (voided: protocol.voided_after of the run's rollbacks), and of two states of one
     epoch the first stays (a replayed or forged copy comes later)."""
+    voided = voided or {}
     from uav_agent.ros_io import state_record
     from uav_agent.state_codec import defect, read_tick
     best = {}
@@ -239,6 +247,8 @@ def _decode(raw, num_uavs, end_tick, last_epoch):
                 continue
             uav_id, tick, epoch, x, y, z = state_record(data)[:6]
             if uav_id != uav or tick > end_tick or epoch > last_epoch or not np.isfinite((x, y, z)).all():
+                continue
+            if tick > voided.get(epoch, tick):
                 continue
             key = (uav, tick)
             if key not in best or epoch > best[key][0]:
