@@ -15,12 +15,16 @@ from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
+from path_planner.problem import PlanningError
+from path_planner.ros_convert import surface_from_response
 from sim_clock.qos import LATCHED_QOS
 from sim_clock.status import node_or_exit, spin_until_shutdown
-from swarm_msgs.msg import MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
+from swarm_msgs.msg import MeasuresOfMerit, MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
 from terrain_server.client import fetch_terrain, grid_of
 from terrain_server.errors import TerrainInputError
-from uav_agent.formation import SwarmInputError
+from uav_agent.formation import SwarmInputError, load_formation
+from uav_agent.ros_io import routes_from_plan
+from uav_agent.swarm import build_swarm
 
 from .cvrplib import rounded_distances
 from .goals import triplet_goal
@@ -31,6 +35,7 @@ from .mission import MissionError, check_mission, load_mission
 from .oracle_ga import evolve_with_triplets
 from .plan import assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key, unplannable_entry
 from .pool import PlannerPool
+from .predicted import predicted
 from .triplets import TripletCache
 
 PARAMETERS = {
@@ -49,7 +54,8 @@ PARAMETERS = {
     "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
     "in_flight": (False, "re-task in flight: judge the sim clock's checkpoints (/mission/checkpoint_request) with "
                          "the mission monitor and publish plan revisions on /mission/revisions"),
-    "formation_file": ("config/formation.yaml", "in flight: the formation the agents fly (their references)"),
+    "formation_file": ("config/formation.yaml", "the formation the agents fly (their references): the plan's "
+                                                "predicted durations, and in flight the re-planning"),
 }
 
 
@@ -69,8 +75,9 @@ class RouterNode(Node):
         """The planning grid from the terrain server, then the mission placed on it (lat/lon
         positions converted, positions off the map refused)."""
         try:
-            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=False)
-        except TerrainInputError as exc:
+            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=True)
+            self.surface = surface_from_response(response)     # the layers a route's predicted figures are measured on
+        except (TerrainInputError, PlanningError) as exc:
             raise MissionError(str(exc)) from None
         self.grid_msg = g = response.grid
         self.threats, self.clearance = list(response.threats), float(response.clearance)
@@ -180,7 +187,23 @@ class RouterNode(Node):
                                      target_ids=[ids[t] for t in r.target_ids], waypoints=wps, cost=r.cost,
                                      risk=r.risk, length_m=r.length_m,
                                      triplet_index=r.triplet_index))
+        self._predict(plan)
         return plan
+
+    def _predict(self, plan):
+        """Each route's predicted figures (router/predicted.py): measured on the planner's
+        layers, its duration flown by the formation's reference, as every agent flies it."""
+        routes, sizes, fly_over, timing = routes_from_plan(plan)
+        formation = load_formation(self.p["formation_file"], {"NumInitUavs": int(sum(sizes))})
+        setup = build_swarm(formation, routes, (self.surface.elevation, self.grid), sizes, fly_over, timing)
+        figures = predicted(self.surface, self.mission.weights, setup, routes, fly_over, self.mission.depot)
+        for s, route in enumerate(plan.routes):
+            f = figures[s]
+            route.predicted = MeasuresOfMerit(path=f["length_m"], climb=f["climb"], detect=f["detect"], kill=f["kill"],
+                                              terrain=f["hideability"])
+            route.predicted_cost, route.predicted_duration_s = f["cost"], f["duration_s"]
+            self.get_logger().info(f"route {s}: predicted cost {f['cost']:.0f} (length {f['length_m']:.0f} m, "
+                                   f"climb {f['climb']:.0f}), home after {f['duration_s']:.0f} s")
 
 
 def main(args=None):

@@ -201,7 +201,9 @@ def run_mission(args):
     try:
         graph.node = rclpy.create_node("mission_launcher")
         setup = MissionSetup(args, mission, doc, sim, chaos, bag_name, schedule, duration, threats_file)
-        bag_path = MissionRun(graph, setup, stages, t0).run()
+        run = MissionRun(graph, setup, stages, t0)
+        bag_path = run.run()
+        fidelity = (run.surface, mission.weights)       # the report's predicted against flown
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
@@ -219,7 +221,7 @@ def run_mission(args):
     if not args.no_report:
         from .report import write_report
         t = time.monotonic()
-        page = write_report(bag_path, recording)
+        page = write_report(bag_path, recording, fidelity)
         print(f"mission: report {page} ({time.monotonic() - t:.1f} s)", flush=True)
     if not args.no_export:
         from .export_bag import ExportError, export_bag
@@ -263,6 +265,7 @@ class MissionRun:
         self.graph, self.setup, self.stages, self.t0 = graph, setup, stages, t0
         self.announced = {}
         self.plans = []
+        self.surface = None                           # the planner's layers (path_planner Surface)
         self.board = StatusBoard(graph.node)          # what the processes say they did
         graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
                                        lambda m: self.announced.__setitem__(m.name, m), ANNOUNCE_QOS)
@@ -311,9 +314,9 @@ class MissionRun:
                          proc=self.recorder)
         router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
                        "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
-                       "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]
+                       "-p", f"terrain_timeout:={TERRAIN_WAIT_S}", "-p", f"formation_file:={self.formation_file}"]
         if self.in_flight:
-            router_args += ["-p", "in_flight:=true", "-p", f"formation_file:={self.formation_file}"]
+            router_args += ["-p", "in_flight:=true"]
         if s.chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
             router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
         graph.start("router", "router", router_args)
@@ -326,6 +329,15 @@ class MissionRun:
         client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
         graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
         self._waited("terrain_s", "terrain ready")
+        from path_planner.problem import PlanningError
+        from path_planner.ros_convert import surface_from_response
+        from terrain_server.client import fetch_terrain
+        from terrain_server.errors import TerrainInputError
+        try:        # the planner's layers, on which the report measures the flown tracks against the plan
+            self.surface = surface_from_response(fetch_terrain(graph.node, "/terrain_server/get_terrain",
+                                                               TERRAIN_WAIT_S))
+        except (TerrainInputError, PlanningError) as exc:
+            raise MissionFailed(f"terrain_server: {exc}") from None
         graph.spin_until(lambda: len(self.announced) >= s.args.planners, "planner pool", POOL_WAIT_S)
         t_plan = time.monotonic()
         self._waited("pool_s", f"{s.args.planners} planner(s) ready")

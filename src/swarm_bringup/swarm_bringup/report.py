@@ -499,9 +499,11 @@ def _target_positions(plan) -> dict:
     return {t: f"{a:.6f}, {b:.6f}" for t, (b, a) in enumerate(zip(lon, lat))}
 
 
-def write_report(bag_path, recording=None) -> str:
+def write_report(bag_path, recording=None, fidelity=None) -> str:
     """report.html, its plots and summary.json in <bag>/report; returns the page's path.
-    recording: the bag's Recording when the caller has read it already."""
+    recording: the bag's Recording when the caller has read it already; fidelity: (the
+    planner's Surface, the mission's Weights), for the predicted-against-flown table (the
+    launcher has them; a bag alone has not the layers)."""
     import matplotlib
     matplotlib.use("Agg")
     rec = recording or Recording(bag_path)
@@ -511,14 +513,53 @@ def write_report(bag_path, recording=None) -> str:
     images, animation, summary = _plots(rec, out_dir, step_s)
     result = rec.result or {}
     rows = _summary_rows(rec, result, summary, step_s)
+    compared = predicted_against_flown(rec, *fidelity, step_s) if fidelity is not None else {}
     page = os.path.join(out_dir, "report.html")
     with open(page, "w") as handle:
-        handle.write(_page(bag_path, rows, result, _target_rows(rec, result), _revisions_table(rec, step_s),
-                           images, animation))
+        handle.write(_page(bag_path, rows, result, _target_rows(rec, result), _revisions_table(rec, step_s)
+                           + _fidelity_table(compared), images, animation))
     with open(os.path.join(out_dir, "summary.json"), "w") as handle:
-        json.dump(dict(rows=[list(map(str, r)) for r in rows], result=_json_safe(result), metrics=summary), handle,
-                  indent=1)
+        json.dump(dict(rows=[list(map(str, r)) for r in rows], result=_json_safe(result), metrics=summary,
+                       predicted_against_flown=_json_safe(compared)), handle, indent=1)
     return page
+
+
+def predicted_against_flown(rec, surface, weights, step_s) -> dict:
+    """sub-swarm -> dict(predicted, flown, error_pct) (router/predicted.py's FIELDS) of the
+    take-off plan's routes and the recorded tracks."""
+    from router.predicted import MEASURES, errors, flown
+    if rec.plan is None or not len(rec.ticks):
+        return {}
+    flew = flown(surface, weights, rec.ticks, rec.position, rec.alive, rec.subswarm, step_s)
+    out = {}
+    for route in rec.plan.routes:
+        s = int(route.subswarm_id)
+        if s not in flew:
+            continue
+        m = route.predicted
+        plan = dict(zip(MEASURES, (m.path, m.climb, m.detect, m.kill, m.terrain)), cost=route.predicted_cost,
+                    duration_s=route.predicted_duration_s)
+        out[s] = dict(predicted=plan, flown=flew[s], error_pct=errors(plan, flew[s]))
+    return out
+
+
+def _fidelity_table(compared) -> str:
+    """The predicted-against-flown section (HTML), empty without it."""
+    if not compared:
+        return ""
+    from router.predicted import FIELDS
+
+    def cell(entry, k):
+        error = entry["error_pct"][k]
+        return (f"<td>{entry['predicted'][k]:.0f}</td><td>{entry['flown'][k]:.0f}</td>"
+                f"<td>{'-' if error is None else f'{error:+.1f} %'}</td>")
+    head = "".join(f"<th colspan='3'>{k}</th>" for k in FIELDS)
+    sub = "<th>predicted</th><th>flown</th><th>error</th>" * len(FIELDS)
+    rows = "".join(f"<tr><td>{s}</td>" + "".join(cell(e, k) for k in FIELDS) + "</tr>" for s, e in sorted(compared.items()))
+    return ("<h2>Predicted against flown</h2><p>Per sub-swarm: the take-off plan's route measured on the planner's "
+            "layers (its waypoint polyline) and flown by the formation's reference (duration), against the mean of "
+            "its UAVs' recorded tracks (router/predicted.py). Revised routes fly other paths than predicted here."
+            f"</p><table><tr><th rowspan='2'>sub-swarm</th>{head}</tr><tr>{sub}</tr>{rows}</table>")
 
 
 def _plots(rec, out_dir, step_s):

@@ -9,3 +9,8 @@ float64 cost                        # weighted cost + risk, the router's objecti
 float64 risk                        # risk objective (eq. 3.2)
 float64 length_m                    # flown length of the waypoint polyline, metres
 uint32[] triplet_index              # for each triplet used: index into MissionPlan.triplets
+# what the plan predicts of this route (router/predicted.py): the measures of its waypoint
+# polyline on the planner's layers, and how long its sub-swarm's reference takes to fly it home
+MeasuresOfMerit predicted           # path m, climb, detect, kill, terrain (hideability)
+float64 predicted_cost              # their weighted cost + risk (the mission's weights)
+float64 predicted_duration_s        # seconds from take-off to home

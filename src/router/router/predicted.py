@@ -1,0 +1,71 @@
+"""What a plan predicts of each route and what its sub-swarm flew, each by one rule (no ROS):
+the thesis' five measures of merit (path length, climb, detect, kill, hideability), the
+weighted cost + risk, and the duration.
+
+- predicted: the measures of the route's waypoint polyline as the planner evaluates a path
+  (path_planner.evaluate.path_measures on the planning layers), and the seconds the
+  sub-swarm's reference takes to fly the route home (replan.flight_s: the formation's own
+  kinematics, what every agent flies);
+- flown: per sub-swarm the mean of its UAVs' track measures (router.flown, the benchmarks'
+  rule), and the seconds until its last UAV stopped flying (home, or lost).
+"""
+import math
+
+import numpy as np
+
+from path_planner.evaluate import new_buffers, path_measures
+
+from .flown import track_measures
+
+MEASURES = ("length_m", "climb", "detect", "kill", "hideability")
+FIELDS = MEASURES + ("cost", "duration_s")
+
+
+def _figures(measures, weights, duration_s) -> dict:
+    out = {name: float(v) for name, v in zip(MEASURES, measures)}
+    out["cost"] = float(np.dot(measures, weights.as_array()))
+    out["duration_s"] = float(duration_s)
+    return out
+
+
+def polyline_measures(surface, xy) -> np.ndarray:
+    """(5,) the planner's measures of the polyline through the map points xy (k, 2)."""
+    cells = [surface.cell_of(float(x), float(y)) for x, y in xy]
+    cells = [c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]]
+    out = np.zeros(5)
+    if len(cells) > 1:
+        pts = np.array(cells, dtype=np.int64)
+        path_measures(pts, 0, len(pts) - 1, surface.elevation, surface.detect, surface.kill, surface.terrain,
+                      surface.cell_size, *new_buffers(surface.rows, surface.cols), out)
+    return out
+
+
+def predicted(surface, weights, setup, routes, fly_over, depot) -> dict:
+    """sub-swarm -> FIELDS of each route of a flown SwarmSetup (the plan's routes, waypoints
+    (k, 2) and fly-over flags per sub-swarm, as uav_agent.ros_io.routes_from_plan gives them)."""
+    from .replan import Fleet, flight_s
+    out = {}
+    for s, (xy, over) in enumerate(zip(routes, fly_over)):
+        cruise = setup.timing.cruise[s] if setup.timing is not None else setup.formation.uavSpeed
+        duration = flight_s(setup, Fleet(s, (depot[0], depot[1], math.nan), 0, math.inf, cruise), xy, over)
+        out[s] = _figures(polyline_measures(surface, np.asarray(xy, dtype=float)), weights, duration)
+    return out
+
+
+def flown(surface, weights, ticks, xy, alive, subswarm, step_s) -> dict:
+    """sub-swarm -> FIELDS flown: ticks (T,), xy (T, n, >= 2) and alive (T, n) the recorded
+    tracks (a UAV flying at a tick), subswarm (n,) each UAV's sub-swarm."""
+    per_uav = track_measures(xy, alive, surface)
+    out = {}
+    for s in np.unique(subswarm):
+        members = subswarm == s
+        flying = alive[:, members].any(axis=1)
+        last = int(ticks[np.flatnonzero(flying)[-1]]) + 1 if flying.any() else 0
+        out[int(s)] = _figures(per_uav[members].mean(axis=0), weights, last * step_s)
+    return out
+
+
+def errors(predicted_figures, flown_figures) -> dict:
+    """field -> (flown - predicted) / predicted in percent (None where nothing was predicted)."""
+    return {k: (100.0 * (flown_figures[k] - predicted_figures[k]) / predicted_figures[k]
+                if predicted_figures[k] else None) for k in FIELDS}
