@@ -7,7 +7,7 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner test-faults test-faults-repeat clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -27,6 +27,7 @@ help:
 	@echo "make bench-fleet    routes vs sub-swarms on 300 seeded random missions (JSON last line)"
 	@echo "make bench-geo      lat/lon round trips on 6 grids; 3 lat/lon missions on 3 real DEMs: exports read back, bag timing (JSON last line)"
 	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive vs frozen vs clairvoyant value served (JSON last line)"
+	@echo "make bench-plan-fidelity  24 seeded missions on 2 terrains: each route's predicted cost, measures and duration against the flown (JSON last line)"
 	@echo "make bench-thesis-planner  the thesis' planner validation 6.1.1-6.1.3: plateau climb, front extremes and a TFO-like baseline on Nevada (JSON last line)"
 
 setup:
@@ -76,6 +77,9 @@ bench-fleet: setup
 
 bench-adaptive: setup
 	@$(RUN) python benchmarks/adaptive $(ARGS)
+
+bench-plan-fidelity: setup
+	@$(RUN) python benchmarks/plan_fidelity $(ARGS)
 
 bench-thesis-planner: setup
 	@$(RUN) python benchmarks/thesis_planner $(ARGS)
