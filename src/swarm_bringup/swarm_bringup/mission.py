@@ -203,7 +203,8 @@ def run_mission(args):
         setup = MissionSetup(args, mission, doc, sim, chaos, bag_name, schedule, duration, threats_file)
         run = MissionRun(graph, setup, stages, t0)
         bag_path = run.run()
-        fidelity = (run.surface, mission.weights)       # the report's predicted against flown
+        # the report's predicted against flown, on the planner's layers
+        fidelity = (run.surface, mission.weights) if run.surface is not None else None
     finally:
         if graph.node is not None:
             graph.node.destroy_node()
