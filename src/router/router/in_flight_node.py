@@ -19,14 +19,11 @@ from geometry_msgs.msg import Point
 from path_planner.problem import PlanningError
 from sim_clock.qos import EVENT_QOS
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
-from terrain_server.client import fetch_terrain, layers_of
+from terrain_server.client import layers_of
 from terrain_server.errors import TerrainInputError
 from uav_agent import model as m
 from uav_agent.batch import checkpoint_steps
-from uav_agent.formation import load_formation
 from uav_agent.revision import revise
-from uav_agent.ros_io import elevation_from_response, routes_from_plan
-from uav_agent.swarm import build_swarm
 
 from .goals import triplet_goal
 from .inflight import InFlight, KnownSurfaces, avoid_margin, mission_layout
@@ -39,22 +36,20 @@ class InFlightRouter:
     def __init__(self, node, plan: MissionPlan):
         self.node = node
         self.plan = plan
-        p = node.p
         mission = node.full_mission
+        # the router node's terrain (every threat's mask, pop-up threats too: the monitor's
+        # truth) and the swarm the agents fly, as it built them for the plan
         try:
-            response = fetch_terrain(node, p["terrain_service"], p["terrain_timeout"], include_layers=True)
-            layers = layers_of(response)       # every threat's mask, pop-up threats too (the monitor's truth)
+            layers = layers_of(node.terrain)
         except TerrainInputError as exc:
             raise MissionError(str(exc)) from None
-        elevation, grid = elevation_from_response(response)
-        self.clearance = float(response.clearance)
-        self.threat_msgs = list(response.threats)
-        formation = load_formation(p["formation_file"], {"NumInitUavs": int(sum(r.num_uavs for r in plan.routes))})
-        routes, sizes, fly_over, timing = routes_from_plan(plan)
-        self.setup = build_swarm(formation, routes, (elevation, grid), sizes, fly_over, timing)
-        every = load_formation(p["formation_file"], {"NumInitUavs": int(sum(mission.subswarm_uavs))})
-        self.surfaces = KnownSurfaces(layers, avoid_margin(mission_layout(every, mission.subswarm_uavs, mission.depot),
-                                                           grid.cell_size))
+        grid = node.grid
+        self.clearance = float(node.terrain.clearance)
+        self.threat_msgs = list(node.terrain.threats)
+        self.setup = node.setup
+        formation = self.setup.formation
+        self.surfaces = KnownSurfaces(layers, avoid_margin(mission_layout(formation, mission.subswarm_uavs,
+                                                                          mission.depot), grid.cell_size))
         hidden = np.array([t.hidden for t in layers.threats], dtype=bool)
         world = World(mission.targets, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m,
                       layers.threats, hidden, layers.threat_masked_agl, grid, self.clearance,

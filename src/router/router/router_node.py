@@ -75,8 +75,10 @@ class RouterNode(Node):
         """The planning grid from the terrain server, then the mission placed on it (lat/lon
         positions converted, positions off the map refused)."""
         try:
-            response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"], include_layers=True)
-            self.surface = surface_from_response(response)     # the layers a route's predicted figures are measured on
+            # the layers: a route's predicted figures are measured on them, the flight is judged on them
+            self.terrain = response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"],
+                                                    include_layers=True)
+            self.surface = surface_from_response(response)
         except (TerrainInputError, PlanningError) as exc:
             raise MissionError(str(exc)) from None
         self.grid_msg = g = response.grid
@@ -192,10 +194,12 @@ class RouterNode(Node):
 
     def _predict(self, plan):
         """Each route's predicted figures (router/predicted.py): measured on the planner's
-        layers, its duration flown by the formation's reference, as every agent flies it."""
+        layers, its duration flown by the formation's reference, as every agent flies it.
+        Keeps the swarm the agents fly (self.setup: the in-flight router judges on it)."""
         routes, sizes, fly_over, timing = routes_from_plan(plan)
         formation = load_formation(self.p["formation_file"], {"NumInitUavs": int(sum(sizes))})
-        setup = build_swarm(formation, routes, (self.surface.elevation, self.grid), sizes, fly_over, timing)
+        self.setup = setup = build_swarm(formation, routes, (self.surface.elevation, self.grid), sizes, fly_over,
+                                         timing)
         figures = predicted(self.surface, self.mission.weights, setup, routes, fly_over, self.mission.depot)
         for s, route in enumerate(plan.routes):
             f = figures[s]
