@@ -27,7 +27,7 @@ from terrain_server.errors import TerrainInputError
 
 from .config import PARAMETERS, planner_config, settings_hash
 from .planner import plan_triplet
-from .problem import PlanningError, Surface
+from .problem import PlannedSurfaces, PlanningError, Surface
 from .ros_convert import fill_result, goal_problem, surface_from_response
 
 
@@ -65,10 +65,9 @@ class PlannerNode(Node):
             response = fetch_terrain(self, service, timeout)
             surface = surface_from_response(response)
             # every threat's mask: the layers of a pop-up threat a goal says is revealed
-            self.layers = layers_of(response)
+            self.planned = PlannedSurfaces(layers_of(response))
         except TerrainInputError as exc:
             raise PlanningError(str(exc)) from None
-        self.revealed_surfaces = {}
         self.get_logger().info(f"layers {surface.rows} x {surface.cols} at {surface.cell_size:g} m, "
                                f"hash {surface.content_hash[:12]}")
         return surface
@@ -92,7 +91,7 @@ class PlannerNode(Node):
         revealed = tuple(sorted({int(k) for k in goal.revealed_threats}))
         if not revealed:
             return self.surface
-        threats = self.layers.threats
+        threats = self.planned.layers.threats
         wrong = [k for k in revealed if k >= len(threats) or not threats[k].hidden]
         if wrong:
             raise PlanningError(f"revealed_threats: {wrong} name no hidden threat of the terrain server's "
@@ -100,13 +99,11 @@ class PlannerNode(Node):
         margin = float(goal.avoid_margin_m)
         if not math.isfinite(margin) or margin < 0:
             raise PlanningError(f"avoid_margin_m: must be >= 0 m, got {goal.avoid_margin_m}")
-        key = (revealed, margin)
-        if key not in self.revealed_surfaces:
-            known = self.layers.visible_threats() + list(revealed)
-            self.revealed_surfaces[key] = Surface.from_layers(self.layers.planned(known, margin))
-            self.get_logger().info(f"threats {list(revealed)} revealed: layers derived, hash "
-                                   f"{self.revealed_surfaces[key].content_hash[:12]}")
-        return self.revealed_surfaces[key]
+        derived = len(self.planned.cache)
+        surface = self.planned(self.planned.layers.visible_threats() + list(revealed), margin)
+        if len(self.planned.cache) > derived:
+            self.get_logger().info(f"threats {list(revealed)} revealed: layers derived, hash {surface.content_hash[:12]}")
+        return surface
 
     def announce(self, state):
         msg = PlannerAnnounce(name=self.planner_name, action_name=self.action_name,

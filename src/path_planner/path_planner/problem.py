@@ -173,3 +173,26 @@ class Surface:
         cells = np.asarray(cells)
         return np.column_stack((self.origin_x + (cells[:, 1] + 0.5) * self.cell_size,
                                 self.origin_y + (self.rows - cells[:, 0] - 0.5) * self.cell_size))
+
+
+class PlannedSurfaces:
+    """The Surface a plan is made on for each set of known threats and avoid margin, cached:
+    Surface.from_layers of the terrain Layers' `planned` (a revealed pop-up threat's kill ring
+    avoided). One cache for the planner node's goals and the router's re-plans alike."""
+
+    def __init__(self, layers):
+        self.layers, self.cache = layers, {}
+
+    @staticmethod
+    def key(known) -> tuple:
+        return tuple(sorted({int(k) for k in known}))
+
+    def revealed(self, known) -> tuple:
+        """The hidden (pop-up) threats among `known`: what a planner must be told."""
+        return tuple(k for k in self.key(known) if self.layers.threats[k].hidden)
+
+    def __call__(self, known, margin_m) -> Surface:
+        key = (self.key(known), float(margin_m))
+        if key not in self.cache:
+            self.cache[key] = Surface.from_layers(self.layers.planned(key[0], margin_m))
+        return self.cache[key]

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from path_planner.problem import Surface
+from path_planner.problem import PlannedSurfaces, Surface
 from uav_agent import model as m
 from uav_agent.reference import centred_slots, turn_limits
 from uav_agent.revision import reference_pose
@@ -162,27 +162,21 @@ def avoid_margin(layout_setup, cell_size):
 
 
 class KnownSurfaces:
-    """The planner's surface for each set of known threats (terrain_server Layers.planned
-    over the layers of every threat, hidden ones too), cached; and the exposure function of
-    router.replan on it. The batch engine and the router node in flight use the same."""
+    """The planner's surface for each set of known threats at the mission's avoid margin
+    (path_planner PlannedSurfaces over the layers of every threat, hidden ones too), and the
+    exposure function of router.replan on it. The batch engine and the router node in flight
+    use the same."""
+
+    key = staticmethod(PlannedSurfaces.key)
 
     def __init__(self, layers, margin_m):
-        self.layers, self.margin_m = layers, margin_m
-        self.surfaces = {}
-
-    @staticmethod
-    def key(known):
-        return tuple(sorted(int(k) for k in known))
+        self.planned, self.margin_m = PlannedSurfaces(layers), margin_m
 
     def revealed(self, known) -> tuple:
-        """The hidden threats among `known` (what a planner must be told)."""
-        return tuple(k for k in self.key(known) if self.layers.threats[k].hidden)
+        return self.planned.revealed(known)
 
     def __call__(self, known) -> Surface:
-        key = self.key(known)
-        if key not in self.surfaces:
-            self.surfaces[key] = Surface.from_layers(self.layers.planned(key, self.margin_m))
-        return self.surfaces[key]
+        return self.planned(known, self.margin_m)
 
     def exposure(self, known):
         surface = self(known)
