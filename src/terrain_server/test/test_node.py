@@ -1,4 +1,5 @@
 """The terrain_server node over real rclpy/Fast DDS, in its own process and ROS domain."""
+import contextlib
 import textwrap
 
 import numpy as np
@@ -57,15 +58,26 @@ def call(node, client, request, timeout=20.0):
     return future.result()
 
 
-def test_services_and_latched_markers(tmp_path, ros_env):
+@contextlib.contextmanager
+def serving(tmp_path, ros_env, threats=THREATS):
+    """A terrain server on `threats`, a client node, and its GetTerrain answer with layers;
+    the node destroyed and the server stopped (exit 0) afterwards."""
     server = NodeProcess("terrain_server", "terrain_server",
-                         ["--ros-args", "--params-file", str(write_config(tmp_path))],
+                         ["--ros-args", "--params-file", str(write_config(tmp_path, threats))],
                          env=ros_env, log_path=str(tmp_path / "server.log"))
     node = rclpy.create_node("terrain_test_client")
     try:
         assert server.wait_for_log("ready", timeout=60), server.log_text()
         terrain = call(node, node.create_client(GetTerrain, "/terrain_server/get_terrain"),
                        GetTerrain.Request(include_layers=True))
+        yield node, server, terrain
+    finally:
+        node.destroy_node()
+        assert server.stop() == 0
+
+
+def test_services_and_latched_markers(tmp_path, ros_env):
+    with serving(tmp_path, ros_env) as (node, server, terrain):
         assert terrain.success
         assert (terrain.grid.rows, terrain.grid.cols) == (40, 40)
         assert len(terrain.elevation) == len(terrain.terrain) == 1600
@@ -91,22 +103,12 @@ def test_services_and_latched_markers(tmp_path, ros_env):
                 break
         namespaces = {m.ns for m in received[0].markers}
         assert {"terrain", "detect_ring", "kill_ring"} <= namespaces
-    finally:
-        node.destroy_node()
-        assert server.stop() == 0
 
 
 def test_a_pop_up_threat_is_in_no_served_layer_but_its_mask_is_sent(tmp_path, ros_env):
     popup = THREATS + ("  - {name: popup, x: 5000.0, y: 15000.0, antenna_height: 10.0, detect_radius: 4000.0, "
                        "kill_radius: 2000.0, lethality: 0.9, hidden: true}\n")
-    server = NodeProcess("terrain_server", "terrain_server",
-                         ["--ros-args", "--params-file", str(write_config(tmp_path, popup))],
-                         env=ros_env, log_path=str(tmp_path / "server.log"))
-    node = rclpy.create_node("terrain_test_client")
-    try:
-        assert server.wait_for_log("ready", timeout=60), server.log_text()
-        terrain = call(node, node.create_client(GetTerrain, "/terrain_server/get_terrain"),
-                       GetTerrain.Request(include_layers=True))
+    with serving(tmp_path, ros_env, popup) as (_, _, terrain):
         assert [(t.name, t.hidden) for t in terrain.threats] == [("radar", False), ("popup", True)]
         masks = np.asarray(terrain.threat_masked_agl).reshape(2, 40, 40)
         seen = masks <= terrain.clearance
@@ -115,9 +117,6 @@ def test_a_pop_up_threat_is_in_no_served_layer_but_its_mask_is_sent(tmp_path, ro
         assert np.array_equal(detect, seen[0].astype(np.float32))   # ... counted in no served layer
         layers = layers_of(terrain)
         assert np.array_equal(layers.planned([0, 1]).detect, seen.sum(axis=0).astype(np.float32))
-    finally:
-        node.destroy_node()
-        assert server.stop() == 0
 
 
 @pytest.mark.parametrize("threats, overrides, message", [
