@@ -119,3 +119,12 @@ def first_violation(pts, n, turn_limit, min_leg_cells, rows, cols):
 def new_buffers(rows, cols):
     size = rows + cols + 4
     return np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)
+
+
+def surface_measures(surface, cells) -> np.ndarray:
+    """(5,) the measures of a whole path of cells (n, 2) (row, col) on a problem.Surface."""
+    pts = np.ascontiguousarray(cells, dtype=np.int64)
+    out = np.zeros(5)
+    path_measures(pts, 0, len(pts) - 1, surface.elevation, surface.detect, surface.kill, surface.terrain,
+                  surface.cell_size, *new_buffers(surface.rows, surface.cols), out)
+    return out

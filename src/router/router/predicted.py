@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from path_planner.evaluate import new_buffers, path_measures
+from path_planner.evaluate import surface_measures
 
 from .flown import track_measures
 
@@ -32,12 +32,7 @@ def polyline_measures(surface, xy) -> np.ndarray:
     """(5,) the planner's measures of the polyline through the map points xy (k, 2)."""
     cells = [surface.cell_of(float(x), float(y)) for x, y in xy]
     cells = [c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]]
-    out = np.zeros(5)
-    if len(cells) > 1:
-        pts = np.array(cells, dtype=np.int64)
-        path_measures(pts, 0, len(pts) - 1, surface.elevation, surface.detect, surface.kill, surface.terrain,
-                      surface.cell_size, *new_buffers(surface.rows, surface.cols), out)
-    return out
+    return surface_measures(surface, cells) if len(cells) > 1 else np.zeros(5)
 
 
 def predicted(surface, weights, setup, routes, fly_over, depot) -> dict:
