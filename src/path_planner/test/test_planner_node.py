@@ -186,3 +186,5 @@ def test_a_goal_naming_a_revealed_pop_up_threat_is_planned_around_its_kill_ring(
     assert aware.result.measures.kill == 0.0
     wrong, _ = send(node, goal(*points, revealed_threats=[1]))
     assert not wrong.result.success and "revealed_threats: [1]" in wrong.result.message and procs[1].alive()
+    negative, _ = send(node, goal(*points, revealed_threats=[0], avoid_margin_m=-1.0))
+    assert not negative.result.success and "avoid_margin_m: must be >= 0" in negative.result.message

@@ -123,6 +123,7 @@ def test_a_pop_up_threat_is_in_no_served_layer_but_its_mask_is_sent(tmp_path, ro
     (THREATS.replace("x: 10000.0", "x: -10.0"), {}, "outside the map"),
     (THREATS, {"clearance": -5.0}, "clearance: must be >= 0"),
     (THREATS.replace("detect_radius: 6000.0", "detect_radius: 0.0"), {}, "detect_radius: must be > 0"),
+    (THREATS.replace("lethality: 0.7}", "lethality: 0.7, hidden: 1}"), {}, "radar).hidden: expected true or false"),
     (THREATS, {"terrain_source": "/no/such/dem.hgt"}, "dem_path: no such file"),
 ])
 def test_bad_startup_input_exits_2_with_one_clear_message(tmp_path, ros_env, threats, overrides, message):
