@@ -80,4 +80,6 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   fi
   echo "$src_hash" > "$STAMPS/build"
 fi
+# the secure middleware for --rmw cyclonedds and --secure (issue 28)
+bash tools/build_cyclonedds.sh
 echo "setup: ready"

@@ -24,5 +24,6 @@ setup(
         "report = swarm_bringup.report:main",
         "reindex = swarm_bringup.bag:main",
         "export = swarm_bringup.export_bag:main",
+        "keystore = swarm_bringup.keystore:main",
     ]},
 )

@@ -4,6 +4,7 @@ import hashlib
 import json
 import math
 
+from sim_clock import topics
 from terrain_server.params_file import ParamsFileError, read_parameters
 
 from .problem import PlannerSettings, PlanningError, VehicleModel, Weights
@@ -48,7 +49,7 @@ WEIGHTS_TEXT = {
     "omega": "default weight of TERRAIN (per observer)",
 }
 PARAMETERS = {
-    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service to fetch layers from"),
+    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service to fetch layers from"),
     "terrain_timeout": (120.0, "seconds to wait for the terrain server at start-up"),
     **{name: (_default(PlannerSettings, name), text) for name, text in SETTINGS_TEXT.items()},
     "vehicle_speed": (VehicleModel.speed, "m/s"),

@@ -18,6 +18,7 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
+from sim_clock import topics
 from sim_clock.qos import ANNOUNCE_QOS
 from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.action import PlanTriplet, PlanTriplets
@@ -34,7 +35,7 @@ from .ros_convert import fill_result, goal_problem, surface_from_response
 class PlannerNode(Node):
     def __init__(self):
         # the pool member's name is the node name: remap it with `-r __node:=planner_3`
-        super().__init__("planner_0", namespace="/planner_pool")
+        super().__init__("planner_0", namespace=topics.POOL_NAMESPACE)
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
@@ -47,13 +48,13 @@ class PlannerNode(Node):
         self.goals_done = 0
         self.jobs_done = 0
         group = ReentrantCallbackGroup()
-        self.announce_pub = self.create_publisher(PlannerAnnounce, "/planner_pool/announce", ANNOUNCE_QOS)
+        self.announce_pub = self.create_publisher(PlannerAnnounce, topics.ANNOUNCE, ANNOUNCE_QOS)
         self.action_name = f"{self.get_fully_qualified_name()}/plan_triplet"
         self.batch_action_name = f"{self.action_name}s"
-        self.server = ActionServer(self, PlanTriplet, "~/plan_triplet", execute_callback=self.execute,
+        self.server = ActionServer(self, PlanTriplet, "~/" + topics.PLAN_TRIPLET, execute_callback=self.execute,
                                    goal_callback=self.on_goal, cancel_callback=self.on_cancel,
                                    callback_group=group)
-        self.batch_server = ActionServer(self, PlanTriplets, "~/plan_triplets", execute_callback=self.execute_batch,
+        self.batch_server = ActionServer(self, PlanTriplets, "~/" + topics.PLAN_TRIPLETS, execute_callback=self.execute_batch,
                                          goal_callback=self.on_goal, cancel_callback=self.on_cancel,
                                          callback_group=group)
         self.announce(PlannerAnnounce.STATE_IDLE)

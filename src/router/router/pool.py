@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import rclpy
 from rclpy.action import ActionClient
 
+from sim_clock import topics
 from sim_clock.qos import ANNOUNCE_QOS
 from swarm_msgs.action import PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletJob
@@ -85,7 +86,7 @@ class PlannerPool:
         self.slots = {}                 # name -> dispatch.Slot, the policy's view
         self.stats = Stats()
         self.identity = None            # once set, planners announcing another one are not used
-        node.create_subscription(PlannerAnnounce, "/planner_pool/announce", self._on_announce, ANNOUNCE_QOS)
+        node.create_subscription(PlannerAnnounce, topics.ANNOUNCE, self._on_announce, ANNOUNCE_QOS)
 
     def _on_announce(self, msg):
         slot = self.slots.get(msg.name)

@@ -17,6 +17,7 @@ from rclpy.node import Node
 
 from path_planner.problem import PlanningError
 from path_planner.ros_convert import surface_from_response
+from sim_clock import topics
 from sim_clock.qos import LATCHED_QOS
 from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import MeasuresOfMerit, MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
@@ -50,7 +51,7 @@ PARAMETERS = {
     "population": (-1, "GA population (-1: the mission's router.population)"),
     "seed": (-1, "seed (-1: the mission's router.seed)"),
     "frame_id": ("map", "frame of the plan"),
-    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service: the planning grid of the plan and its joints"),
+    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service: the planning grid of the plan and its joints"),
     "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
     "in_flight": (False, "re-task in flight: judge the sim clock's checkpoints (/mission/checkpoint_request) with "
                          "the mission monitor and publish plan revisions on /mission/revisions"),
@@ -66,7 +67,7 @@ class RouterNode(Node):
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
         check_mission(self.p["mission_file"])      # refused at once; placed on the terrain's grid in load()
-        self.plan_pub = self.create_publisher(MissionPlan, "/mission/plan", LATCHED_QOS)
+        self.plan_pub = self.create_publisher(MissionPlan, topics.PLAN, LATCHED_QOS)
         if self.p["max_batch"] < 1:
             raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
         self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])

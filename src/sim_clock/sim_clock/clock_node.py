@@ -23,6 +23,7 @@ from rosgraph_msgs.msg import Clock
 
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
 
+from . import topics
 from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, SyncTiming, cuts_window, lost_at_timeout, stamp_ns, steps
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
@@ -77,11 +78,11 @@ class SimClock(Node):
         self.start_timeout = p["start_timeout_s"]
         self.min_tick_readers = p["min_tick_readers"]
         self.status = StatusWriter(self)
-        self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
-        self.tick_pub = self.create_publisher(Tick, "/swarm/tick", TICK_QOS)
-        self.rollback_pub = self.create_publisher(Rollback, "/swarm/rollback", EVENT_QOS)
-        self.lost_pub = self.create_publisher(UavLost, "/swarm/lost", EVENT_QOS)
-        self.create_subscription(TickAck, "/swarm/ack", self.on_ack, ack_qos(self.num_uavs))
+        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
+        self.tick_pub = self.create_publisher(Tick, topics.TICK, TICK_QOS)
+        self.rollback_pub = self.create_publisher(Rollback, topics.ROLLBACK, EVENT_QOS)
+        self.lost_pub = self.create_publisher(UavLost, topics.LOST, EVENT_QOS)
+        self.create_subscription(TickAck, topics.ACK, self.on_ack, ack_qos(self.num_uavs))
         # checkpoints (adaptive missions): the grant of a checkpoint tick waits for the router
         self.checkpoints = p["checkpoints"]
         self.checkpoint_timeout = p["checkpoint_timeout_s"]
@@ -89,8 +90,8 @@ class SimClock(Node):
         self.awaiting = None                # (tick, wall time asked) while a verdict is due
         self.plan_revision = 0
         if self.checkpoints:
-            self.request_pub = self.create_publisher(CheckpointRequest, "/mission/checkpoint_request", EVENT_QOS)
-            self.create_subscription(Checkpoint, "/mission/checkpoint", self.on_checkpoint, EVENT_QOS)
+            self.request_pub = self.create_publisher(CheckpointRequest, topics.CHECKPOINT_REQUEST, EVENT_QOS)
+            self.create_subscription(Checkpoint, topics.CHECKPOINT, self.on_checkpoint, EVENT_QOS)
         self.ready = {}
         self.acks = {}
         self.grant = None

@@ -10,6 +10,7 @@ from rclpy.duration import Duration
 
 from swarm_msgs.msg import ProcessStatus
 
+from . import topics
 from .qos import EVENT_QOS
 
 # Exit statuses of every executable of the mission (the nodes, the launcher)
@@ -19,7 +20,7 @@ EXIT_BAD_INPUT = 2              # a node: bad parameters or input, refused with 
 EXIT_INCOMPLETE = 3             # the launcher: the mission flew, its result is INCOMPLETE
 EXIT_INTERRUPTED = 130          # the launcher: Ctrl-C or SIGTERM, every process stopped
 
-STATUS_TOPIC = "/process_status"
+STATUS_TOPIC = topics.PROCESS_STATUS
 STATUS_DELIVERY_S = 5.0      # a process about to exit waits this long at most for its readers
 
 

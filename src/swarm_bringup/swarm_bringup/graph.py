@@ -8,7 +8,7 @@ import math
 import os
 import time
 
-from swarm_processes import NodeProcess
+from swarm_processes import NodeProcess, enclave_args
 
 
 def log_tail(proc) -> str:
@@ -35,9 +35,15 @@ class Graph:
         self.spin = None                # spin(timeout_sec); None: rclpy.spin_once of self.node
         self.spin_s = 0.1
 
-    def start(self, package, executable, args, name=None, env=None, wrapper=(), cwd=None):
+    def start(self, package, executable, args, name=None, env=None, wrapper=(), cwd=None, enclave=None):
+        """enclave: its DDS Security enclave where the environment enables security (default:
+        its name, the enclaves of security.graph_grants)."""
         label = name or executable
-        proc = NodeProcess(package, executable, args, env=env or self.env,
+        env = env or self.env
+        secure = enclave_args(env, enclave or label)
+        if secure:
+            args = [*args, "--ros-args", *secure]
+        proc = NodeProcess(package, executable, args, env=env,
                            log_path=os.path.join(self.log_dir, f"{label}.log"), cwd=cwd, wrapper=wrapper)
         proc.name = label
         self.procs.append(proc)
@@ -96,7 +102,8 @@ def host_slices(num_uavs, hosts):
 
 def agent_host_args(common, k, first, count, extra=()):
     """Agent host k's arguments: UAVs first .. first + count - 1 (host_slices)."""
-    return common + ["-r", f"__node:=agent_host_{k}", "-p", f"first_uav:={first}", "-p", f"num_agents:={count}",
+    # a remap of the host node alone: a bare __node:= would rename its agent nodes too
+    return common + ["-r", f"agent_host:__node:=agent_host_{k}", "-p", f"first_uav:={first}", "-p", f"num_agents:={count}",
                      *extra]
 
 

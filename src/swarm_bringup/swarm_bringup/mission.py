@@ -19,8 +19,19 @@ from dataclasses import dataclass
 
 import yaml
 
+from sim_clock import topics
 from sim_clock.status import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
-from swarm_processes import CRASH_SAFE_PROFILE, crash_safe_env, isolated_ros_env, release_domain
+from swarm_processes import (
+    CRASH_SAFE_PROFILE,
+    MIDDLEWARES,
+    MiddlewareError,
+    crash_safe_env,
+    enclave_args,
+    executable,
+    isolated_ros_env,
+    middleware_env,
+    release_domain,
+)
 
 from .chaos import FAULTS, ChaosError, chaos_plan
 from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
@@ -57,6 +68,12 @@ def parse_args(argv):
     parser.add_argument("--crash-safe", action="store_true",
                         help="Fast DDS over UDP on loopback, no shared memory, so that a process that dies cannot stall "
                              "the others (config/fastdds/crash_safe.xml; slower); always on with --chaos")
+    parser.add_argument("--rmw", choices=MIDDLEWARES, default="fastdds",
+                        help="the middleware of every process (cyclonedds: built by make setup)")
+    parser.add_argument("--secure", action="store_true",
+                        help="DDS Security, enforced, on Cyclone DDS: every process in its enclave of --keystore")
+    parser.add_argument("--keystore", default="keystore",
+                        help="with --secure: the keystore (made for this mission's graph when it does not exist)")
     parser.add_argument("--chaos", type=int, metavar="SEED", help="inject faults into the mission, chosen by SEED")
     parser.add_argument("--chaos-faults", default=",".join(FAULTS), help=f"which (default: {','.join(FAULTS)})")
     return parser.parse_args(argv)
@@ -109,7 +126,7 @@ def read_mission(path, grid=None):
 
 def _recording_states(node, num_uavs) -> bool:
     """Whether the recorder has subscribed to the state topic of every UAV."""
-    return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(f"/swarm/uav_{u}/state"))
+    return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(topics.state_topic(u)))
                for u in range(num_uavs))
 
 
@@ -146,7 +163,8 @@ def graph_env(args, chaos):
     leased ROS domain, discovery on loopback, the Fast DDS profile."""
     env = isolated_ros_env()
     try:
-        env = _with_fastdds_profile(env, args, chaos)
+        if args.rmw == "fastdds":
+            env = _with_fastdds_profile(env, args, chaos)
     except MissionFailed:
         release_domain(env)
         raise
@@ -197,7 +215,7 @@ def run_mission(args):
     stages = {}
     t0 = time.monotonic()
     import rclpy
-    rclpy.init()
+    rclpy.init(args=["--ros-args", *enclave_args(env, "mission_launcher")])
     try:
         graph.node = rclpy.create_node("mission_launcher")
         setup = MissionSetup(args, mission, doc, sim, chaos, bag_name, schedule, duration, threats_file)
@@ -268,9 +286,9 @@ class MissionRun:
         self.plans = []
         self.surface = None                           # the planner's layers (path_planner Surface)
         self.board = StatusBoard(graph.node)          # what the processes say they did
-        graph.node.create_subscription(PlannerAnnounce, "/planner_pool/announce",
+        graph.node.create_subscription(PlannerAnnounce, topics.ANNOUNCE,
                                        lambda m: self.announced.__setitem__(m.name, m), ANNOUNCE_QOS)
-        graph.node.create_subscription(MissionPlan, "/mission/plan", self.plans.append, LATCHED_QOS)
+        graph.node.create_subscription(MissionPlan, topics.PLAN, self.plans.append, LATCHED_QOS)
         # One formation file for every node and the bag: config/formation.yaml with the
         # mission's simulation.formation overrides (the report rebuilds the slots from it).
         self.formation_file = merged_formation_file(setup.args.formation, setup.sim.get("formation") or {},
@@ -327,7 +345,7 @@ class MissionRun:
         (the planning faults injected meanwhile, on progress)."""
         from swarm_msgs.srv import GetTerrain
         graph, s = self.graph, self.setup
-        client = graph.node.create_client(GetTerrain, "/terrain_server/get_terrain")
+        client = graph.node.create_client(GetTerrain, topics.GET_TERRAIN)
         graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
         self._waited("terrain_s", "terrain ready")
         from path_planner.problem import PlanningError
@@ -335,7 +353,7 @@ class MissionRun:
         from terrain_server.client import fetch_terrain
         from terrain_server.errors import TerrainInputError
         try:        # the planner's layers, on which the report measures the flown tracks against the plan
-            self.surface = surface_from_response(fetch_terrain(graph.node, "/terrain_server/get_terrain",
+            self.surface = surface_from_response(fetch_terrain(graph.node, topics.GET_TERRAIN,
                                                                TERRAIN_WAIT_S))
         except (TerrainInputError, PlanningError) as exc:
             raise MissionFailed(f"terrain_server: {exc}") from None
@@ -382,7 +400,7 @@ class MissionRun:
         if host_fault:
             from sim_clock.qos import TICK_QOS
             from swarm_msgs.msg import Tick
-            graph.node.create_subscription(Tick, "/swarm/tick", lambda m: ticks.append(m.tick), TICK_QOS)
+            graph.node.create_subscription(Tick, topics.TICK, lambda m: ticks.append(m.tick), TICK_QOS)
         # every tick reader matched before the first tick: each agent host, the recorder (a short
         # run could otherwise end before the recorder heard of the clock), this launcher's own
         readers = len(hosts) + 1 + (1 if host_fault else 0)
@@ -431,7 +449,8 @@ def _chaos_while_planning(graph, chaos, terrain_args, announced):
     if chaos.restart_terrain and not chaos.done("terrain"):
         old = next(p for p in graph.procs if p.name == "terrain_server")
         graph.kill(old, "while the router plans; starting it again")
-        graph.start("terrain_server", "terrain_server", terrain_args, name="terrain_server_restarted")
+        graph.start("terrain_server", "terrain_server", terrain_args, name="terrain_server_restarted",
+                    enclave="terrain_server")
         chaos.injected.append(dict(fault="terrain", restarted=True))
 
 
@@ -439,11 +458,49 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+MIDDLEWARE_SET = "_SWARM_MISSION_MIDDLEWARE"     # set in the launcher's environment once it runs on it
+
+
+def _on_middleware(args, argv):
+    """--rmw and --secure: the keystore checked (made first, for this mission's graph, if it
+    does not exist), then this launcher run again on the middleware, since its own node's rclpy
+    loads the middleware at start (swarm_processes.middleware_env); returns only when done."""
+    if args.secure:
+        args.rmw = "cyclonedds"
+    wanted = f"{args.rmw}{':' + os.path.abspath(args.keystore) if args.secure else ''}"
+    if os.environ.get(MIDDLEWARE_SET, "fastdds") == wanted:
+        return
+    keystore = None
+    if args.secure:
+        from .keystore import KeystoreError, check_keystore, create_keystore, mission_shape
+        from .security import graph_grants
+        keystore = args.keystore
+        try:
+            grants = graph_grants(mission_shape(args.mission_file, args.hosts, args.planners))
+            if not os.path.exists(keystore):
+                create_keystore(keystore, grants)
+                print(f"mission: made keystore {keystore} for this mission's graph ({len(grants)} enclaves)", flush=True)
+            check_keystore(keystore, grants)
+        except KeystoreError as exc:
+            raise MissionFailed(f"--secure: {exc}") from None
+    try:
+        env = middleware_env(os.environ, args.rmw, keystore)
+    except MiddlewareError as exc:
+        raise MissionFailed(f"--rmw {args.rmw}: {exc}") from None
+    env[MIDDLEWARE_SET] = wanted
+    print(f"mission: middleware {args.rmw}" + (f", DDS Security enforced (keystore {keystore})" if args.secure else ""),
+          flush=True)
+    sys.stdout.flush()
+    os.execve(sys.executable, [sys.executable, executable("swarm_bringup", "mission"), *argv], env)
+
+
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_args(argv)
     # SIGTERM (a supervisor, a test's timeout) stops the mission like Ctrl-C: every node stopped
     signal.signal(signal.SIGTERM, _interrupt)
     try:
+        _on_middleware(args, argv)
         return run_mission(args)
     except MissionFailed as exc:
         print(f"mission: error: {exc}", file=sys.stderr)

@@ -36,6 +36,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Float64
 from visualization_msgs.msg import Marker, MarkerArray
 
+from sim_clock import topics
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
 from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import (
@@ -58,11 +59,11 @@ from .map_view import MapView
 from .outcome import Accounting, plan_routes, result_line, revision_of_plan
 from .state_gaps import StateGaps
 
-TOPICS = ["/swarm/*", "/mission/*", "/terrain/*", "/tf_static", "/clock", "/planner_pool/announce"]
+TOPICS = list(topics.RECORDED)
 # the sim clock's topics, subscribed from the start instead of when discovery shows them: a
 # short run's clock can come and go between two polls, and with it its last tick (the end)
-PROTOCOL_TOPICS = [("/swarm/tick", Tick, TICK_QOS), ("/swarm/lost", UavLost, EVENT_QOS),
-                   ("/swarm/rollback", Rollback, EVENT_QOS)]
+PROTOCOL_TOPICS = [(topics.TICK, Tick, TICK_QOS), (topics.LOST, UavLost, EVENT_QOS),
+                   (topics.ROLLBACK, Rollback, EVENT_QOS)]
 PARAMETERS = {
     "output_dir": ("bags", "directory the bag folder is created in"),
     "bag_name": ("", "bag folder name (default: <UTC timestamp>_<mission_name>)"),
@@ -143,8 +144,8 @@ class Recorder(Node):
         self.gaps = StateGaps()         # states that never arrived, and those fetched again
         self.repairs = {}               # uav -> Repair (its second reader, while states are wanted)
         # /mission/result is this node's own: written into the bag directly, not recorded back
-        self.result_pub = self.create_publisher(MissionResult, "/mission/result", LATCHED_QOS)
-        self.subscriptions_by_topic["/mission/result"] = None
+        self.result_pub = self.create_publisher(MissionResult, topics.RESULT, LATCHED_QOS)
+        self.subscriptions_by_topic[topics.RESULT] = None
         for topic, msg_class, offered in PROTOCOL_TOPICS:
             self._record(topic, msg_class, offered)
         self.create_timer(0.5, self.discover)
@@ -205,7 +206,7 @@ class Recorder(Node):
             if self.gaps.missing(uav) and uav not in self.repairs:
                 self._repair(uav, topic)
             return
-        if topic == "/swarm/tick":
+        if topic == topics.TICK:
             tick = deserialize_message(data, Tick)
             self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
             self.sim_now_ns = max(self.sim_now_ns, self._sim_ns(tick.tick))
@@ -217,15 +218,15 @@ class Recorder(Node):
             if tick.window == 0:
                 self.ended_at = time.monotonic()
             return
-        if topic == "/swarm/ack":
+        if topic == topics.ACK:
             self._write(topic, data, self._sim_ns(deserialize_message(data, TickAck).tick))
             return
-        if topic == "/clock":
+        if topic == topics.CLOCK:
             clock = deserialize_message(data, Clock).clock
             self._write(topic, data, clock.sec * 10 ** 9 + clock.nanosec)
             return
         self._write(topic, data, self.sim_now_ns)
-        if topic == "/mission/plan":
+        if topic == topics.PLAN:
             plan = deserialize_message(data, MissionPlan)
             # scored by the plan's own target radius, the mission's (MissionPlan.target_radius_m)
             self.accounting = Accounting(plan_routes(plan), plan.target_radius_m)
@@ -233,12 +234,12 @@ class Recorder(Node):
             self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
             self.map_view = MapView.of_plan(plan)
             self._write_geojson(plan)
-        elif topic == "/mission/revisions" and self.accounting is not None:
+        elif topic == topics.REVISIONS and self.accounting is not None:
             revision = deserialize_message(data, MissionPlan)
             self.accounting.revise(*revision_of_plan(revision))
             self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
             self._write_geojson(revision)
-        elif topic == "/swarm/lost":
+        elif topic == topics.LOST:
             lost = deserialize_message(data, UavLost)
             self.lost_uavs.add(lost.uav_id)
             if self.accounting is not None:
@@ -301,7 +302,7 @@ class Recorder(Node):
         stamp = state_codec.stamp_ns(self.last_tick, self.step_s)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10 ** 9)
         self.result_pub.publish(msg)
-        self._write_synthetic("/mission/result", msg, latched=True, msgtype="swarm_msgs/msg/MissionResult",
+        self._write_synthetic(topics.RESULT, msg, latched=True, msgtype="swarm_msgs/msg/MissionResult",
                               stamp=stamp)
         self.get_logger().info(f"mission result: {result_line(result)}")
 

@@ -17,6 +17,7 @@ import sys
 import numpy as np
 import yaml
 
+from sim_clock import topics
 from sim_clock.protocol import voided_after
 from uav_agent.targets import TARGET_RADIUS_M
 
@@ -64,23 +65,23 @@ class Recording:
                 key = (rec[0], rec[1])
                 if key not in states or rec[2] >= states[key][2]:
                     states[key] = rec
-            elif topic == "/mission/plan":
+            elif topic == topics.PLAN:
                 self.plan = deserialize_message(data, MissionPlan)
-            elif topic == "/mission/revisions":
+            elif topic == topics.REVISIONS:
                 self.revisions.append(deserialize_message(data, MissionPlan))
-            elif topic == "/mission/checkpoint":
+            elif topic == topics.CHECKPOINT:
                 self.checkpoints.append(deserialize_message(data, Checkpoint))
-            elif topic == "/terrain/markers":
+            elif topic == topics.TERRAIN_MARKERS:
                 self.terrain_markers = deserialize_message(data, MarkerArray)
-            elif topic == "/swarm/lost":
+            elif topic == topics.LOST:
                 self.lost.append(deserialize_message(data, UavLost))
-            elif topic == "/swarm/rollback":
+            elif topic == topics.ROLLBACK:
                 r = deserialize_message(data, Rollback)
                 rollbacks.append((int(r.to_tick), int(r.epoch)))
-            elif topic == "/swarm/tick":
+            elif topic == topics.TICK:
                 t = deserialize_message(data, Tick)
                 self.grants.append((t.tick, t.mode, t.window))
-            elif topic == "/mission/result":
+            elif topic == topics.RESULT:
                 self.result = result_dict(deserialize_message(data, MissionResult))
         reader.close()
         self.stages = {}
@@ -477,7 +478,7 @@ def read_result(bag_path):
     from swarm_msgs.msg import MissionResult
     reader = open_reader(bag_path)
     try:
-        wanted = [c for c in reader.connections if c.topic == "/mission/result"]
+        wanted = [c for c in reader.connections if c.topic == topics.RESULT]
         for _, _, data in reader.messages(connections=wanted) if wanted else ():
             return result_dict(deserialize_message(data, MissionResult))
     finally:

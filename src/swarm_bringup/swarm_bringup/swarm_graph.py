@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim_clock import topics
 from sim_clock.protocol import voided_after
 from swarm_processes import in_ros_env, isolated_ros_env, release_domain
 
@@ -153,7 +154,7 @@ class HarnessRun:
         self.board = StatusBoard(node)     # the clock's summary, the hosts' subscription counts
         qos = QoSProfile(depth=max(4096, self._history()), reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        subs = [node.create_subscription(UavState, f"/swarm/uav_{uav}/state", lambda data, u=uav: self._take(data, u),
+        subs = [node.create_subscription(UavState, topics.state_topic(uav), lambda data, u=uav: self._take(data, u),
                                          qos, raw=True) for uav in range(s.num_uavs)] if s.record else []
         node.create_subscription(Rollback, "/swarm/rollback",
                                  lambda r: self.rollbacks.append((int(r.to_tick), int(r.epoch))), EVENT_QOS)
@@ -221,13 +222,13 @@ def deviation_from_batch(positions, track, num_uavs):
 def _most_state_subscriptions(node) -> int:
     most = 0
     for name, namespace in node.get_node_names_and_namespaces():
-        if namespace != "/swarm" or not name.startswith("uav_"):
+        if namespace != topics.SWARM_NAMESPACE or not name.startswith("uav_"):
             continue
         try:
-            topics = node.get_subscriber_names_and_types_by_node(name, namespace)
+            subscribed = node.get_subscriber_names_and_types_by_node(name, namespace)
         except Exception:          # the node left the graph between the two calls
             continue
-        most = max(most, sum(1 for topic, _ in topics if STATE_TOPIC.match(topic)))
+        most = max(most, sum(1 for topic, _ in subscribed if STATE_TOPIC.match(topic)))
     return most
 
 

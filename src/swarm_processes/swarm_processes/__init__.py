@@ -82,6 +82,66 @@ def crash_safe_env(env, root="."):
     return env
 
 
+MIDDLEWARES = ("fastdds", "cyclonedds")
+SHIM = os.path.join("lib", "rmw_shim", "librmw_fastrtps_cpp.so")     # tools/build_cyclonedds.sh
+
+
+class MiddlewareError(RuntimeError):
+    pass
+
+
+def _cyclonedds_shim():
+    """The directory of the shim that switches the PyPI wheels to Cyclone DDS, or None where
+    the ament prefixes hold a real rmw_cyclonedds_cpp that RMW_IMPLEMENTATION selects."""
+    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    for prefix in prefixes:
+        if os.path.isfile(os.path.join(prefix, SHIM)):
+            return os.path.dirname(os.path.join(prefix, SHIM))
+    for prefix in prefixes:
+        if os.path.isfile(os.path.join(prefix, "lib", "librmw_cyclonedds_cpp.so")):
+            return None
+    raise MiddlewareError("rmw_cyclonedds_cpp is not installed: run `make setup` (it builds it, with Debian's "
+                          "cyclonedds-dev), or install ros-jazzy-rmw-cyclonedds-cpp on a ROS 2 system")
+
+
+def middleware_env(env, middleware="fastdds", keystore=None):
+    """`env` for processes on `middleware` (MIDDLEWARES); with `keystore` (Cyclone DDS only),
+    DDS Security enforced with that keystore (each process then needs `--enclave /NAME`).
+    Cyclone DDS with the PyPI wheels: their librcl links librmw_fastrtps_cpp.so by name, so
+    the shim directory goes first on LD_LIBRARY_PATH and the wheels' bootstrap, which would
+    reorder the path, is marked done (the path set here holds everything it adds)."""
+    if middleware not in MIDDLEWARES:
+        raise MiddlewareError(f"unknown middleware {middleware!r}: expected one of {', '.join(MIDDLEWARES)}")
+    if keystore is not None and middleware != "cyclonedds":
+        raise MiddlewareError("DDS Security needs Cyclone DDS (the wheels' Fast DDS is built without it)")
+    env = dict(env)
+    for key in ("ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY", "ROS_SECURITY_KEYSTORE"):
+        env.pop(key, None)
+    if middleware == "fastdds":
+        return env
+    shim = _cyclonedds_shim()
+    env["RMW_IMPLEMENTATION"] = "rmw_cyclonedds_cpp"
+    env.pop("FASTRTPS_DEFAULT_PROFILES_FILE", None)
+    if shim is not None:
+        import glob
+        import sys
+        wheels = [os.path.join(sys.prefix, "lib")] + sorted(glob.glob(os.path.join(
+            sys.prefix, "lib", f"python{sys.version_info.major}.{sys.version_info.minor}", "site-packages",
+            "ros_*.libs")))
+        path = [shim] + wheels + [p for p in env.get("LD_LIBRARY_PATH", "").split(os.pathsep) if p]
+        env["LD_LIBRARY_PATH"] = os.pathsep.join(dict.fromkeys(path))
+        env["_ROS_WHEELS_BOOTSTRAP_COMPLETE"] = "1"
+    if keystore is not None:
+        env.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce",
+                   ROS_SECURITY_KEYSTORE=os.path.abspath(keystore))
+    return env
+
+
+def enclave_args(env, name):
+    """The ROS arguments that put a process in enclave /name, when `env` enables security."""
+    return ["--enclave", f"/{name}"] if env.get("ROS_SECURITY_ENABLE") == "true" else []
+
+
 @contextlib.contextmanager
 def in_ros_env(env):
     """Run this process's own rclpy in `env`'s ROS domain, with its discovery and Fast DDS

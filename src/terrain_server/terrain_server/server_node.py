@@ -11,6 +11,7 @@ from rclpy.node import Node
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
+from sim_clock import topics
 from sim_clock.qos import LATCHED_QOS
 from sim_clock.status import node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import GridInfo
@@ -70,8 +71,8 @@ class TerrainServer(Node):
         # latched map data, valid from the mission's start: sim time 0, the one time base of
         # a mission's bag (the sim clock's /clock), not this host's wall clock
         stamp = Time()
-        self.markers_pub = self.create_publisher(MarkerArray, "/terrain/markers", LATCHED_QOS)
-        self.tf_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED_QOS)
+        self.markers_pub = self.create_publisher(MarkerArray, topics.TERRAIN_MARKERS, LATCHED_QOS)
+        self.tf_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
         self.tf_pub.publish(TFMessage(transforms=[static_transform("world", self.frame_id, stamp)]))
         self.markers_pub.publish(terrain_marker_array(self.layers, self.frame_id, stamp))
         log.info("ready: serving ~/get_terrain and ~/query_visibility")

@@ -23,8 +23,10 @@ from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 
+from sim_clock import topics
 from sim_clock.protocol import FLAG_WAITING
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
@@ -53,14 +55,14 @@ from .swarm import build_swarm
 
 HOST_PARAMETERS = {
     "routes_file": ("", "YAML file with the sub-swarm routes; empty: take the MissionPlan"),
-    "plan_topic": ("/mission/plan", "latched MissionPlan to take the routes from"),
+    "plan_topic": (topics.PLAN, "latched MissionPlan to take the routes from"),
     "plan_timeout": (600.0, "seconds to wait for the MissionPlan"),
-    "terrain_service": ("/terrain_server/get_terrain", "GetTerrain service for terrain following; empty: flat ground"),
+    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service for terrain following; empty: flat ground"),
     "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
     "first_uav": (0, "id of the first UAV this host flies"),
     "num_agents": (0, "UAVs this host flies (0: all from first_uav on)"),
     "uav_id": (-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)"),
-    "revisions_topic": ("/mission/revisions", "plan revisions in flight (every revision kept)"),
+    "revisions_topic": (topics.REVISIONS, "plan revisions in flight (every revision kept)"),
     "history_depth": (128, "state topic history: at least the longest optimistic window"),
     "exit_at_end": (True, "exit when the clock ends the simulation"),
 }
@@ -75,13 +77,15 @@ class AgentNode(Node):
     """One UAV: moves messages between the ROS graph and its AgentCore."""
 
     def __init__(self, core: AgentCore, depth: int, num_uavs: int, context=None):
-        super().__init__(f"uav_{core.uav}", namespace="/swarm", start_parameter_services=False,
-                         enable_rosout=False, context=context)
+        # no parameter, type description or log endpoints: 160 agents' would crowd discovery
+        super().__init__(topics.uav_node_name(core.uav), namespace=topics.SWARM_NAMESPACE, start_parameter_services=False,
+                         enable_rosout=False, context=context,
+                         parameter_overrides=[Parameter("start_type_description_service", value=False)])
         self.core = core
         self.depth = depth
         self.step_s = core.setup.formation.simTimeInterval
         self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
-        self.ack_pub = self.create_publisher(TickAck, "/swarm/ack", ack_qos(num_uavs))
+        self.ack_pub = self.create_publisher(TickAck, topics.ACK, ack_qos(num_uavs))
         self.neighbour_subs = {}             # uav -> subscription, oldest first
         self.max_subscriptions = 0
         self.subscriptions_made = 0
@@ -245,7 +249,7 @@ class AgentHost(Node):
         self.exit_at_end = p["exit_at_end"]
         # one /swarm/tick subscription per process, handed to each of its agents: 160 agents
         # each taking every tick from DDS cost 160 deliveries per step
-        self.create_subscription(Tick, "/swarm/tick", self._on_tick, TICK_QOS)
+        self.create_subscription(Tick, topics.TICK, self._on_tick, TICK_QOS)
         # plan revisions: each taken at its own tick; a tick whose revision has not come yet waits
         self.revisions = {}                  # number -> MissionPlan
         self.applied = 0                     # latest revision in the set-up

@@ -1,6 +1,7 @@
 """Messages <-> model arrays (the QoS of the swarm topics lives in sim_clock.qos)."""
 import numpy as np
 
+from sim_clock.topics import state_topic  # noqa: F401  (the agents' and the recorder's name for it)
 from swarm_msgs.msg import UavState, Waypoint
 
 from . import model as m
@@ -10,10 +11,6 @@ from .formation import SwarmInputError
 from .timing import Timing
 
 MODE_OF_STATUS = {m.STATUS_RETURNING: UavState.MODE_RETURNING, m.STATUS_FINISHED: UavState.MODE_FINISHED}
-
-
-def state_topic(uav: int) -> str:
-    return f"/swarm/uav_{uav}/state"
 
 
 def state_bytes(uav, subswarm, step_s, tick, epoch, state, nb_ids, carried_pos, mode) -> bytes:
