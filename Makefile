@@ -7,7 +7,7 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity test-faults test-faults-repeat clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security keystore test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -28,6 +28,8 @@ help:
 	@echo "make bench-geo      lat/lon round trips on 6 grids; 3 lat/lon missions on 3 real DEMs: exports read back, bag timing (JSON last line)"
 	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive vs frozen vs clairvoyant value served (JSON last line)"
 	@echo "make bench-plan-fidelity  24 seeded missions on 2 terrains: each route's predicted cost, measures and duration against the flown (JSON last line)"
+	@echo "make bench-security  default mission and 320 x 1200 swarm on Fast DDS, Cyclone DDS and Cyclone with DDS Security (JSON last line)"
+	@echo "make keystore       a DDS Security keystore for the mission's graph in keystore/ [MISSION=... ARGS='--hosts 2 --planners 2']"
 	@echo "make bench-thesis-planner  the thesis' planner validation 6.1.1-6.1.3: plateau climb, front extremes and a TFO-like baseline on Nevada (JSON last line)"
 
 setup:
@@ -46,6 +48,12 @@ test-faults-repeat: setup
 
 mission: setup
 	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission $(MISSION) $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)
+
+bench-security: setup
+	@$(RUN) python benchmarks/security
+
+keystore: setup
+	@$(RUN) install/swarm_bringup/lib/swarm_bringup/keystore create keystore --mission $(MISSION) $(ARGS)
 
 bench-terrain: setup
 	@$(RUN) python benchmarks/terrain_viewshed --dem $(DEM)

@@ -100,6 +100,16 @@ def host_slices(num_uavs, hosts):
     return [(first, min(per, num_uavs - first)) for first in range(0, num_uavs, per)]
 
 
+def plan_host_slices(mission_uavs, plan_uavs, hosts):
+    """(host k, first UAV, UAVs) of the hosts with UAVs to fly: the split of the mission's
+    whole swarm (host_slices), each host keeping those of its UAVs the plan flies (UAV ids are
+    given route by route, so a plan of fewer routes flies the first ids). A host's UAVs thus
+    never depend on the plan, and the keystore made for the mission (security.py) grants them."""
+    slices = [(k, first, min(count, plan_uavs - first))
+              for k, (first, count) in enumerate(host_slices(max(mission_uavs, plan_uavs), hosts))]
+    return [s for s in slices if s[2] > 0]
+
+
 def agent_host_args(common, k, first, count, extra=()):
     """Agent host k's arguments: UAVs first .. first + count - 1 (host_slices)."""
     # a remap of the host node alone: a bare __node:= would rename its agent nodes too

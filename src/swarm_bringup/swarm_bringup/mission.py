@@ -29,12 +29,13 @@ from swarm_processes import (
     enclave_args,
     executable,
     isolated_ros_env,
+    lease_domain,
     middleware_env,
     release_domain,
 )
 
 from .chaos import FAULTS, ChaosError, chaos_plan
-from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
+from .graph import Graph, agent_host_args, clock_args, plan_host_slices, record_history_depth
 from .outcome import result_line, succeeded
 
 TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
@@ -74,6 +75,8 @@ def parse_args(argv):
                         help="DDS Security, enforced, on Cyclone DDS: every process in its enclave of --keystore")
     parser.add_argument("--keystore", default="keystore",
                         help="with --secure: the keystore (made for this mission's graph when it does not exist)")
+    parser.add_argument("--domain-id", type=int, metavar="ID",
+                        help="the ROS_DOMAIN_ID of the graph (default: one no other graph here holds)")
     parser.add_argument("--chaos", type=int, metavar="SEED", help="inject faults into the mission, chosen by SEED")
     parser.add_argument("--chaos-faults", default=",".join(FAULTS), help=f"which (default: {','.join(FAULTS)})")
     return parser.parse_args(argv)
@@ -161,7 +164,7 @@ def _with_fastdds_profile(env, args, chaos):
 def graph_env(args, chaos):
     """The environment of every process of the mission (and of this launcher's own node): a
     leased ROS domain, discovery on loopback, the Fast DDS profile."""
-    env = isolated_ros_env()
+    env = isolated_ros_env(lease_domain(args.domain_id) if args.domain_id is not None else None)
     try:
         if args.rmw == "fastdds":
             env = _with_fastdds_profile(env, args, chaos)
@@ -387,7 +390,7 @@ class MissionRun:
         from uav_agent.formation import load_formation
         step_s = load_formation(self.formation_file).simTimeInterval
         history = ["-p", f"history_depth:={record_history_depth(s.duration, step_s)}"]   # the recorder misses none
-        for k, (first, count) in enumerate(host_slices(num_uavs, s.args.hosts)):
+        for k, first, count in plan_host_slices(sum(s.mission.subswarm_uavs), num_uavs, s.args.hosts):
             hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count, history),
                                      name=f"agent_host_{k}"))
         # The clock starts only once the recorder takes every UAV's states: a run of a few

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from sim_clock import topics
 
+EVERY_STATE = topics.state_topic(0).replace("uav_0", "uav_*")      # a DDS permission pattern
 ACTION_SERVICES = ("send_goal", "cancel_goal", "get_result")
 ACTION_TOPICS = ("feedback", "status")
 
@@ -108,11 +109,10 @@ def graph_grants(shape: GraphShape) -> dict:
                 topics.PROCESS_STATUS)
     g.subscribes(topics.ACK, topics.CHECKPOINT)
 
-    every_state = topics.state_topic(0).replace("uav_0", "uav_*")
     for k, uavs in enumerate(host_uavs(shape)):
         g = enclave(f"agent_host_{k}")
         g.publishes(*(topics.state_topic(u) for u in uavs), topics.ACK, topics.PROCESS_STATUS)
-        g.subscribes(every_state, topics.TICK, topics.PLAN, topics.REVISIONS)
+        g.subscribes(EVERY_STATE, topics.TICK, topics.PLAN, topics.REVISIONS)
         g.calls(topics.GET_TERRAIN)
 
     g = enclave("recorder")
@@ -123,4 +123,14 @@ def graph_grants(shape: GraphShape) -> dict:
     g = enclave("mission_launcher")
     g.subscribes(topics.ANNOUNCE, topics.PLAN, topics.PROCESS_STATUS, topics.TICK)
     g.calls(topics.GET_TERRAIN)
+    return grants
+
+
+def harness_grants(shape: GraphShape, observer="swarm_observer") -> dict:
+    """graph_grants and the test harness's observer (swarm_graph): it reads every state, the
+    rollbacks and the processes' status."""
+    grants = graph_grants(shape)
+    g = grants[observer] = Grants()
+    g.is_node(f"/{observer}")
+    g.subscribes(EVERY_STATE, topics.ROLLBACK, topics.PROCESS_STATUS)
     return grants

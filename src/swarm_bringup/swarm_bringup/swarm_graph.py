@@ -12,11 +12,12 @@ import numpy as np
 
 from sim_clock import topics
 from sim_clock.protocol import voided_after
-from swarm_processes import in_ros_env, isolated_ros_env, release_domain
+from swarm_processes import enclave_args, in_ros_env, isolated_ros_env, release_domain
 
 from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
+OBSERVER = "swarm_observer"     # the harness's own node (and its enclave: security.harness_grants)
 STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
 
 
@@ -96,7 +97,7 @@ class HarnessRun:
         try:
             self.start_hosts()
             with in_ros_env(self.graph.env):
-                rclpy.init()
+                rclpy.init(args=["--ros-args", *enclave_args(self.graph.env, OBSERVER)])
                 try:
                     self.observe()
                 finally:
@@ -145,7 +146,7 @@ class HarnessRun:
         from sim_clock.status import StatusBoard
         from swarm_msgs.msg import Rollback, UavState
         s, graph = self.spec, self.graph
-        node = graph.node = Node("swarm_observer")
+        node = graph.node = Node(OBSERVER)
         # the observer takes every state of the swarm (tens of thousands in a warp window's
         # burst): spin_once's per-call wait set would fall seconds behind
         executor = EventsExecutor()
@@ -156,7 +157,7 @@ class HarnessRun:
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
         subs = [node.create_subscription(UavState, topics.state_topic(uav), lambda data, u=uav: self._take(data, u),
                                          qos, raw=True) for uav in range(s.num_uavs)] if s.record else []
-        node.create_subscription(Rollback, "/swarm/rollback",
+        node.create_subscription(Rollback, topics.ROLLBACK,
                                  lambda r: self.rollbacks.append((int(r.to_tick), int(r.epoch))), EVENT_QOS)
         attached_ready = (s.attach(node) if s.attach else None) or (lambda: True)
         # the clock starts only once the observer hears every agent: a state published
