@@ -8,7 +8,8 @@ The agents neither crash nor fly into them: they drop and count every one
 equals the batch engine's fault-free run. A forged state that is plausible in every field (its
 topic's id, finite, a tick and epoch in range) cannot be told from the real one by its
 content: a new subscription is sent both writers' histories in either order. That needs
-authenticated publishers (DDS Security), not a check here. `make test` runs a few rogue steps, `make
+authenticated publishers: DDS Security, whose attack tests (test_security.py) count 0 such
+forgeries taken. `make test` runs a few rogue steps, `make
 test-faults` the whole run."""
 import json
 import math

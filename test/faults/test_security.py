@@ -26,6 +26,7 @@ import time
 import numpy as np
 import pytest
 import yaml
+from security_attacker import forged_position
 
 from swarm_bringup.adaptive import graph_deviation, replay
 from swarm_bringup.graph import host_slices
@@ -208,7 +209,7 @@ def test_no_state_payload_crosses_the_loopback_in_clear(flight):
     assert len(payloads) > 1000, f"only {len(payloads)} datagrams captured"
     wire = b"".join(payloads)
     # the control: the unsecured intruders' forgeries go in clear, and the capture sees them
-    forged = [struct.pack("<3d", 5000.0 + u, 5000.0, 400.0) for u in range(NUM_UAVS)]
+    forged = [struct.pack("<3d", *forged_position(u)) for u in range(NUM_UAVS)]
     assert any(f in wire for f in forged), "the capture holds no clear payload at all: it cannot see one"
     rec = Recording(flight["bag"])
     rng = np.random.default_rng(0)
@@ -230,3 +231,5 @@ def test_the_trajectories_are_the_batch_engines(flight):
     worst, compared, missing = graph_deviation(rec, batch)
     assert len(rec.revisions) >= 1 and compared > 1000 and missing == 0, (len(rec.revisions), compared, missing)
     assert worst == 0.0, f"the secure graph and the batch engine differ by {worst} m"
+    forged = [u for u in range(rec.num_uavs) if np.all(rec.position[:, u] == forged_position(u), axis=1).any()]
+    assert forged == [], f"the bag holds forged states of UAVs {forged}"
