@@ -31,14 +31,14 @@ def test_every_target_of_the_default_mission_is_reached_and_every_uav_comes_home
     layers = load_or_compute(terrain, load_threats(settings.threats_file, terrain), settings.layer_params(),
                              str(tmp_path / "cache"))
     planner_settings, vehicle, _ = load_planner_yaml(os.path.join(ROOT, "config", "planner.yaml"))
-    plan, _ = route_mission(mission, Surface.from_layers(layers), terrain.grid, planner_settings, vehicle)
+    with open(mission_file) as handle:
+        overrides = yaml.safe_load(handle)["simulation"]["formation"]
+    formation = load_formation(os.path.join(ROOT, "config", "formation.yaml"), overrides)
+    plan, _ = route_mission(mission, Surface.from_layers(layers), terrain.grid, planner_settings, vehicle, formation)
     assert len(plan.routes) <= len(mission.subswarm_uavs)
     assert sorted(t for r in plan.routes for t in r.target_ids) == list(range(len(mission.targets)))
 
     routes, sizes, fly_over = swarm_routes(plan, mission.depot)
-    with open(mission_file) as handle:
-        overrides = yaml.safe_load(handle)["simulation"]["formation"]
-    formation = load_formation(os.path.join(ROOT, "config", "formation.yaml"), overrides)
     setup = build_swarm(formation, routes, (terrain.elevation, terrain.grid), sizes, fly_over)
     result = run_batch(setup, 3600.0)
     ticks, position, _, alive, _ = result.track.arrays()

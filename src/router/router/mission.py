@@ -120,8 +120,10 @@ class RouterSettings:
     generations: int = 15            # GA generations
     seed: int = 1                    # the GA's seed, and the triplets' goal seeds
     turn_moves: int = 3              # turn-search candidates bought per child (0: none)
+    triplets: str = "formation"      # what a triplet costs: as the sub-swarm's formation flies it, or one vehicle
 
     LEAST = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}
+    CHOICES = {"triplets": ("formation", "single_vehicle")}
 
 
 def _num(value, where):
@@ -226,12 +228,17 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     duration = _num(duration, f"{where}: simulation.duration_s")
     weights = _weights(doc.get("weights"), where)
     router = doc.get("router") or {}
-    least = RouterSettings.LEAST
+    least, choices = RouterSettings.LEAST, RouterSettings.CHOICES
+    known = ", ".join([*least, *choices])
     if not isinstance(router, dict):
-        raise MissionError(f"{where}: router: expected a mapping of {', '.join(least)}")
+        raise MissionError(f"{where}: router: expected a mapping of {known}")
     for k, v in router.items():
+        if k in choices:
+            if v not in choices[k]:
+                raise MissionError(f"{where}: router.{k}: expected one of {', '.join(choices[k])}, got {v!r}")
+            continue
         if k not in least:
-            raise MissionError(f"{where}: router.{k}: unknown setting (known: {', '.join(least)})")
+            raise MissionError(f"{where}: router.{k}: unknown setting (known: {known})")
         if isinstance(v, bool) or not isinstance(v, int) or not least[k] <= v <= 10**9:
             raise MissionError(f"{where}: router.{k}: expected an integer >= {least[k]}, got {v!r}")
     if not isinstance(doc["name"], str) or not doc["name"]:

@@ -10,12 +10,14 @@ from .gvr import Gvr, GvrSettings
 from .joints import JointRule
 from .oracle_ga import evolve_with_triplets
 from .plan import assemble_plan, goal_seed, joints_check, unplannable_entry
+from .swath import store_triplet, triplet_vehicle
 from .triplets import TripletCache
 
 
-def triplet_buyer(surface, points, weights, vehicle, planner_settings, router_seed, cache):
+def triplet_buyer(surface, points, weights, vehicle, planner_settings, router_seed, cache, formation=None):
     """The GA's `buy(keys)` with the planner core in this process: each triplet planned with
-    the node's goal seed, stored as the node stores it (an unplannable one as the node does)."""
+    the node's goal seed, stored as the node stores it (an unplannable one as the node does;
+    with `formation`, a swath.FormationVehicle, costed as that formation flies it)."""
     def buy(keys):
         for key in keys:
             a, b, c = (tuple(points[i]) for i in key)
@@ -24,19 +26,24 @@ def triplet_buyer(surface, points, weights, vehicle, planner_settings, router_se
             except PlanningError:
                 cache.put(key, *unplannable_entry(points, key))
                 continue
-            cache.put(key, r.full_cost, r.half_cost, [(w[0], w[1], 0.0) for w in r.chosen.waypoints],
-                      r.chosen.mid_index, r.cost, r.risk, r.half_risk, [(p.cost, p.risk) for p in r.pareto])
+            waypoints = [(w[0], w[1], 0.0) for w in r.chosen.waypoints]
+            costs = (r.full_cost, r.half_cost, r.cost, r.risk, r.half_risk)
+            store_triplet(cache, key, waypoints, r.chosen.mid_index, costs, [(p.cost, p.risk) for p in r.pareto],
+                          formation, surface, weights)
     return buy
 
 
-def route_mission(mission, surface, grid, planner_settings, vehicle):
+def route_mission(mission, surface, grid, planner_settings, vehicle, formation=None):
     """(Plan, TripletCache) of `mission` (router.mission.Mission) on `surface` (the planner's
-    layers) and `grid` (terrain_server.grid.Grid), with the mission's router settings."""
+    layers) and `grid` (terrain_server.grid.Grid), with the mission's router settings; its
+    triplets costed as the mission's largest sub-swarm flies them in `formation` (the
+    uav_agent Formation) unless the mission says `router.triplets: single_vehicle`."""
     points = mission.points
     settings = mission.router
     seed = settings.seed
     cache = TripletCache("", {})
-    buy = triplet_buyer(surface, points, mission.weights, vehicle, planner_settings, seed, cache)
+    flies = triplet_vehicle(mission, formation)
+    buy = triplet_buyer(surface, points, mission.weights, vehicle, planner_settings, seed, cache, flies)
     gvr = Gvr(rounded_distances(points), mission.demand, mission.capacity,
               GvrSettings(population=settings.population), seed=seed, **mission.fleet)
     rule = JointRule(grid, vehicle.turn_limit, vehicle.min_leg)

@@ -49,13 +49,14 @@ def pool_identity(planners) -> tuple:
     return next(iter(seen)) if seen else ("", "")
 
 
-def cache_key_material(identity, weights, points, router_seed) -> dict:
+def cache_key_material(identity, weights, points, router_seed, formation=None) -> dict:
     """Everything that decides a triplet's cost in this mission: the terrain layers and planner
-    settings (the pool's identity), the weights, the node coordinates and the seed rule."""
+    settings (the pool's identity), the weights, the node coordinates, the seed rule and the
+    formation the triplets are costed for (swath.FormationVehicle.describe(); None: one vehicle)."""
     terrain_hash, settings_hash = identity
     return dict(terrain=terrain_hash, planner_settings=settings_hash, weights=weights,
                 points=[list(map(float, p)) for p in points], seed_rule=SEED_RULE, router_seed=int(router_seed),
-                format=CACHE_FORMAT)
+                format=CACHE_FORMAT, formation=formation)
 
 
 def unplannable_entry(points, key):

@@ -2,10 +2,12 @@
 the thesis' five measures of merit (path length, climb, detect, kill, hideability), the
 weighted cost + risk, and the duration.
 
-- predicted: the measures of the route's waypoint polyline as the planner evaluates a path
-  (path_planner.evaluate.path_measures on the planning layers), and the seconds the
-  sub-swarm's reference takes to fly the route home (replan.flight_s: the formation's own
-  kinematics, what every agent flies);
+- predicted: the route as its sub-swarm's formation flies it (router.swath: the reference
+  every agent flies, its designed slots around it, each slot's track measured by the flown
+  rule, the mean over the slots), and the seconds that reference takes to fly the route home
+  (replan.route_reference: the formation's own kinematics). With rule="polyline" the
+  measures are those of the waypoint polyline as the single-vehicle planner evaluates a path
+  (path_planner.evaluate.path_measures), the prediction before issue 30;
 - flown: per sub-swarm the mean of its UAVs' track measures (router.flown, the benchmarks'
   rule), and the seconds until its last UAV stopped flying (home, or lost).
 """
@@ -16,6 +18,7 @@ import numpy as np
 from path_planner.evaluate import surface_measures
 
 from .flown import track_measures
+from .swath import swath_measures
 
 MEASURES = ("length_m", "climb", "detect", "kill", "hideability")
 FIELDS = MEASURES + ("cost", "duration_s")
@@ -35,15 +38,24 @@ def polyline_measures(surface, xy) -> np.ndarray:
     return surface_measures(surface, cells) if len(cells) > 1 else np.zeros(5)
 
 
-def predicted(surface, weights, setup, routes, fly_over, depot) -> dict:
+RULES = ("formation", "polyline")
+
+
+def predicted(surface, weights, setup, routes, fly_over, depot, rule="formation") -> dict:
     """sub-swarm -> FIELDS of each route of a flown SwarmSetup (the plan's routes, waypoints
-    (k, 2) and fly-over flags per sub-swarm, as uav_agent.ros_io.routes_from_plan gives them)."""
-    from .replan import Fleet, flight_s
+    (k, 2) and fly-over flags per sub-swarm, as uav_agent.ros_io.routes_from_plan gives them),
+    measured by `rule` (one of RULES)."""
+    from .replan import Fleet, route_reference
+    if rule not in RULES:
+        raise ValueError(f"prediction rule {rule!r}: expected one of {RULES}")
     out = {}
     for s, (xy, over) in enumerate(zip(routes, fly_over)):
         cruise = setup.timing.cruise[s] if setup.timing is not None else setup.formation.uavSpeed
-        duration = flight_s(setup, Fleet(s, (depot[0], depot[1], math.nan), 0, math.inf, cruise), xy, over)
-        out[s] = _figures(polyline_measures(surface, np.asarray(xy, dtype=float)), weights, duration)
+        fleet = Fleet(s, (depot[0], depot[1], math.nan), 0, math.inf, cruise)
+        table, end, fore, lane = route_reference(setup, fleet, xy, over)
+        measures = (swath_measures(surface, table, 0, end, fore, lane) if rule == "formation"
+                    else polyline_measures(surface, np.asarray(xy, dtype=float)))
+        out[s] = _figures(measures, weights, end * setup.formation.simTimeInterval)
     return out
 
 

@@ -210,18 +210,23 @@ def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, 
     return out
 
 
-def flight_s(setup, fleet: Fleet, xy, over) -> float:
-    """Seconds the sub-swarm's reference takes to fly this route home (its end tick), or to
-    pass its last target when it need not return."""
+def route_reference(setup, fleet: Fleet, xy, over):
+    """(table, end tick, fore, lane): the sub-swarm's reference flying this route home (its end
+    tick), or until it passes its last target when it need not return; its designed slots."""
     f = setup.formation
     heading = fleet.start[2] if math.isfinite(fleet.start[2]) else None
     xy, over = np.asarray(xy, dtype=float), np.asarray(over, dtype=bool)
-    table, end, _, _ = sub_swarm_reference(f, xy, over, subswarm_body(setup.layout, fleet.subswarm), fleet.cruise,
-                                           heading)
+    table, end, fore, lane = sub_swarm_reference(f, xy, over, subswarm_body(setup.layout, fleet.subswarm),
+                                                 fleet.cruise, heading)
     if not fleet.must_return and over.any():
         passed = np.flatnonzero(table[:, m.R_WAYPOINT] > np.flatnonzero(over)[-1])
         end = int(passed[0]) if len(passed) else len(table)
-    return end * f.simTimeInterval
+    return table, end, fore, lane
+
+
+def flight_s(setup, fleet: Fleet, xy, over) -> float:
+    """Seconds the sub-swarm's reference takes to fly this route (route_reference's end)."""
+    return route_reference(setup, fleet, xy, over)[1] * setup.formation.simTimeInterval
 
 
 def revision_of(number, tick, cause, replanned: Replanned, changed, gone=()):

@@ -37,6 +37,7 @@ from .oracle_ga import evolve_with_triplets
 from .plan import assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key, unplannable_entry
 from .pool import PlannerPool
 from .predicted import predicted
+from .swath import store_triplet, triplet_vehicle
 from .triplets import TripletCache
 
 PARAMETERS = {
@@ -106,9 +107,14 @@ class RouterNode(Node):
         terrain_hash = identity[0]
         planner = next(iter(self.pool.planners.values()))      # the joints are checked for the pool's vehicle
         self.joint_rule = JointRule(self.grid, planner.turn_limit, planner.min_leg_m)
-        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(identity, asdict(m.weights), m.points, self.seed))
+        self.vehicle = triplet_vehicle(m, load_formation(self.p["formation_file"],
+                                                         {"NumInitUavs": int(sum(m.subswarm_uavs))}))
+        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(
+            identity, asdict(m.weights), m.points, self.seed, self.vehicle.describe() if self.vehicle else None))
+        costed = (f"as a {len(self.vehicle.body)}-UAV formation flies them (turn radius "
+                  f"{self.vehicle.turn_radius_m():.0f} m)" if self.vehicle else "for one vehicle")
         log.info(f"mission '{m.name}': {len(m.targets)} targets, capacity {m.capacity}, {found} planner(s); "
-                 f"{len(self.cache.entries)} triplets cached")
+                 f"{len(self.cache.entries)} triplets cached; triplets costed {costed}")
         points = m.points
         D = rounded_distances(points)
         self.nearest = np.argsort(D, axis=1)[:, 1:min(5, len(points))]   # for prefetch jobs
@@ -153,8 +159,9 @@ class RouterNode(Node):
             self.get_logger().info(f"triplets: {done} solved, {queued} pending, {flying} in flight")
         results, errors = self.pool.solve(jobs, progress=progress, prefetch=self._next_prefetch)
         for key, r in results.items():
-            self.cache.put(key, r.full_cost, r.half_cost, [(p.x, p.y, p.z) for p in r.waypoints],
-                           r.mid_index, r.cost, r.risk, r.half_risk, zip(r.pareto_cost, r.pareto_risk))
+            store_triplet(self.cache, key, [(p.x, p.y, p.z) for p in r.waypoints], r.mid_index,
+                          (r.full_cost, r.half_cost, r.cost, r.risk, r.half_risk), zip(r.pareto_cost, r.pareto_risk),
+                          self.vehicle, self.surface, self.mission.weights)
         for key, message in errors.items():
             self.get_logger().warn(f"triplet {key} cannot be planned ({message}); routes avoid it")
             self.cache.put(key, *unplannable_entry(self.mission.points, key))

@@ -49,12 +49,23 @@ def test_the_default_mission_loads():
      "exactly one of at_s"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nadaptive: {attrition: 1}"), "adaptive.attrition"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nadaptive: {radar: 1}"), "adaptive.radar: unknown setting"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nrouter: {triplets: swarm}"),
+     "router.triplets: expected one of formation, single_vehicle, got 'swarm'"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nrouter: {speed: 3}"), "router.speed: unknown setting"),
 ])
 def test_bad_missions_name_the_field(tmp_path, change, message):
     path = tmp_path / "m.yaml"
     path.write_text(GOOD.replace(*change))
     with pytest.raises(MissionError, match=message):
         load_mission(path)
+
+
+def test_a_missions_triplets_are_costed_for_its_formation_unless_it_says_single_vehicle(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD)
+    assert load_mission(path).router.triplets == "formation"
+    path.write_text(GOOD + "router: {triplets: single_vehicle}\n")
+    assert load_mission(path).router.triplets == "single_vehicle"
 
 
 def test_time_on_target_loads(tmp_path):

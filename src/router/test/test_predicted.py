@@ -22,9 +22,9 @@ def surface():
     return Surface(elevation, np.zeros((n, n)), np.zeros((n, n)), hide, cell_size=CELL)
 
 
-def test_a_routes_prediction_is_its_polylines_measures_and_its_references_time(surface):
+def test_a_routes_single_vehicle_prediction_is_its_polylines_measures_and_its_references_time(surface):
     setup = build_swarm(Formation(NumInitUavs=4), [ROUTE], sizes=[4], fly_over=[[False, True, True, False]])
-    got = predicted(surface, Weights(), setup, [ROUTE], [[False, True, True, False]], DEPOT)[0]
+    got = predicted(surface, Weights(), setup, [ROUTE], [[False, True, True, False]], DEPOT, rule="polyline")[0]
     straight = float(np.hypot(*np.diff(ROUTE, axis=0).T).sum())
     assert set(got) == set(FIELDS)
     assert got["length_m"] == pytest.approx(straight, rel=0.01)
@@ -33,6 +33,20 @@ def test_a_routes_prediction_is_its_polylines_measures_and_its_references_time(s
     assert got["cost"] == pytest.approx(got["length_m"] + got["climb"] + got["hideability"])
     # the reference turns its corners on the formation's radius, shorter than the polyline's
     assert 0.7 * straight / setup.formation.uavSpeed < got["duration_s"] < straight / setup.formation.uavSpeed
+
+
+def test_a_routes_formation_prediction_is_its_swath_flown_by_the_reference(surface):
+    over = [[False, True, True, False]]
+    setup = build_swarm(Formation(NumInitUavs=4), [ROUTE], sizes=[4], fly_over=over)
+    swath = predicted(surface, Weights(), setup, [ROUTE], over, DEPOT)[0]
+    polyline = predicted(surface, Weights(), setup, [ROUTE], over, DEPOT, rule="polyline")[0]
+    assert swath["duration_s"] == polyline["duration_s"]             # one reference flight for both
+    assert swath["climb"] == pytest.approx(50.0)                     # every slot climbs the step once
+    # the formation starts behind the depot and rounds its corners: not the polyline's metres
+    assert swath["length_m"] != pytest.approx(polyline["length_m"], rel=1e-3)
+    assert 0.8 * polyline["length_m"] < swath["length_m"] < 1.2 * polyline["length_m"]
+    with pytest.raises(ValueError, match="prediction rule 'straight'"):
+        predicted(surface, Weights(), setup, [ROUTE], over, DEPOT, rule="straight")
 
 
 def test_tracks_on_the_route_fly_what_it_predicts(surface):

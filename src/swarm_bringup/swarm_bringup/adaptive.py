@@ -118,7 +118,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
     serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
-                                                      grid, settings, vehicle)
+                                                      grid, settings, vehicle, f)
     flown_ids = list(range(len(routes)))
     if everything:      # the same sub-swarms take off, with every knowable event known
         serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids,
@@ -200,10 +200,10 @@ def _flown_events(mission, flown_ids, setup):
     return out
 
 
-def _take_off_plan(mission, surface, grid, settings, vehicle):
+def _take_off_plan(mission, surface, grid, settings, vehicle, formation):
     """The router's take-off plan of the targets known at take-off: (serving, routes, sizes, fly_over)."""
     visible, ids = mission.take_off()
-    plan, _ = route_mission(visible, surface, grid, settings, vehicle)
+    plan, _ = route_mission(visible, surface, grid, settings, vehicle, formation)
     routes, sizes, fly_over = swarm_routes(plan, mission.depot)
     serving = {s: [int(ids[t]) for t in r.target_ids] for s, r in enumerate(plan.routes)}
     return serving, routes, sizes, fly_over

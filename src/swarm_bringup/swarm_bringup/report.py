@@ -558,8 +558,9 @@ def _fidelity_table(compared) -> str:
     sub = "<th>predicted</th><th>flown</th><th>error</th>" * len(FIELDS)
     rows = "".join(f"<tr><td>{s}</td>" + "".join(cell(e, k) for k in FIELDS) + "</tr>" for s, e in sorted(compared.items()))
     return ("<h2>Predicted against flown</h2><p>Per sub-swarm: the take-off plan's route measured on the planner's "
-            "layers (its waypoint polyline) and flown by the formation's reference (duration), against the mean of "
-            "its UAVs' recorded tracks (router/predicted.py). Revised routes fly other paths than predicted here."
+            "layers as its formation flies it (the slots around the formation's reference, each cell they enter; "
+            "the reference home for the duration), against the mean of its UAVs' recorded tracks "
+            "(router/predicted.py). Revised routes fly other paths than predicted here."
             f"</p><table><tr><th rowspan='2'>sub-swarm</th>{head}</tr><tr>{sub}</tr>{rows}</table>")
 
 
