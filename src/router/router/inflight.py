@@ -6,7 +6,6 @@ from the sub-swarms still flying (router.replan). One rule for the batch engine
 Re-planning is triggered by a sub-swarm gone (no UAV of it left flying: lost, shot down, its
 host killed), a target of opportunity found, or a pop-up threat revealed (the routes that
 would cross its detect ring are re-planned even when their targets stay)."""
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -14,7 +13,7 @@ import numpy as np
 
 from path_planner.problem import PlannedSurfaces, Surface
 from uav_agent import model as m
-from uav_agent.reference import centred_slots, turn_limits
+from uav_agent.reference import centred_slots, turn_radius_m
 from uav_agent.revision import reference_pose
 from uav_agent.swarm import build_swarm, subswarm_body
 
@@ -138,14 +137,8 @@ def half_width(setup, s):
 
 
 def turn_radius(setup, s, cruise):
-    """The turn radius of sub-swarm s's rigid formation at airspeed `cruise` (reference.turn_limits)."""
-    f = setup.formation
-    fore, lane, _ = centred_slots(subswarm_body(setup.layout, s))
-    low, high = f.airspeed_range()
-    margin = f.turn_speed_margin()
-    kappa, _ = turn_limits(fore, lane, cruise, low + margin, high - margin,
-                           math.radians(f.maxBank), f.maxAccel)
-    return 1.0 / kappa
+    """The turn radius of sub-swarm s's rigid formation at airspeed `cruise` (reference.turn_radius_m)."""
+    return turn_radius_m(setup.formation, subswarm_body(setup.layout, s), cruise)
 
 
 def mission_layout(formation, subswarm_uavs, depot):

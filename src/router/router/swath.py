@@ -15,8 +15,8 @@ import numpy as np
 from path_planner.evaluate import cost_risk
 from uav_agent import model as m
 from uav_agent.formation import Formation, layout
-from uav_agent.reference import centred_slots, sub_swarm_reference, turn_limits
-from uav_agent.swarm import subswarm_body
+from uav_agent.reference import sub_swarm_reference, turn_radius_m
+from uav_agent.swarm import clean_route, subswarm_body
 
 from .flown import track_measures
 from .mission import MissionError
@@ -63,13 +63,7 @@ class FormationVehicle:
         return cls(formation, subswarm_body(lay, largest), float(formation.uavSpeed))
 
     def turn_radius_m(self) -> float:
-        f = self.formation
-        low, high = f.airspeed_range()
-        margin = f.turn_speed_margin()
-        fore, lane, _ = centred_slots(self.body)
-        kappa_max, _ = turn_limits(fore, lane, self.cruise, low + margin, high - margin, math.radians(f.maxBank),
-                                   f.maxAccel)
-        return 1.0 / kappa_max
+        return turn_radius_m(self.formation, self.body, self.cruise)
 
     def describe(self) -> dict:
         """What determines its costs (the triplet cache's key includes it)."""
@@ -93,14 +87,12 @@ def triplet_costs(vehicle: FormationVehicle, surface, weights, waypoints, mid, f
     formation: the weighted cost + risk of the whole flight and of its part after the
     formation's centre has passed the mid target (thesis 4.2.5's halves), the cost and risk
     objectives (eq. 3.1, 3.2) of the whole and the risk of the half."""
-    xy = np.asarray([p[:2] for p in waypoints], dtype=float)
-    keep = np.ones(len(xy), dtype=bool)
-    keep[1:] = np.hypot(*np.diff(xy, axis=0).T) > 1e-6       # repeated points are no legs
-    index = np.cumsum(keep) - 1
-    xy, mid = xy[keep], int(index[mid])
-    over = np.zeros(len(xy), dtype=bool)
+    over = np.zeros(len(waypoints), dtype=bool)
     over[mid] = True
     over[-1] = bool(end_is_target)
+    # repeated points are no legs; a dropped repeat's flag stays on the point it repeats
+    xy, over = clean_route([p[:2] for p in waypoints], "triplet path", over)
+    mid = int(np.flatnonzero(over)[0])
     table, end, fore, lane = vehicle.fly(xy, over, from_depot)
     passed = np.flatnonzero(table[:end, m.R_WAYPOINT] > mid)
     half_from = int(passed[0]) if len(passed) else end

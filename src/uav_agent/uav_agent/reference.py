@@ -297,6 +297,20 @@ def centred_slots(body):
     return body[:, 0] - centre, body[:, 1].copy(), centre
 
 
+def formation_turn_limits(f, fore, lane, cruise):
+    """(kappa_max, kappa_rate) of Formation f's rigid sub-swarm with these centred slots at
+    airspeed `cruise`: turn_limits within the airspeed envelope less the turn margin."""
+    low, high = f.airspeed_range()
+    margin = f.turn_speed_margin()
+    return turn_limits(fore, lane, cruise, low + margin, high - margin, math.radians(f.maxBank), f.maxAccel)
+
+
+def turn_radius_m(f, body, cruise):
+    """The turn radius (m) of a sub-swarm of Formation f with designed slots `body` at airspeed `cruise`."""
+    fore, lane, _ = centred_slots(body)
+    return 1.0 / formation_turn_limits(f, fore, lane, cruise)[0]
+
+
 def sub_swarm_reference(f, route, fly_over, body, cruise, heading0=None):
     """The reference of one sub-swarm (slot rules): (table, end tick, fore, lane). Its
     designed slots are its sausage rows about their centre, and the formation turns about
@@ -308,11 +322,8 @@ def sub_swarm_reference(f, route, fly_over, body, cruise, heading0=None):
     revised route from where the reference flies) it starts at the route's first point with
     that heading, not behind the depot."""
     dt = f.simTimeInterval
-    low, high = f.airspeed_range()
-    margin = f.turn_speed_margin()
     fore, lane, centre = centred_slots(body)
-    kappa_max, kappa_rate = turn_limits(fore, lane, cruise, low + margin, high - margin,
-                                        math.radians(f.maxBank), f.maxAccel)
+    kappa_max, kappa_rate = formation_turn_limits(f, fore, lane, cruise)
     first = route[1] - route[0]
     first = first / np.hypot(*first)
     behind = max(-centre, 0.0) if heading0 is None else 0.0
