@@ -26,7 +26,7 @@ help:
 	@echo "make bench-time-on-target  3 sub-swarms timed to their targets through the ROS graph (JSON last line)"
 	@echo "make bench-fleet    routes vs sub-swarms on 300 seeded random missions (JSON last line)"
 	@echo "make bench-geo      lat/lon round trips on 6 grids; 3 lat/lon missions on 3 real DEMs: exports read back, bag timing (JSON last line)"
-	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive vs frozen vs clairvoyant value served (JSON last line)"
+	@echo "make bench-adaptive  24 seeded adaptive missions on 2 terrains: adaptive (with and without search areas) vs frozen vs clairvoyant value served (JSON last line)"
 	@echo "make bench-plan-fidelity  24 seeded missions on 2 terrains: each route's predicted cost, measures and duration against the flown (JSON last line)"
 	@echo "make bench-security  default mission and 320 x 1200 swarm on Fast DDS, Cyclone DDS and Cyclone with DDS Security (JSON last line)"
 	@echo "make keystore       a DDS Security keystore for the mission's graph in keystore/ [MISSION=... ARGS='--hosts 2 --planners 2']"

@@ -1,6 +1,6 @@
 """System test of the adaptive mission through the ROS graph: a short mission whose swarm
-finds a target of opportunity, meets a pop-up threat, has UAVs shot down by a known threat
-(attrition) and loses a sub-swarm, re-tasked in flight by the router at the clock's
+searches an area, finds a target of opportunity, meets a pop-up threat, has UAVs shot down
+by a known threat (attrition) and loses a sub-swarm, re-tasked in flight by the router at the clock's
 checkpoints (plan revisions on /mission/revisions), in both clock schedules. The
 batch engine, given the bag's take-off plan, revisions and losses at their ticks, flies the
 same trajectories (every UAV, every recorded step), and the result names what was dropped."""
@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from swarm_bringup.adaptive import graph_deviation, replay
+from swarm_msgs.msg import Waypoint
 from swarm_bringup.report import Recording, read_result
 from terrain_server.scenario import build_terrain
 from terrain_server.summary import settings_from_yaml
@@ -33,6 +34,7 @@ MISSION = {
                 {"name": "guard", "x": 9500.0, "y": 3000.0, "antenna_height": 10.0, "detect_radius": 2500.0,
                  "kill_radius": 1200.0, "lethality": 0.9}],
     "events": [{"kind": "lose_subswarm", "subswarm": 1, "at_s": 200.0}],
+    "search_areas": [{"x": 7000.0, "y": 2000.0, "radius_m": 500.0}],
     "simulation": {"schedule": "warp", "duration_s": 1200.0, "formation": {"swarmHeight": 1}},
 }
 
@@ -71,6 +73,10 @@ def test_the_swarm_is_re_tasked_in_flight(flight):
     assert len(rec.revisions) >= 2, causes
     assert any("target_found" in c for c in causes) and any("subswarm_gone" in c for c in causes), causes
     assert [r.revision for r in rec.revisions] == list(range(1, len(rec.revisions) + 1))
+    assert "search" in rec.revisions[0].cause.split("+"), causes          # at the first checkpoint
+    centres = [(w.position.x, w.position.y) for r in rec.revisions[0].routes for w in r.waypoints
+               if w.target_id == Waypoint.SEARCH_AREA]
+    assert centres == [(7000.0, 2000.0)], centres                         # flown over, as no target
     assert all(0 <= r.replan_latency_s < 30.0 for r in rec.revisions)
     result = read_result(flight["bag"])
     found = [t for t in result["targets"] if t["target_id"] == 5]

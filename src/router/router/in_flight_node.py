@@ -55,14 +55,15 @@ class InFlightRouter:
         world = World(mission.targets, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m,
                       layers.threats, hidden, layers.threat_masked_agl, grid, self.clearance,
                       mission.adaptive.attrition, mission.adaptive.seed,
-                      [e for e in mission.events if e.kind != "lose_subswarm" or e.subswarm < len(plan.routes)])
+                      [e for e in mission.events if e.kind != "lose_subswarm" or e.subswarm < len(plan.routes)],
+                      mission.search_areas)
         monitor = Monitor(world, checkpoint_steps(formation), formation.simTimeInterval)
         serving = {int(r.subswarm_id): list(r.target_ids) for r in plan.routes}
         self.cell_of = lambda x, y: _cell(grid, x, y)
         self.paths = {}                # revealed threats -> TripletPaths bought from the pool
         self.inflight = InFlight(mission, monitor, serving, self._paths_for, grid.cell_size,
                                  replanning=mission.adaptive.replan, progress=node.get_logger().info,
-                                 exposure_for=self.surfaces.exposure)
+                                 exposure_for=self.surfaces.exposure, avoid_margin_m=self.surfaces.margin_m)
         self.revision_pub = node.create_publisher(MissionPlan, topics.REVISIONS, EVENT_QOS)
         self.verdict_pub = node.create_publisher(Checkpoint, topics.CHECKPOINT, EVENT_QOS)
         self.requests = []
@@ -124,8 +125,7 @@ class InFlightRouter:
             targets = self.inflight.serving.get(s, list(route.target_ids))
             if s in new:
                 r = new[s]
-                order = iter(t for t in targets if t not in self.inflight.monitor.reached
-                             or self.inflight.monitor.reached[t][0] != s)
+                order = iter(Waypoint.SEARCH_AREA if t < 0 else t for t in self.inflight.ahead(s))
                 wps = [Waypoint(position=Point(x=float(x), y=float(y), z=self._altitude(x, y)), clearance=self.clearance,
                                 target_id=next(order, Waypoint.TARGET_NONE) if over else Waypoint.TARGET_NONE)
                        for (x, y), over in zip(r.waypoints, r.fly_over)]

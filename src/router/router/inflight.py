@@ -5,7 +5,17 @@ from the sub-swarms still flying (router.replan). One rule for the batch engine
 
 Re-planning is triggered by a sub-swarm gone (no UAV of it left flying: lost, shot down, its
 host killed), a target of opportunity found, or a pop-up threat revealed (the routes that
-would cross its detect ring are re-planned even when their targets stay)."""
+would cross its detect ring are re-planned even when their targets stay).
+
+Search areas (the mission's `search_areas`: where targets of opportunity are expected) are
+flown over with what the targets leave: at the first checkpoint (cause `search`) and at every
+later re-plan, each area not yet searched is an open node of demand 0 (router.replan's
+`search`): the targets are assigned and ordered as without the areas, and each area is then
+inserted where it adds the fewest metres with the endurance the targets leave (no target is
+dropped for a search: endurance trims an area first). No search risks UAVs: an area whose
+centre lies within a known threat's kill radius and the formation's avoid margin is left out,
+and no straight leg over a known kill zone leads to or from an area. Its centre is a fly-over
+waypoint of no target."""
 import time
 from dataclasses import dataclass, field
 
@@ -21,6 +31,7 @@ from .replan import Fleet, replan, revision_of
 from .retask import DROP_UNREACHABLE, exposure_matrix
 
 REPLAN_ON = ("target_found", "threat_revealed")     # and a sub-swarm gone
+SEARCH_PRIZE = 1e-3       # a search area's value, times the least target's: trimmed for endurance before any target
 LOSS_CAUSE = {"shot_down": "threat", "lost": "scripted", "host": "host"}
 
 
@@ -37,14 +48,20 @@ class InFlight:
     exposure_for(known threat indices), if given, -> replan's `exposure`."""
 
     def __init__(self, mission, monitor, serving, paths_for, cell_size, replanning=True, progress=None,
-                 exposure_for=None):
+                 exposure_for=None, avoid_margin_m=0.0):
         self.mission = mission
         self.monitor = monitor
         self.serving = {s: list(t) for s, t in serving.items()}   # sub-swarm -> targets, in the plan in force
+        # sub-swarm -> the nodes its route in force flies over, in order: target ids, and
+        # len(targets) + a for search area a (the monitor's world holds the areas searched for)
+        self.nodes = {s: list(t) for s, t in serving.items()}
+        self.search_planned = False
+        self.areas_unreachable = set()
         self.history = [(0, {s: list(t) for s, t in serving.items()})]
         self.paths_for = paths_for
         self.exposure_for = exposure_for      # known threats -> replan's exposure(points), or None
         self.cell_size = cell_size
+        self.avoid_margin_m = avoid_margin_m  # beyond a kill radius the formation keeps clear (avoid_margin)
         self.replanning = replanning
         self.progress = progress
         self.gone = set()
@@ -70,7 +87,11 @@ class InFlight:
         self.gone |= gone
         for s in gone:
             self.serving[s] = [t for t in self.serving[s] if monitor.reached.get(t, (None,))[0] == s]
-        causes = sorted({h.kind for h in happened if h.kind in REPLAN_ON} | ({"subswarm_gone"} if gone else set()))
+        causes = {h.kind for h in happened if h.kind in REPLAN_ON} | ({"subswarm_gone"} if gone else set())
+        if self.replanning and not self.search_planned and self._open_areas():
+            causes.add("search")
+        self.search_planned = True
+        causes = sorted(causes)
         if not self.replanning or not causes:
             return Decision(lost, None, happened)
         started = time.perf_counter()
@@ -86,11 +107,18 @@ class InFlight:
                                mission.endurance_s - tick * f.simTimeInterval, cruise))
         never = {t for t, why in self.dropped.items() if why == DROP_UNREACHABLE}
         open_targets = sorted(monitor.known_targets - set(monitor.reached) - never)
+        # the nodes: the targets, then the search areas (demand 0)
+        n, areas = len(mission.targets), monitor.world.search_areas
+        nodes_xy = np.vstack([mission.targets, areas[:, :2]])
+        node_demand = np.concatenate([demand, np.zeros(len(areas), dtype=demand.dtype)])
+        node_value = np.concatenate([mission.value, np.full(len(areas), SEARCH_PRIZE * mission.value.min())])
         radius = max((turn_radius(setup, fl.subswarm, fl.cruise) for fl in fleet), default=0.0)
-        out = replan(fleet, open_targets, mission.targets, demand, mission.value, np.asarray(mission.depot, float),
-                     self.paths_for(monitor.known_threats), setup, self.cell_size, radius,
-                     self.exposure_for(monitor.known_threats) if self.exposure_for else None)
-        before, self.dropped = self.dropped, dict(out.dropped)
+        out = replan(fleet, open_targets + [n + a for a in self._open_areas()], nodes_xy, node_demand, node_value,
+                     np.asarray(mission.depot, float), self.paths_for(monitor.known_threats), setup, self.cell_size,
+                     radius, self.exposure_for(monitor.known_threats) if self.exposure_for else None,
+                     search=set(range(n, n + len(areas))))
+        self.areas_unreachable |= {t - n for t, why in out.dropped.items() if t >= n and why == DROP_UNREACHABLE}
+        before, self.dropped = self.dropped, {t: why for t, why in out.dropped.items() if t < n}
         revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
         changed = [fl.subswarm for fl in fleet if out.routes.get(fl.subswarm) != self._remaining(fl.subswarm)
                    or crosses(route_ahead(setup, fl.subswarm, tick), revealed)]
@@ -98,8 +126,9 @@ class InFlight:
             return Decision(lost, None, happened)
         # a revision with no route changed still says what is gone and dropped (the record's)
         for s in changed:
-            done = [t for t in self.serving.get(s, []) if monitor.reached.get(t, (None,))[0] == s]
-            self.serving[s] = done + out.routes[s]
+            done = [t for t in self.nodes.get(s, []) if self._done_by(t) == s]
+            self.nodes[s] = done + out.routes[s]
+            self.serving[s] = [t for t in self.nodes[s] if t < n]
         number = len(self.revisions) + 1
         revision = revision_of(number, tick, "+".join(causes), out, changed, self.gone)
         self.revisions.append(dict(number=number, tick=tick, cause=revision.cause, changed=changed,
@@ -115,7 +144,29 @@ class InFlight:
         self.lost_by[cause] = self.lost_by.get(cause, 0) + count
 
     def _remaining(self, s):
-        return [t for t in self.serving.get(s, []) if t not in self.monitor.reached]
+        return [t for t in self.nodes.get(s, []) if self._done_by(t) is None]
+
+    def _done_by(self, node):
+        """The sub-swarm that reached this node of self.nodes (a target, or searched an area), or None."""
+        n = len(self.mission.targets)
+        done = self.monitor.reached.get(node) if node < n else self.monitor.searched.get(node - n)
+        return done[0] if done else None
+
+    def _open_areas(self):
+        """The search areas neither searched yet nor found unreachable, nor where a known
+        threat can kill (a centre within its kill radius and the avoid margin: a search
+        must not cost UAVs)."""
+        w = self.monitor.world
+        killing = [w.threats[k] for k in self.monitor.known_threats]
+        return [a for a, (x, y, _) in enumerate(w.search_areas)
+                if a not in self.monitor.searched and a not in self.areas_unreachable
+                and all(np.hypot(x - t.x, y - t.y) > t.kill_radius + self.avoid_margin_m for t in killing)]
+
+    def ahead(self, s):
+        """The nodes sub-swarm s's revised route flies over from the revision's tick, in its
+        waypoints' order: target ids, and -1 for the centre of a search area."""
+        n = len(self.mission.targets)
+        return [t if t < n else -1 for t in self.nodes.get(s, []) if self._done_by(t) != s]
 
 
 def route_ahead(setup, s, tick):

@@ -38,6 +38,7 @@ class Mission:
     hidden_threats: tuple = ()       # their names that are hidden (pop-up threats)
     adaptive: "Adaptive" = None
     events: list = field(default_factory=list)    # scripted Event entries
+    search_areas: np.ndarray = None  # (k, 3) x, y, radius_m: where targets of opportunity are expected
 
     def __post_init__(self):
         n = len(self.targets)
@@ -45,6 +46,8 @@ class Mission:
         self.hidden = np.zeros(n, dtype=bool) if self.hidden is None else np.asarray(self.hidden, dtype=bool)
         if self.adaptive is None:
             self.adaptive = Adaptive()
+        self.search_areas = np.zeros((0, 3)) if self.search_areas is None else \
+            np.asarray(self.search_areas, dtype=float).reshape(-1, 3)
         if self.router is None:
             self.router = RouterSettings()
 
@@ -67,6 +70,8 @@ class Mission:
             out.append("events")
         if self.adaptive.attrition:
             out.append("adaptive.attrition")
+        if len(self.search_areas):
+            out.append("search_areas")
         return out
 
     def take_off(self):
@@ -79,7 +84,7 @@ class Mission:
             raise MissionError(f"mission {self.name}: time_on_target: a timed target is hidden")
         keep = {int(t): k for k, t in enumerate(ids)}
         return replace(self, targets=self.targets[ids], demand=np.concatenate([[0], self.demand[1:][ids]]),
-                       value=self.value[ids], hidden=self.hidden[ids], events=[],
+                       value=self.value[ids], hidden=self.hidden[ids], events=[], search_areas=None,
                        tot_targets=tuple(keep[t] for t in self.tot_targets)), ids
 
     @property
@@ -250,10 +255,25 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     threats, hidden_threats = _threats(doc.get("threats"), where)
     adaptive = _adaptive(doc.get("adaptive"), where)
     events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
+    areas = []
+    for i, a in enumerate(_list(doc.get("search_areas"), "search_areas", where)):
+        if not isinstance(a, dict):
+            raise MissionError(f"{where}: search_areas[{i}]: expected a mapping of x, y or lat, lon and radius_m")
+        a = dict(a)
+        label = a.pop(SOURCE_KEY, f"search_areas[{i}]")
+        unknown = set(a) - set(POSITION_KEYS) - {"radius_m"}
+        if unknown:
+            raise MissionError(f"{where}: {label}.{sorted(unknown)[0]}: unknown field (known: x, y or lat, lon; radius_m)")
+        r = _num(a.get("radius_m", 0.0), f"{where}: {label}.radius_m")
+        # searched by passing its centre within sensor_range_m - radius_m: the whole area is then sensed
+        if not 0 <= r < adaptive.sensor_range_m:
+            raise MissionError(f"{where}: {label}.radius_m: expected metres in [0, adaptive.sensor_range_m "
+                               f"{adaptive.sensor_range_m:g}), got {r:g} (a wider area is several areas)")
+        areas.append((*position(a, label), r))
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
                    weights, RouterSettings(**router), float(radius), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
-                   hidden_threats, adaptive, events)
+                   hidden_threats, adaptive, events, np.array(areas, dtype=float).reshape(-1, 3))
 
 
 def mission_threats(mission: Mission, grid, terrain_threats) -> list:

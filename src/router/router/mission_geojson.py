@@ -3,15 +3,17 @@ draws it: each feature a Point whose `properties.role` says what it is,
   depot   where every sub-swarm starts and returns (exactly one),
   target  (the default role) with demand, value, hidden as in a YAML mission,
   threat  with name, antenna_height, detect_radius, kill_radius, lethality, hidden;
+  search_area  with radius_m (where targets of opportunity are expected);
 and the rest of the mission (name, vehicles, subswarm_uavs, weights, router, simulation,
 adaptive, ...) in the collection's own top-level `properties`, keyed as in a YAML mission.
 It becomes the same mapping a YAML mission is, with lat/lon positions."""
 import math
 
 SOURCE_KEY = "_source"        # where an entry came from, for errors (popped by the loader)
-ROLES = ("depot", "target", "threat")
+ROLES = ("depot", "target", "threat", "search_area")
 TARGET_FIELDS = ("demand", "value", "hidden")
 THREAT_FIELDS = ("name", "antenna_height", "detect_radius", "kill_radius", "lethality", "hidden")
+SEARCH_AREA_FIELDS = ("radius_m",)
 
 
 class GeoJsonMissionError(ValueError):
@@ -47,11 +49,11 @@ def _convert(doc, where):
     settings = doc.get("properties") or {}
     if not isinstance(settings, dict):
         raise GeoJsonMissionError(f"{where}: properties: expected the mission's settings as a mapping")
-    for key in ("depot", "targets", "threats"):
+    for key in ("depot", "targets", "threats", "search_areas"):
         if key in settings:
             raise GeoJsonMissionError(f"{where}: properties.{key}: give it as features (role {key.rstrip('s')})")
     out = dict(settings)
-    depots, targets, threats = [], [], []
+    depots, targets, threats, areas = [], [], [], []
     for k, feature in enumerate(doc["features"]):
         label = f"{where}: features[{k}]"
         if not isinstance(feature, dict) or feature.get("type") != "Feature":
@@ -68,7 +70,8 @@ def _convert(doc, where):
         entry = {"lat": lat, "lon": lon}
         # the loader's errors name the feature (its `where` carries the mission file already)
         source = label[len(where) + 2:]
-        allowed = {"depot": (), "target": TARGET_FIELDS, "threat": THREAT_FIELDS}[role]
+        allowed = {"depot": (), "target": TARGET_FIELDS, "threat": THREAT_FIELDS,
+                   "search_area": SEARCH_AREA_FIELDS}[role]
         for key, value in props.items():
             if key == "role" or (key == "name" and role != "threat"):
                 continue
@@ -80,6 +83,8 @@ def _convert(doc, where):
             depots.append(dict(entry, **{SOURCE_KEY: source}))
         elif role == "target":
             targets.append(dict(entry, **{SOURCE_KEY: source}))
+        elif role == "search_area":
+            areas.append(dict(entry, **{SOURCE_KEY: source}))
         else:
             threats.append(entry)
     if len(depots) != 1:
@@ -87,4 +92,6 @@ def _convert(doc, where):
     out["depot"], out["targets"] = depots[0], targets
     if threats:
         out["threats"] = threats
+    if areas:
+        out["search_areas"] = areas
     return out

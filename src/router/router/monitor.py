@@ -8,6 +8,9 @@ batch engine and the graph, in either schedule, judge the same events at the sam
   still flying, passes within the mission's target radius (the centre flies over it);
 - target found: a hidden target is found when such a reference passes within
   `adaptive.sensor_range_m` of it;
+- area searched: a search area (the mission's `search_areas`) is searched when such a
+  reference passes within sensor_range_m - its radius of its centre (every point of it
+  then within sensor range);
 - threat revealed: a hidden threat reveals itself when a reference passes inside its detect
   radius over a cell it sees at the layers' clearance (the flight level the plan's risk is
   measured at, as router.flown measures a flown track);
@@ -43,16 +46,18 @@ class World:
     attrition: bool = False
     seed: int = 1
     events: list = field(default_factory=list)   # router.mission.Event
+    search_areas: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))   # (k, 3) x, y, radius_m
 
 
 @dataclass
 class Happened:
     tick: int
-    kind: str                      # reached, target_found, threat_revealed, shot_down, lost
+    kind: str                      # reached, target_found, area_searched, threat_revealed, shot_down, lost
     subswarm: int = -1
     target: int = -1
     threat: int = -1
     uavs: tuple = ()
+    area: int = -1
 
 
 class Monitor:
@@ -63,6 +68,7 @@ class Monitor:
         self.known_targets = set(np.flatnonzero(~world.hidden_targets).tolist())
         self.known_threats = set(np.flatnonzero(~world.hidden_threats).tolist())
         self.reached = {}              # target -> (sub-swarm, tick)
+        self.searched = {}             # search area -> (sub-swarm, tick)
         self.fired = set()             # scripted events already fired (index)
         self.log = []                  # every Happened, in order
 
@@ -84,6 +90,10 @@ class Monitor:
                 if _nearest(xy, w.targets_xy[t]) <= w.sensor_range_m:
                     self.known_targets.add(t)
                     happened.append(Happened(tick, "target_found", s, target=t))
+            for a, (x, y, radius) in enumerate(w.search_areas):
+                if a not in self.searched and _nearest(xy, (x, y)) <= w.sensor_range_m - radius:
+                    self.searched[a] = (s, tick)
+                    happened.append(Happened(tick, "area_searched", s, area=a))
             for k in sorted(set(range(len(w.threats))) - self.known_threats):
                 if self._sees(k, xy, w.altitude_agl, w.threats[k].detect_radius).any():
                     self.known_threats.add(k)

@@ -23,7 +23,7 @@ from uav_agent.revision import Revision, RouteRevision
 from uav_agent.swarm import subswarm_body
 
 from .plan import goal_seed
-from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_UNREACHABLE, Vehicle, assign, node_matrix
+from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_UNREACHABLE, INF, Vehicle, assign, node_matrix
 
 BACK_CELLS = (1.5, 3.0, 6.0)   # a pose's back point lies this many cells behind it (more when the turn needs room)
 ROUTE_STRETCH = 1.25      # estimate: a planned route flies this much more than its straight legs
@@ -171,27 +171,41 @@ class Replanned:
 
 
 def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, cell_size, turn_radius,
-           exposure=None):
+           exposure=None, search=()):
     """Assign the open targets (ids) to the fleet (list of Fleet), plan each route, and trim
     every route whose flown reference outlasts its endurance (its least valuable target
     dropped, then planned again). setup: the uav_agent SwarmSetup flown (formation, layout);
     exposure(points) -> (k, k) metres of each straight leg in a known kill zone, weighed
-    EXPOSURE_WEIGHT times in the assignment's estimate."""
+    EXPOSURE_WEIGHT times in the assignment's estimate; search: ids of search nodes (demand
+    0), inserted into the routes only after the targets are assigned (search_insertions) and
+    reached by no straight leg over a known kill zone (a search must not cost UAVs): which
+    sub-swarm serves which target, in which order, is the same with or without them."""
     open_targets = list(open_targets)
     out = Replanned()
     if not fleet:
         out.dropped = {t: DROP_NO_FLEET for t in open_targets}
         return out
     length = node_matrix(depot, [f.start for f in fleet], targets_xy[open_targets], turn_radius)
+    searching = np.array([t in search for t in open_targets], dtype=bool)
     if exposure is not None:
         nodes = np.vstack([np.asarray(depot, float).reshape(1, 2), [f.start[:2] for f in fleet],
                            np.asarray(targets_xy, float)[open_targets].reshape(-1, 2)])
-        length = length + EXPOSURE_WEIGHT * exposure(nodes)
+        exposed = exposure(nodes)
+        length = length + EXPOSURE_WEIGHT * exposed
+        unsafe = np.concatenate([np.zeros(1 + len(fleet), dtype=bool), searching])[:, None] & (exposed > 0)
+        length[unsafe | unsafe.T] = INF
     vehicles = [Vehicle(f.subswarm, f.capacity, f.endurance_s * f.cruise / ROUTE_STRETCH, f.must_return) for f in fleet]
-    chosen = assign(length, vehicles, demand[open_targets], value[open_targets])
-    out.dropped = {open_targets[t]: why for t, why in chosen.dropped.items()}
+    first = 1 + len(fleet)
+    goals, areas = np.flatnonzero(~searching), np.flatnonzero(searching)     # positions in open_targets
+    keep = np.concatenate([np.arange(first), first + goals])
+    ids = np.asarray(open_targets, dtype=np.int64)
+    chosen = assign(length[np.ix_(keep, keep)], vehicles, demand[ids[goals]], value[ids[goals]])
+    out.dropped = {open_targets[goals[t]]: why for t, why in chosen.dropped.items()}
+    routes = {s: [int(goals[t]) for t in r] for s, r in chosen.routes.items()}
+    if len(areas):
+        routes = search_insertions(length, vehicles, routes, areas, first)
     for f in fleet:
-        order = [open_targets[t] for t in chosen.routes.get(f.subswarm, [])]
+        order = [open_targets[t] for t in routes.get(f.subswarm, [])]
         at_depot = not math.isfinite(f.start[2])
         while order or not at_depot:                 # at the depot with nothing to serve: stays on the ground
             xy, over, unreachable = plan_route(f, targets_xy, order, depot, paths, cell_size)
@@ -208,6 +222,38 @@ def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, 
             order.remove(least)
     out.value = float(sum(value[t] for r in out.routes.values() for t in r))
     return out
+
+
+def search_insertions(length, vehicles, routes, areas, first):
+    """The routes (vehicle -> node positions, rows of `length` less `first`) with the search
+    nodes `areas` inserted, greedily, each where it adds the fewest estimated metres to a
+    route whose estimate stays within its vehicle's endurance; the targets keep their routes
+    and their order. Areas no route can take (every leg to them INF: unsafe) are left out."""
+    out = {v.subswarm: list(routes.get(v.subswarm, [])) for v in vehicles}
+    left = list(areas)
+
+    def path(i, v):
+        return [1 + i] + [first + t for t in out[v.subswarm]] + ([0] if v.must_return else [])
+
+    def cost(nodes):
+        return float(sum(length[a, b] for a, b in zip(nodes, nodes[1:])))
+    while left:
+        best = None
+        for i, v in enumerate(vehicles):
+            nodes = path(i, v)
+            base = cost(nodes)
+            for a in left:
+                for k in range(1, len(nodes) + (0 if v.must_return else 1)):
+                    trial = nodes[:k] + [first + a] + nodes[k:]
+                    c = cost(trial)
+                    if c <= v.endurance_m and c < INF / 2 and (best is None or c - base < best[0]):
+                        best = (c - base, v.subswarm, k - 1, a)
+        if best is None:
+            break
+        _, s, k, a = best
+        out[s].insert(k, int(a))
+        left.remove(a)
+    return {s: r for s, r in out.items() if r}
 
 
 def route_reference(setup, fleet: Fleet, xy, over):

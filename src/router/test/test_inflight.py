@@ -1,5 +1,5 @@
 """The router in flight (router.inflight) without ROS: a checkpoint's losses and the plan
-revision they call for, re-planning switched off, the layers a plan has per set of known
+revision they call for, search areas flown over with what the targets leave, re-planning switched off, the layers a plan has per set of known
 threats (a pop-up threat's ring avoided), and the formation's avoid margin."""
 import math
 from types import SimpleNamespace
@@ -37,13 +37,14 @@ def paths():
     return TripletPaths.in_process(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=8), 3)
 
 
-def inflight(setup, paths, replanning=True):
+def inflight(setup, paths, replanning=True, search_areas=np.zeros((0, 3)), endurance_s=math.inf,
+             serving=((0, [0]), (1, [1]))):
     mission = SimpleNamespace(targets=TARGETS, demand=np.array([0, 1, 1, 1]), value=np.array([1.0, 1.0, 2.0]),
-                              capacity=3, endurance_s=math.inf, depot=DEPOT)
+                              capacity=3, endurance_s=endurance_s, depot=DEPOT)
     world = World(TARGETS, np.zeros(3, dtype=bool), 150.0, 500.0, [], np.zeros(0, dtype=bool),
-                  np.zeros((0, GRID.rows, GRID.cols), np.float32), GRID, 60.0)
+                  np.zeros((0, GRID.rows, GRID.cols), np.float32), GRID, 60.0, search_areas=search_areas)
     monitor = Monitor(world, checkpoint_steps(setup.formation), setup.formation.simTimeInterval)
-    return InFlight(mission, monitor, {0: [0], 1: [1]}, lambda known: paths.paths, GRID.cell_size,
+    return InFlight(mission, monitor, dict(serving), lambda known: paths.paths, GRID.cell_size,
                     replanning=replanning)
 
 
@@ -57,6 +58,37 @@ def test_a_subswarm_gone_is_re_planned_over_the_one_still_flying(setup, paths):
     assert revision.gone == (1,) and [r.subswarm for r in revision.routes] == [0]
     assert set(router.serving[0]) >= {1, 2} and router.lost_by == {"host": 4}    # the survivor takes the rest
     assert router.decide(tick + checkpoint_steps(setup.formation), flying, setup).revision is None   # nothing new
+
+
+def test_search_areas_are_flown_over_from_the_first_checkpoint_with_what_the_targets_leave(setup, paths):
+    area = np.array([[-3000.0, 1000.0, 200.0]])
+    period = checkpoint_steps(setup.formation)
+    flying = np.ones(setup.num_uavs, dtype=bool)
+    assert inflight(setup, paths).decide(period, flying, setup).revision is None     # no areas: nothing to do
+    router = inflight(setup, paths, search_areas=area)
+    revision = router.decide(period, flying, setup).revision
+    assert revision is not None and revision.cause == "search"
+    searching = [s for s in (0, 1) if -1 in router.ahead(s)]
+    assert len(searching) == 1                           # one sub-swarm flies over the area's centre
+    s = searching[0]
+    assert sorted(t for r in router.serving.values() for t in r) == [0, 1, 2]   # every target still served
+    route = next(r for r in revision.routes if r.subswarm == s)
+    over = route.waypoints[route.fly_over]
+    assert np.min(np.hypot(*(over - area[0, :2]).T)) < 1e-6                 # its centre, exactly
+    assert len(over) == len(router.ahead(s)) and router.serving[s] == [t for t in router.ahead(s) if t >= 0]
+    assert router.decide(2 * period, flying, setup).revision is None            # searched for once, not again
+
+
+def test_a_search_area_never_displaces_a_target(setup, paths):
+    # endurance for the targets only: a far area is left out, the targets kept
+    far = np.array([[-4500.0, -4500.0, 200.0]])
+    period = checkpoint_steps(setup.formation)
+    flying = np.ones(setup.num_uavs, dtype=bool)
+    router = inflight(setup, paths, search_areas=far, endurance_s=600.0, serving=((0, [0, 2]), (1, [1])))
+    decision = router.decide(period, flying, setup)
+    assert sorted(t for r in router.serving.values() for t in r) == [0, 1, 2] and router.dropped == {}
+    assert all(-1 not in router.ahead(s) for s in (0, 1))
+    assert decision.revision is None or decision.revision.cause == "search"
 
 
 def test_without_re_planning_the_losses_are_counted_and_the_plan_stays(setup, paths):

@@ -52,6 +52,12 @@ def test_the_default_mission_loads():
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nrouter: {triplets: swarm}"),
      "router.triplets: expected one of formation, single_vehicle, got 'swarm'"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nrouter: {speed: 3}"), "router.speed: unknown setting"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: [{x: 1.0, y: 2.0, radius_m: 2000}]"),
+     r"search_areas\[0\].radius_m: expected metres in \[0, adaptive.sensor_range_m 2000\), got 2000"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: [{x: 1.0, y: 2.0, size: 3}]"),
+     r"search_areas\[0\].size: unknown field"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: [{x: 1.0}]"), r"search_areas\[0\]"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: {x: 1.0, y: 2.0}"), "search_areas: expected a list"),
 ])
 def test_bad_missions_name_the_field(tmp_path, change, message):
     path = tmp_path / "m.yaml"
@@ -109,6 +115,19 @@ def test_an_adaptive_mission_loads(tmp_path):
     assert m.adaptive.attrition and m.adaptive.sensor_range_m == 900.0 and m.adaptive.replan
     assert [e.kind for e in m.events] == ["lose_subswarm", "lose_uavs"] and m.events[1].uavs == (1, 3)
     assert m.hidden_threats == ("popup",) and m.threats[0]["hidden"] is True
+    assert m.search_areas.shape == (0, 3) and "search_areas" not in m.in_flight_features()
+
+
+def test_search_areas_load_and_are_not_part_of_the_take_off_mission(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD.replace("demand: 1}", "demand: 1}\n  - {x: 3000.0, y: 0.0, hidden: true}")
+                    + "adaptive: {sensor_range_m: 900}\n"
+                    + "search_areas: [{x: 2800.0, y: 100.0, radius_m: 500}, {x: -50.0, y: 40.0}]\n")
+    m = load_mission(path)
+    assert m.search_areas.tolist() == [[2800.0, 100.0, 500.0], [-50.0, 40.0, 0.0]]
+    assert "search_areas" in m.in_flight_features()
+    visible, _ = m.take_off()
+    assert visible.search_areas.shape == (0, 3)
 
 
 def test_weights_the_mission_leaves_out_take_the_one_default_in_the_node_and_offline(tmp_path):

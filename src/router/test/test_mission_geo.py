@@ -62,6 +62,21 @@ def geojson_of(doc):
     return {"type": "FeatureCollection", "properties": settings, "features": features}
 
 
+def search_area(near, **props):
+    """A search area feature where the feature `near` is."""
+    return {"type": "Feature", "properties": dict(role="search_area", **props), "geometry": near["geometry"]}
+
+
+def test_a_geojson_search_area_is_placed_like_a_target(tmp_path):
+    doc = geojson_of(yaml.safe_load(NEVADA.read_text()))
+    doc["features"].append(search_area(doc["features"][1], radius_m=800.0))
+    path = tmp_path / "search.geojson"
+    path.write_text(json.dumps(doc))
+    m = load_mission(path, GRID)
+    assert m.search_areas.shape == (1, 3) and m.search_areas[0, 2] == 800.0
+    assert np.allclose(m.search_areas[0, :2], m.targets[0])
+
+
 def test_a_geojson_mission_is_the_same_mission(tmp_path):
     doc = yaml.safe_load(NEVADA.read_text())
     path = tmp_path / "nevada.geojson"
@@ -85,6 +100,8 @@ def test_a_geojson_mission_is_the_same_mission(tmp_path):
     (lambda g: g["features"][1]["properties"].update(colour="red"), r"features\[1\]: properties.colour: not a field"),
     (lambda g: g["features"].pop(0), "exactly one feature with properties.role depot, got 0"),
     (lambda g: g.update(type="Feature"), "must be a FeatureCollection"),
+    (lambda g: g["features"].append(search_area(g["features"][1], radius_m=5e4)),
+     r"features\[\d+\].radius_m: expected metres in \[0, adaptive.sensor_range_m"),
 ])
 def test_a_bad_geojson_mission_names_the_feature(tmp_path, edit, message):
     doc = geojson_of(yaml.safe_load(NEVADA.read_text()))

@@ -61,6 +61,15 @@ def test_reached_and_found_at_the_checkpoint_after_the_pass(setup):
     assert monitor.known_targets == {0, 1}
 
 
+def test_a_search_area_is_searched_when_a_reference_passes_within_sensor_range_less_its_radius(setup):
+    # ROUTE passes (0, 6000) and (3000, 6000): the first area's centre is 300 m off the leg,
+    # within 500 - 150 m; the second's 300 m too, but its radius leaves only 100 m
+    areas = np.array([[1500.0, 6300.0, 150.0], [-300.0, 2000.0, 400.0]])
+    monitor = Monitor(world(search_areas=areas), checkpoint_steps(setup.formation), setup.formation.simTimeInterval)
+    searched = [h for h in run(monitor, setup, 800.0) if h.kind == "area_searched"]
+    assert [(h.area, h.subswarm) for h in searched] == [(0, 0)] and list(monitor.searched) == [0]
+
+
 def test_a_lost_subswarm_senses_nothing(setup):
     monitor = Monitor(world(), checkpoint_steps(setup.formation), setup.formation.simTimeInterval)
     flying = setup.layout.subswarm != 0

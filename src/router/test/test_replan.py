@@ -71,3 +71,24 @@ def test_endurance_drops_the_least_valuable_target_first(paths, setup):
     assert flight_s(setup, Fleet(0, start, 3, math.inf, 30.0), *short.flown[0]) <= 0.8 * full
     revision = revision_of(4, 600, "test", short, [0], gone=[1])
     assert revision.tick == 600 and [r.subswarm for r in revision.routes] == [0] and revision.gone == (1,)
+
+
+def test_search_nodes_follow_the_targets_plan_and_keep_off_kill_zones(paths, setup):
+    # nodes 3 to 5 are search areas (demand 0): the targets' plan is the one without them,
+    # the areas inserted into it; node 5's every leg crosses a kill zone
+    nodes = np.vstack([TARGETS, [[6000.0, 9000.0], [15000.0, 6000.0], [20000.0, 20000.0]]])
+    demand, value = np.array([1, 1, 1, 0, 0, 0]), np.array([1.0, 2.0, 1.0, 1e-3, 1e-3, 1e-3])
+    fleet = [Fleet(0, (9000.0, 6000.0, math.radians(90.0)), 2, math.inf, 30.0),
+             Fleet(1, (7000.0, 8000.0, math.radians(180.0)), 2, math.inf, 30.0)]
+
+    def exposure(points):           # metres over a kill zone: every leg to or from (20 km, 20 km)
+        far = np.hypot(points[:, 0] - 20000.0, points[:, 1] - 20000.0) < 1.0
+        return 1000.0 * (far[:, None] | far[None, :]) * ~np.eye(len(points), dtype=bool)
+    plain = replan(fleet, [0, 1, 2], nodes, demand, value, DEPOT, paths.paths, setup, CELL, 400.0, exposure)
+    got = replan(fleet, [0, 1, 2, 3, 4, 5], nodes, demand, value, DEPOT, paths.paths, setup, CELL, 400.0, exposure,
+                 search={3, 4, 5})
+    for s in (0, 1):
+        targets = [t for t in got.routes.get(s, []) if t < 3]
+        assert targets == plain.routes.get(s, [])                     # the same targets, same order
+    assert sorted(t for r in got.routes.values() for t in r if t >= 3) == [3, 4]
+    assert got.dropped == plain.dropped

@@ -4,7 +4,8 @@ mission served. Three policies fly the same mission and the same events:
 
 - `adaptive`: the take-off plan (the router's GVR on triplet costs, the targets and threats
   known at take-off), re-planned in flight whenever a sub-swarm is gone, a target of
-  opportunity is found or a pop-up threat reveals itself;
+  opportunity is found or a pop-up threat reveals itself, and at the first checkpoint when
+  the mission has search areas (router.inflight);
 - `frozen`: the same take-off plan, never revised (the behaviour before plan revisions);
 - `clairvoyant`: the upper reference: a plan made before take-off with every event that can be
   known known (hidden targets and threats, which sub-swarm is lost when), re-planned in flight
@@ -134,7 +135,9 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     period = checkpoint_steps(f)
     world = World(xy, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m, layers.threats,
                   inputs.hidden_threats, layers.threat_masked_agl, grid, layers.params.clearance,
-                  mission.adaptive.attrition, mission.adaptive.seed, _flown_events(mission, flown_ids, setup))
+                  mission.adaptive.attrition, mission.adaptive.seed, _flown_events(mission, flown_ids, setup),
+                  # the clairvoyant knows every target: nothing to search for
+                  mission.search_areas[:0] if everything else mission.search_areas)
     monitor = Monitor(world, period, dt)
     if everything:
         monitor.known_targets = set(range(len(xy)))
@@ -142,7 +145,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     say = (lambda text: progress(f"{policy}: {text}")) if progress else None
     inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
                         replanning=policy != "frozen" and mission.adaptive.replan, progress=say,
-                        exposure_for=surface_of.exposure)
+                        exposure_for=surface_of.exposure, avoid_margin_m=surface_of.margin_m)
 
     def checkpoint(tick, states, flying, now_setup):
         decision = inflight.decide(tick, flying, now_setup)

@@ -28,7 +28,8 @@ def routes_of(plan, revision=0, in_force_tick=0, only=None) -> list:
         if only is not None and int(r.subswarm_id) not in only:
             continue
         points = np.array([(w.position.x, w.position.y, w.position.z) for w in r.waypoints], float).reshape(-1, 3)
-        target_at = [int(w.target_id) if w.target_id != Waypoint.TARGET_NONE else -1 for w in r.waypoints]
+        target_at = [-1 if w.target_id in (Waypoint.TARGET_NONE, Waypoint.SEARCH_AREA) else int(w.target_id)
+                     for w in r.waypoints]
         out.append(ExportRoute(int(r.subswarm_id), int(r.num_uavs), points, target_at, revision, in_force_tick,
                                float(r.cost), float(r.risk), float(r.length_m)))
     return out

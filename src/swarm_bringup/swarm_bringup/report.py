@@ -190,6 +190,8 @@ def _plot_terrain(ax, rec):
 
 def _plot_map(rec, path):
     import matplotlib.pyplot as plt
+
+    from swarm_msgs.msg import Waypoint
     fig, ax = plt.subplots(figsize=(8, 8))
     arrived = {t["target_id"]: t for t in (rec.result or {}).get("targets", [])}
     _plot_terrain(ax, rec)
@@ -210,6 +212,12 @@ def _plot_map(rec, path):
                             bbox=dict(boxstyle="round,pad=0.15", fc="white", alpha=0.7, lw=0))
         ax.scatter([rec.plan.depot.x], [rec.plan.depot.y], marker="s", s=80, color="white",
                    edgecolor="k", zorder=5)
+    searched = {(w.position.x, w.position.y) for r in rec.revisions for route in r.routes for w in route.waypoints
+                if w.target_id == Waypoint.SEARCH_AREA}
+    if searched:
+        c = np.array(sorted(searched))
+        ax.scatter(c[:, 0], c[:, 1], marker="o", s=90, facecolor="none", edgecolor="k", zorder=5,
+                   label="search area centre (a revision's)")
     if rec.num_uavs:
         for u in range(0, rec.num_uavs, max(1, rec.num_uavs // 20)):
             ax.plot(rec.position[:, u, 0], rec.position[:, u, 1], color=colours[rec.subswarm[u] % 10],
