@@ -14,8 +14,8 @@ import pytest
 import yaml
 
 from swarm_bringup.adaptive import graph_deviation, replay
-from swarm_msgs.msg import Waypoint
 from swarm_bringup.report import Recording, read_result
+from swarm_msgs.msg import Waypoint
 from terrain_server.scenario import build_terrain
 from terrain_server.summary import settings_from_yaml
 

@@ -1,6 +1,7 @@
 """The router in flight (router.inflight) without ROS: a checkpoint's losses and the plan
-revision they call for, search areas flown over with what the targets leave, re-planning switched off, the layers a plan has per set of known
-threats (a pop-up threat's ring avoided), and the formation's avoid margin."""
+revision they call for, search areas flown over with what the targets leave, re-planning
+switched off, the layers a plan has per set of known threats (a pop-up threat's ring
+avoided), and the formation's avoid margin."""
 import math
 from types import SimpleNamespace
 
@@ -37,7 +38,10 @@ def paths():
     return TripletPaths.in_process(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=8), 3)
 
 
-def inflight(setup, paths, replanning=True, search_areas=np.zeros((0, 3)), endurance_s=math.inf,
+NO_AREAS = np.zeros((0, 3))
+
+
+def inflight(setup, paths, replanning=True, search_areas=NO_AREAS, endurance_s=math.inf,
              serving=((0, [0]), (1, [1]))):
     mission = SimpleNamespace(targets=TARGETS, demand=np.array([0, 1, 1, 1]), value=np.array([1.0, 1.0, 2.0]),
                               capacity=3, endurance_s=endurance_s, depot=DEPOT)
