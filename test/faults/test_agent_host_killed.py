@@ -20,8 +20,8 @@ KILL_AT_TICK = 40            # 20 s of sim time: after the split, long before th
 
 
 class TickWatch:
-    """Follows /swarm/tick from before the clock starts (a simulation may now run its 400 s
-    in about a second: a watcher started after the start would miss it)."""
+    """Follows /swarm/tick from before the clock ticks (a simulation may now run its 400 s
+    in a few seconds: a watcher matched after the start would miss it)."""
 
     def __init__(self, env):
         import rclpy
@@ -42,6 +42,14 @@ class TickWatch:
             self.rclpy.spin_once(self.node, timeout_sec=0.005)
         return bool(self.seen) and self.seen[-1] >= tick
 
+    def wait_for_clock(self, timeout):
+        """Whether the clock's /swarm/tick publisher was discovered within `timeout` wall s
+        (then no tick it sends is missed: start the agents, which it waits for, after)."""
+        deadline = time.monotonic() + timeout
+        while self.node.count_publishers("/swarm/tick") == 0 and time.monotonic() < deadline:
+            self.rclpy.spin_once(self.node, timeout_sec=0.05)
+        return self.node.count_publishers("/swarm/tick") > 0
+
     def close(self):
         self.node.destroy_node()
         self.rclpy.try_shutdown()
@@ -59,15 +67,18 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=lost"], env=env,
         log_path=str(tmp_path / "recorder.log"))
     assert recorder.wait_for_log("recording to", 30.0)
-    hosts = [NodeProcess("uav_agent", "agent_host", common + [
-        "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
-        "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
-        env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
     watch = TickWatch(probe_env)
     clock = NodeProcess("sim_clock", "sim_clock", common + [
         "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
         "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))
+    hosts = []
     try:
+        # the watcher must see the clock before the agents exist: the run is over in seconds
+        assert watch.wait_for_clock(60.0), clock.log_text()[-2000:]
+        hosts += [NodeProcess("uav_agent", "agent_host", common + [
+            "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
+            "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
+            env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
         # inject on the simulation's own progress (a tick), never after a wall-clock sleep
         assert watch.wait_for(KILL_AT_TICK, 180.0), clock.log_text()[-2000:]
         killed_at = time.monotonic()
