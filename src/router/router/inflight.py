@@ -51,7 +51,6 @@ class InFlight:
                  exposure_for=None, avoid_margin_m=0.0):
         self.mission = mission
         self.monitor = monitor
-        self.serving = {s: list(t) for s, t in serving.items()}   # sub-swarm -> targets, in the plan in force
         # sub-swarm -> the nodes its route in force flies over, in order: target ids, and
         # len(targets) + a for search area a (the monitor's world holds the areas searched for)
         self.nodes = {s: list(t) for s, t in serving.items()}
@@ -86,7 +85,7 @@ class InFlight:
         gone = {s for s in self.serving if s not in self.gone and not np.any(still & (setup.layout.subswarm == s))}
         self.gone |= gone
         for s in gone:
-            self.serving[s] = [t for t in self.serving[s] if monitor.reached.get(t, (None,))[0] == s]
+            self.nodes[s] = [t for t in self.nodes[s] if self._done_by(t) == s]
         causes = {h.kind for h in happened if h.kind in REPLAN_ON} | ({"subswarm_gone"} if gone else set())
         if self.replanning and not self.search_planned and self._open_areas():
             causes.add("search")
@@ -128,7 +127,6 @@ class InFlight:
         for s in changed:
             done = [t for t in self.nodes.get(s, []) if self._done_by(t) == s]
             self.nodes[s] = done + out.routes[s]
-            self.serving[s] = [t for t in self.nodes[s] if t < n]
         number = len(self.revisions) + 1
         revision = revision_of(number, tick, "+".join(causes), out, changed, self.gone)
         self.revisions.append(dict(number=number, tick=tick, cause=revision.cause, changed=changed,
@@ -139,6 +137,12 @@ class InFlight:
             self.progress(f"revision {number} at {tick * f.simTimeInterval:.0f} s ({revision.cause}): sub-swarms "
                           f"{changed} re-planned, dropped {self.dropped or 'none'}")
         return Decision(lost, revision, happened)
+
+    @property
+    def serving(self):
+        """sub-swarm -> the targets it serves in the plan in force (its nodes less the areas)."""
+        n = len(self.mission.targets)
+        return {s: [t for t in nodes if t < n] for s, nodes in self.nodes.items()}
 
     def _count(self, cause, count):
         self.lost_by[cause] = self.lost_by.get(cause, 0) + count
@@ -157,10 +161,12 @@ class InFlight:
         threat can kill (a centre within its kill radius and the avoid margin: a search
         must not cost UAVs)."""
         w = self.monitor.world
-        killing = [w.threats[k] for k in self.monitor.known_threats]
-        return [a for a, (x, y, _) in enumerate(w.search_areas)
-                if a not in self.monitor.searched and a not in self.areas_unreachable
-                and all(np.hypot(x - t.x, y - t.y) > t.kill_radius + self.avoid_margin_m for t in killing)]
+        centres = w.search_areas[:, :2]
+        safe = np.ones(len(centres), dtype=bool)
+        for k in self.monitor.known_threats:
+            safe &= ~in_kill_reach(w.threats[k], centres, self.avoid_margin_m)
+        return [a for a in np.flatnonzero(safe).tolist()
+                if a not in self.monitor.searched and a not in self.areas_unreachable]
 
     def ahead(self, s):
         """The nodes sub-swarm s's revised route flies over from the revision's tick, in its
@@ -197,6 +203,13 @@ def mission_layout(formation, subswarm_uavs, depot):
     the routes are placeholders): what each sub-swarm's formation looks like."""
     route = [tuple(depot), (depot[0] + 1000.0, depot[1])]
     return build_swarm(formation, [route] * len(subswarm_uavs), None, list(subswarm_uavs))
+
+
+def in_kill_reach(threat, xy, margin_m):
+    """(len(xy),) bool: points (k, 2) within the threat's kill radius plus margin_m (the
+    formation's avoid margin: a sub-swarm over such a point has a slot in the kill ring)."""
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    return np.hypot(xy[:, 0] - threat.x, xy[:, 1] - threat.y) <= threat.kill_radius + margin_m
 
 
 def avoid_margin(layout_setup, cell_size):

@@ -255,25 +255,11 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     threats, hidden_threats = _threats(doc.get("threats"), where)
     adaptive = _adaptive(doc.get("adaptive"), where)
     events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
-    areas = []
-    for i, a in enumerate(_list(doc.get("search_areas"), "search_areas", where)):
-        if not isinstance(a, dict):
-            raise MissionError(f"{where}: search_areas[{i}]: expected a mapping of x, y or lat, lon and radius_m")
-        a = dict(a)
-        label = a.pop(SOURCE_KEY, f"search_areas[{i}]")
-        unknown = set(a) - set(POSITION_KEYS) - {"radius_m"}
-        if unknown:
-            raise MissionError(f"{where}: {label}.{sorted(unknown)[0]}: unknown field (known: x, y or lat, lon; radius_m)")
-        r = _num(a.get("radius_m", 0.0), f"{where}: {label}.radius_m")
-        # searched by passing its centre within sensor_range_m - radius_m: the whole area is then sensed
-        if not 0 <= r < adaptive.sensor_range_m:
-            raise MissionError(f"{where}: {label}.radius_m: expected metres in [0, adaptive.sensor_range_m "
-                               f"{adaptive.sensor_range_m:g}), got {r:g} (a wider area is several areas)")
-        areas.append((*position(a, label), r))
+    areas = _search_areas(doc.get("search_areas"), adaptive.sensor_range_m, position, where)
     return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
                    weights, RouterSettings(**router), float(radius), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
-                   hidden_threats, adaptive, events, np.array(areas, dtype=float).reshape(-1, 3))
+                   hidden_threats, adaptive, events, areas)
 
 
 def mission_threats(mission: Mission, grid, terrain_threats) -> list:
@@ -335,6 +321,27 @@ def _threats(section, where):
             hidden.append(str(entry["name"]))
         entries.append(entry)
     return entries, tuple(hidden)
+
+
+def _search_areas(section, sensor_range_m, position, where):
+    """(k, 3) x, y, radius_m of the mission's `search_areas` list; position(entry, label)
+    places an entry (x/y or lat/lon)."""
+    areas = []
+    for i, a in enumerate(_list(section, "search_areas", where)):
+        if not isinstance(a, dict):
+            raise MissionError(f"{where}: search_areas[{i}]: expected a mapping of x, y or lat, lon and radius_m")
+        a = dict(a)
+        label = a.pop(SOURCE_KEY, f"search_areas[{i}]")
+        unknown = set(a) - set(POSITION_KEYS) - {"radius_m"}
+        if unknown:
+            raise MissionError(f"{where}: {label}.{sorted(unknown)[0]}: unknown field (known: x, y or lat, lon; radius_m)")
+        r = _num(a.get("radius_m", 0.0), f"{where}: {label}.radius_m")
+        # searched by passing its centre within sensor_range_m - radius_m: the whole area is then sensed
+        if not 0 <= r < sensor_range_m:
+            raise MissionError(f"{where}: {label}.radius_m: expected metres in [0, adaptive.sensor_range_m "
+                               f"{sensor_range_m:g}), got {r:g} (a wider area is several areas)")
+        areas.append((*position(a, label), r))
+    return np.array(areas, dtype=float).reshape(-1, 3)
 
 
 def _adaptive(section, where):

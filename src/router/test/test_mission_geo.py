@@ -129,3 +129,16 @@ def test_a_position_that_cannot_be_placed_names_the_target(tmp_path, change, gri
     path.write_text(yaml.safe_dump(doc))
     with pytest.raises(MissionError, match=message):
         load_mission(path, grid)
+
+
+@pytest.mark.parametrize("area, message", [
+    ({"x": -10.0, "y": 500.0, "radius_m": 300.0}, r"search_areas\[0\]: \(-10, 500\) m is outside the map"),
+    ({"lat": 40.5, "lon": -114.45}, r"search_areas\[0\]: lat 40.500000.* is outside the map"),
+])
+def test_a_search_area_that_cannot_be_placed_is_named(tmp_path, area, message):
+    doc = yaml.safe_load(NEVADA.read_text())
+    doc["search_areas"] = [area]
+    path = tmp_path / "m.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(MissionError, match=message):
+        load_mission(path, GRID)

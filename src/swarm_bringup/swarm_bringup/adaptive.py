@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from router.inflight import InFlight, KnownSurfaces, avoid_margin, mission_layout, turn_radius
+from router.inflight import InFlight, KnownSurfaces, avoid_margin, in_kill_reach, mission_layout, turn_radius
 from router.mission import MissionError
 from router.monitor import Monitor, World, sees
 from router.offline import route_mission, swarm_routes
@@ -268,8 +268,7 @@ def killzone_steps(reveals, revision_ticks, layers, ticks, position, alive, poin
         flat = position[rows][alive[rows]][:, :2]
         count = int(sees(threat, layers.threat_masked_agl[k], layers.grid, flat, layers.params.clearance,
                          threat.kill_radius).sum()) if len(flat) else 0
-        near = np.hypot(points[:, 0] - threat.x, points[:, 1] - threat.y) <= threat.kill_radius + reach
-        if near.any():
+        if in_kill_reach(threat, points, reach).any():
             unavoidable += count
         else:
             avoid += count

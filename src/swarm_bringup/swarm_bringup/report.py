@@ -212,10 +212,10 @@ def _plot_map(rec, path):
                             bbox=dict(boxstyle="round,pad=0.15", fc="white", alpha=0.7, lw=0))
         ax.scatter([rec.plan.depot.x], [rec.plan.depot.y], marker="s", s=80, color="white",
                    edgecolor="k", zorder=5)
-    searched = {(w.position.x, w.position.y) for r in rec.revisions for route in r.routes for w in route.waypoints
-                if w.target_id == Waypoint.SEARCH_AREA}
-    if searched:
-        c = np.array(sorted(searched))
+    centres = {(w.position.x, w.position.y) for r in rec.revisions for route in r.routes for w in route.waypoints
+               if w.target_id == Waypoint.SEARCH_AREA}
+    if centres:
+        c = np.array(sorted(centres))
         ax.scatter(c[:, 0], c[:, 1], marker="o", s=90, facecolor="none", edgecolor="k", zorder=5,
                    label="search area centre (a revision's)")
     if rec.num_uavs:
