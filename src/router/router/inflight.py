@@ -103,7 +103,8 @@ class InFlight:
             served = sum(int(demand[t]) for t, (by, _) in monitor.reached.items() if by == s)
             cruise = setup.timing.cruise[s] if setup.timing is not None else f.uavSpeed
             fleet.append(Fleet(s, reference_pose(setup, s, tick), mission.capacity - served,
-                               mission.endurance_s - tick * f.simTimeInterval, cruise))
+                               mission.endurance_s - tick * f.simTimeInterval, cruise,
+                               uavs=int(np.sum(still & (setup.layout.subswarm == s)))))
         never = {t for t, why in self.dropped.items() if why == DROP_UNREACHABLE}
         open_targets = sorted(monitor.known_targets - set(monitor.reached) - never)
         # the nodes: the targets, then the search areas (demand 0)
@@ -115,7 +116,7 @@ class InFlight:
         out = replan(fleet, open_targets + [n + a for a in self._open_areas()], nodes_xy, node_demand, node_value,
                      np.asarray(mission.depot, float), self.paths_for(monitor.known_threats), setup, self.cell_size,
                      radius, self.exposure_for(monitor.known_threats) if self.exposure_for else None,
-                     search=set(range(n, n + len(areas))))
+                     search=set(range(n, n + len(areas))), survival=self._survival())
         self.areas_unreachable |= {t - n for t, why in out.dropped.items() if t >= n and why == DROP_UNREACHABLE}
         before, self.dropped = self.dropped, {t: why for t, why in out.dropped.items() if t < n}
         revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
@@ -167,6 +168,13 @@ class InFlight:
             safe &= ~in_kill_reach(w.threats[k], centres, self.avoid_margin_m)
         return [a for a in np.flatnonzero(safe).tolist()
                 if a not in self.monitor.searched and a not in self.areas_unreachable]
+
+    def _survival(self):
+        """replan's survival odds along a reference under the known threats, when they shoot."""
+        if not self.monitor.world.attrition:
+            return None
+        known = sorted(self.monitor.known_threats)
+        return lambda xy: self.monitor.survival_along(xy, known)
 
     def ahead(self, s):
         """The nodes sub-swarm s's revised route flies over from the revision's tick, in its

@@ -31,6 +31,11 @@ from uav_agent import model as m
 LETHALITY_EXPOSURE_S = 60.0   # a threat's lethality: the kill probability of this long inside its kill zone, seen
 
 
+def survival_odds(lethality, exposed_s):
+    """The chance a UAV survives `exposed_s` seconds inside a threat's kill zone, seen by it."""
+    return (1.0 - lethality) ** (np.asarray(exposed_s, dtype=float) / LETHALITY_EXPOSURE_S)
+
+
 @dataclass
 class World:
     """The mission's truth, as the monitor knows it."""
@@ -108,6 +113,17 @@ class Monitor:
         w = self.world
         return sees(w.threats[k], w.threat_masked_agl[k], w.grid, xy, agl, radius)
 
+    def survival_along(self, xy, threats):
+        """(len(xy),): the chance a UAV flying the ticks of `xy` (the formation's centre at
+        the plan's flight level) survives the attrition of `threats` (indices) up to each
+        tick: the attrition rule's odds, for the re-planner's expected value."""
+        w = self.world
+        out = np.ones(len(xy))
+        for k in threats:
+            seen = self._sees(k, xy, w.altitude_agl, w.threats[k].kill_radius)
+            out *= survival_odds(w.threats[k].lethality, np.cumsum(seen) * self.dt)
+        return out
+
     def _attrition(self, tick, setup, flying, ticks):
         w = self.world
         out = []
@@ -120,7 +136,7 @@ class Monitor:
             for k, threat in enumerate(w.threats):
                 exposed = self._sees(k, xy, w.altitude_agl + plan[m.LAYER_Z], threat.kill_radius).sum() * self.dt
                 if exposed:
-                    survive *= (1.0 - threat.lethality) ** (exposed / LETHALITY_EXPOSURE_S)
+                    survive *= survival_odds(threat.lethality, exposed)
             if survive < 1.0 and np.random.default_rng([w.seed, tick, int(uav)]).random() < 1.0 - survive:
                 downed.setdefault(s, []).append(int(uav))
         for s, uavs in sorted(downed.items()):

@@ -9,9 +9,14 @@ revision's tick and the heading it has there. Its first triplet is (back, start,
 target) with `back` BACK_CELLS cells behind the start along that heading, and only its part
 from the start on is flown: the planner's turn limit then holds across the switch, as at
 every other waypoint. Every later triplet is charged and flown from its mid (4.2.5).
+
+When threats shoot, a planned route is trimmed for risk (trim_for_risk): its expected value
+weighs each target by the odds that the sub-swarm still flies when it gets there, and a
+target whose detour costs the targets after it more than it brings is dropped.
 """
 import math
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -23,7 +28,7 @@ from uav_agent.revision import Revision, RouteRevision
 from uav_agent.swarm import subswarm_body
 
 from .plan import goal_seed
-from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_UNREACHABLE, INF, Vehicle, assign, node_matrix
+from .retask import DROP_ENDURANCE, DROP_NO_FLEET, DROP_RISK, DROP_UNREACHABLE, INF, Vehicle, assign, node_matrix
 
 BACK_CELLS = (1.5, 3.0, 6.0)   # a pose's back point lies this many cells behind it (more when the turn needs room)
 ROUTE_STRETCH = 1.25      # estimate: a planned route flies this much more than its straight legs
@@ -40,6 +45,7 @@ class Fleet:
     endurance_s: float        # flight time left, s (inf: no limit)
     cruise: float             # airspeed of its reference, m/s
     must_return: bool = True
+    uavs: int = 1             # UAVs still flying in it (the odds one of them reaches a target under attrition)
 
 
 def triplet_key(a, b, c):
@@ -171,7 +177,7 @@ class Replanned:
 
 
 def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, cell_size, turn_radius,
-           exposure=None, search=()):
+           exposure=None, search=(), survival=None):
     """Assign the open targets (ids) to the fleet (list of Fleet), plan each route, and trim
     every route whose flown reference outlasts its endurance (its least valuable target
     dropped, then planned again). setup: the uav_agent SwarmSetup flown (formation, layout);
@@ -179,7 +185,10 @@ def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, 
     EXPOSURE_WEIGHT times in the assignment's estimate; search: ids of search nodes (demand
     0), inserted into the routes only after the targets are assigned (search_insertions) and
     reached by no straight leg over a known kill zone (a search must not cost UAVs): which
-    sub-swarm serves which target, in which order, is the same with or without them."""
+    sub-swarm serves which target, in which order, is the same with or without them.
+    survival(xy (T, 2)) -> (T,): a UAV's odds of surviving the known threats' attrition along
+    a reference flown tick by tick (Monitor.survival_along), None when threats do not shoot:
+    then each route is trimmed for risk too (trim_for_risk)."""
     open_targets = list(open_targets)
     out = Replanned()
     if not fleet:
@@ -214,6 +223,10 @@ def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, 
                 order.remove(unreachable)
                 continue
             if not order or not math.isfinite(f.endurance_s) or flight_s(setup, f, xy, over) <= f.endurance_s:
+                if survival is not None and order:
+                    plan = partial(plan_route, f, targets_xy, depot=depot, paths=paths, cell_size=cell_size)
+                    order, xy, over, risky = trim_for_risk(setup, f, order, xy, over, value, survival, plan)
+                    out.dropped.update({t: DROP_RISK for t in risky})
                 out.routes[f.subswarm] = order
                 out.flown[f.subswarm] = (xy, over)
                 break
@@ -222,6 +235,49 @@ def replan(fleet, open_targets, targets_xy, demand, value, depot, paths, setup, 
             order.remove(least)
     out.value = float(sum(value[t] for r in out.routes.values() for t in r))
     return out
+
+
+def expected_value(setup, fleet: Fleet, xy, over, order, value, survival) -> float:
+    """The value the route's targets (`order`, flown over at the `over` waypoints in that
+    order) bring in expectation: each one's value times the odds that at least one of the
+    sub-swarm's fleet.uavs UAVs is still flying when its reference passes it."""
+    table, end, _, _ = route_reference(setup, fleet, xy, over)
+    table = table[: max(end, 1)]
+    alive = 1.0 - (1.0 - survival(table[:, [m.R_X, m.R_Y]])) ** fleet.uavs
+    waypoint = table[:, m.R_WAYPOINT]
+    total = 0.0
+    for t, w in zip(order, np.flatnonzero(over)):
+        passed = np.flatnonzero(waypoint > w)
+        total += float(value[t]) * float(alive[passed[0] if len(passed) else -1])
+    return total
+
+
+def trim_for_risk(setup, fleet: Fleet, order, xy, over, value, survival, plan):
+    """(order, xy, over, dropped): the route with the targets dropped whose risk costs more
+    than they bring, greedily: while leaving out one target raises the route's expected
+    value (a detour deep into a kill zone that the sub-swarm may not come out of, taking the
+    targets after it along), the one that raises it most is left out and the route planned
+    again (plan(order) -> plan_route's answer). A route with no exposure is kept as it is."""
+    dropped = []
+    if survival(route_reference(setup, fleet, xy, over)[0][:, [m.R_X, m.R_Y]])[-1] >= 1.0:
+        return order, xy, over, dropped
+    best = expected_value(setup, fleet, xy, over, order, value, survival)
+    while len(order) > 1:            # leaving out the only target brings 0, never more
+        trials = []
+        for t in order:
+            rest = [u for u in order if u != t]
+            rest_xy, rest_over, unreachable = plan(rest)
+            if unreachable is None:
+                trials.append((expected_value(setup, fleet, rest_xy, rest_over, rest, value, survival), t,
+                               rest, rest_xy, rest_over))
+        if not trials:
+            break
+        gain, t, rest, rest_xy, rest_over = max(trials, key=lambda trial: trial[0])
+        if gain <= best + 1e-9:
+            break
+        best, order, xy, over = gain, rest, rest_xy, rest_over
+        dropped.append(t)
+    return order, xy, over, dropped
 
 
 def search_insertions(length, vehicles, routes, areas, first):

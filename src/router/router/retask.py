@@ -27,6 +27,7 @@ INF = 1e300
 DROP_CAPACITY = "capacity"      # the fleet left has too little capacity for every open target
 DROP_ENDURANCE = "endurance"    # no sub-swarm can reach it and come home in the flight time it has left
 DROP_UNREACHABLE = "unreachable"  # no planner could plan a path to it
+DROP_RISK = "risk"              # its expected value under attrition is below what the detour risks for the targets after it
 DROP_HORIZON = "horizon"        # beyond the MAX_EXACT most valuable open targets
 DROP_NO_FLEET = "no sub-swarm left"
 

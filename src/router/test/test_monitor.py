@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from router.mission import Event
-from router.monitor import LETHALITY_EXPOSURE_S, Monitor, World
+from router.monitor import LETHALITY_EXPOSURE_S, Monitor, World, survival_odds
 from terrain_server.grid import Grid
 from terrain_server.threats import Threat
 from uav_agent.batch import checkpoint_steps
@@ -110,3 +110,16 @@ def test_attrition_follows_the_exposure_and_the_seed(setup):
     b = run(Monitor(world(threats=[half], attrition=True, seed=3), period, dt), setup, 200.0)
     assert [(h.tick, h.uavs) for h in a] == [(h.tick, h.uavs) for h in b]
     assert math.isclose(LETHALITY_EXPOSURE_S, 60.0)
+
+
+def test_survival_along_a_reference_is_the_attrition_rule_odds(setup):
+    half = Threat("half", 0.0, 3000.0, 10.0, 2500.0, 2000.0, 0.5)
+    far = Threat("far", 0.0, -3000.0, 10.0, 2500.0, 2000.0, 1.0)     # not passed by the track
+    monitor = Monitor(world(threats=[half, far], attrition=True), checkpoint_steps(setup.formation), 1.0)
+    track = np.column_stack([np.zeros(61), np.linspace(0.0, 6000.0, 61)])      # 100 m a tick, one tick a second
+    odds = monitor.survival_along(track, [0, 1])
+    inside = np.hypot(track[:, 0], track[:, 1] - 3000.0) <= 2000.0
+    assert np.all(odds[:np.argmax(inside)] == 1.0) and np.all(np.diff(odds) <= 0.0)
+    assert math.isclose(odds[-1], survival_odds(0.5, inside.sum() * 1.0))
+    assert math.isclose(survival_odds(0.5, LETHALITY_EXPOSURE_S), 0.5)
+    assert np.all(monitor.survival_along(track, [1]) == 1.0)

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from path_planner.problem import PlannerSettings, Surface, VehicleModel, Weights
-from router.replan import BACK_CELLS, Fleet, TripletPaths, flight_s, plan_route, replan, revision_of
-from router.retask import DROP_ENDURANCE
+from router.monitor import survival_odds
+from router.replan import BACK_CELLS, Fleet, TripletPaths, expected_value, flight_s, plan_route, replan, revision_of
+from router.retask import DROP_ENDURANCE, DROP_RISK
 from uav_agent.formation import Formation
 from uav_agent.swarm import build_swarm
 
@@ -92,3 +93,24 @@ def test_search_nodes_follow_the_targets_plan_and_keep_off_kill_zones(paths, set
         assert targets == plain.routes.get(s, [])                     # the same targets, same order
     assert sorted(t for r in got.routes.values() for t in r if t >= 3) == [3, 4]
     assert got.dropped == plain.dropped
+
+
+def test_a_target_deep_in_a_kill_zone_is_dropped_for_the_targets_it_puts_at_risk(paths, setup):
+    # target 2 lies in a lethal zone the route to target 1 would have to come out of
+    value, demand = np.array([1.0, 3.0, 1.0]), np.ones(3, dtype=int)
+    fleet = [Fleet(0, (9000.0, 6000.0, math.radians(90.0)), 3, math.inf, 30.0, uavs=2)]
+
+    def survival(xy):
+        seen = np.hypot(xy[:, 0] - TARGETS[2][0], xy[:, 1] - TARGETS[2][1]) <= 2500.0
+        return survival_odds(0.9, np.cumsum(seen) * setup.formation.simTimeInterval)
+    blind = replan(fleet, [0, 1, 2], TARGETS, demand, value, DEPOT, paths.paths, setup, CELL, 400.0)
+    assert blind.routes[0].index(2) < blind.routes[0].index(1)        # the assignment's order passes it first
+    aware = replan(fleet, [0, 1, 2], TARGETS, demand, value, DEPOT, paths.paths, setup, CELL, 400.0, survival=survival)
+    assert aware.routes[0] == [t for t in blind.routes[0] if t != 2] and aware.dropped == {2: DROP_RISK}
+    worth = [expected_value(setup, fleet[0], *r.flown[0], r.routes[0], value, survival) for r in (blind, aware)]
+    assert worth[1] > worth[0]
+    # a target worth its risk stays (its value times its odds above what it puts at risk)
+    value_last = np.array([1.0, 1.0, 30.0])
+    kept = replan(fleet, [0, 1, 2], TARGETS, demand, value_last, DEPOT, paths.paths, setup, CELL, 400.0,
+                  survival=survival)
+    assert sorted(kept.routes[0]) == [0, 1, 2] and not kept.dropped

@@ -56,6 +56,7 @@ class Flight:
     uavs: int
     killzone_uav_steps: int = 0         # after the revision that avoids a revealed threat (avoidable)
     killzone_uav_steps_unavoidable: int = 0
+    killzone_uav_steps_escaping: int = 0  # UAVs inside the ring's reach at the revision, on their way out
     triplets_planned: int = 0
     wall_s: float = 0.0
     events: list = field(default_factory=list)
@@ -91,9 +92,10 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file))
 
 
-def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False) -> Flight:
+def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False, risk=True) -> Flight:
     """Fly the mission with one of POLICIES. record_decisions keeps every checkpoint's
-    decision, so that the same flight can be replayed (on agents over the bus, or the graph)."""
+    decision, so that the same flight can be replayed (on agents over the bus, or the graph).
+    risk=False: the clairvoyant plans without trimming its routes for the attrition's risk."""
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {POLICIES}, not {policy!r}")
     t0 = time.perf_counter()
@@ -121,23 +123,26 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
                                                       grid, settings, vehicle, f)
     flown_ids = list(range(len(routes)))
-    if everything:      # the same sub-swarms take off, with every knowable event known
-        serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids,
-                                                                        probe)
-    setup = build_swarm(f, routes, (layers.elevation.astype(np.float64), grid), sizes, fly_over)
     dt = f.simTimeInterval
+    period = checkpoint_steps(f)
+    truth = World(xy, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m, layers.threats,
+                  inputs.hidden_threats, layers.threat_masked_agl, grid, layers.params.clearance,
+                  mission.adaptive.attrition, mission.adaptive.seed)
+    if everything:      # the same sub-swarms take off, with every knowable event known (attrition's odds too)
+        survival = (lambda track: Monitor(truth, period, dt).survival_along(track, known)) \
+            if mission.adaptive.attrition and risk else None
+        serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids,
+                                                                        probe, survival)
+    setup = build_swarm(f, routes, (layers.elevation.astype(np.float64), grid), sizes, fly_over)
     for s in range(len(sizes)):
         end_s = flight_s(setup, Fleet(s, (*mission.depot, math.nan), 0, math.inf, setup.timing.cruise[s]),
                          routes[s], fly_over[s])
         if end_s > mission.endurance_s:
             raise MissionError(f"mission {mission.name}: sub-swarm {s}'s route takes {end_s:.0f} s, more than "
                                f"vehicles.endurance_s {mission.endurance_s:.0f} s")
-    period = checkpoint_steps(f)
-    world = World(xy, mission.hidden, mission.target_radius_m, mission.adaptive.sensor_range_m, layers.threats,
-                  inputs.hidden_threats, layers.threat_masked_agl, grid, layers.params.clearance,
-                  mission.adaptive.attrition, mission.adaptive.seed, _flown_events(mission, flown_ids, setup),
-                  # the clairvoyant knows every target: nothing to search for
-                  mission.search_areas[:0] if everything else mission.search_areas)
+    world = replace(truth, events=_flown_events(mission, flown_ids, setup),
+                    # the clairvoyant knows every target: nothing to search for
+                    search_areas=mission.search_areas[:0] if everything else mission.search_areas)
     monitor = Monitor(world, period, dt)
     if everything:
         monitor.known_targets = set(range(len(xy)))
@@ -171,10 +176,10 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     statuses = result.states[:, m.STATUS]
     reach = surface_of.margin_m         # the formation's half-width and a cell, as the plan avoids the ring
     reveals = [(h.threat, h.tick) for h in monitor.log if h.kind == "threat_revealed"]
-    avoid, unavoidable = killzone_steps(reveals, [r["tick"] for r in revisions], layers, ticks, position, alive,
-                                        np.vstack([depot[None, :], xy]), reach)
+    avoid, unavoidable, escaping = killzone_steps(reveals, [r["tick"] for r in revisions], layers, ticks, position,
+                                                  alive, np.vstack([depot[None, :], xy]), reach)
     return Flight(policy, value, float(mission.value.sum()), targets, revisions, lost_by,
-                  int(np.sum(statuses == m.STATUS_FINISHED)), setup.num_uavs, avoid, unavoidable,
+                  int(np.sum(statuses == m.STATUS_FINISHED)), setup.num_uavs, avoid, unavoidable, escaping,
                   sum(p.solved for p in paths.values()), time.perf_counter() - t0,
                   [h.__dict__ for h in monitor.log], (setup, decisions, duration) if record_decisions else None)
 
@@ -212,17 +217,17 @@ def _take_off_plan(mission, surface, grid, settings, vehicle, formation):
     return serving, routes, sizes, fly_over
 
 
-def _clairvoyant_plan(mission, f, paths, cell, subswarms, layout_setup):
+def _clairvoyant_plan(mission, f, paths, cell, subswarms, layout_setup, survival=None):
     """One plan from the depot for the sub-swarms `subswarms` with every target and threat
     known and each scripted sub-swarm loss foreseen (that sub-swarm serves only what it
     reaches before it, and need not return). layout_setup: a SwarmSetup of every sub-swarm of
-    the mission (its layout gives each one's slots)."""
+    the mission (its layout gives each one's slots); survival: replan's attrition odds."""
     doomed = {e.subswarm: e.at_s for e in mission.events if e.kind == "lose_subswarm" and not math.isnan(e.at_s)}
     fleet = [Fleet(s, (*mission.depot, math.nan), mission.capacity, min(doomed.get(s, math.inf), mission.endurance_s),
-                   f.uavSpeed, s not in doomed) for s in subswarms]
+                   f.uavSpeed, s not in doomed, uavs=mission.subswarm_uavs[s]) for s in subswarms]
     out = replan(fleet, range(len(mission.targets)), mission.targets, mission.demand[1:], mission.value,
                  np.asarray(mission.depot, float), paths.paths, layout_setup, cell,
-                 turn_radius(layout_setup, 0, f.uavSpeed))
+                 turn_radius(layout_setup, 0, f.uavSpeed), survival=survival)
     flying = [s for s in subswarms if out.routes.get(s)]
     serving = {k: out.routes[s] for k, s in enumerate(flying)}
     routes = [out.flown[s][0] for s in flying]
@@ -253,26 +258,37 @@ def _served(history, ticks, position, alive, subswarm, xy, radius):
 
 def killzone_steps(reveals, revision_ticks, layers, ticks, position, alive, points, reach):
     """UAV-steps inside a revealed threat's kill radius, over a cell it sees at the layers'
-    clearance, after the first revision at or after its reveal: (avoidable, unavoidable).
-    reveals: [(threat index in layers.threats, tick)]; ticks (T,), position (T, n, 2+),
-    alive (T, n): the flown track (the batch's, or a bag's). Unavoidable: a point the swarm
-    must fly over (the depot, a target) lies within the kill radius plus `reach` (the
-    formation's half-width and a cell), so some slot passes inside whatever the route."""
-    avoid = unavoidable = 0
+    clearance, after the first revision at or after its reveal: (avoidable, unavoidable,
+    escaping). reveals: [(threat index in layers.threats, tick)]; ticks (T,), position
+    (T, n, 2+), alive (T, n): the flown track (the batch's, or a bag's). Unavoidable: a point
+    the swarm must fly over (the depot, a target) lies within the kill radius plus `reach`
+    (the formation's half-width and a cell, as far as the plan keeps out of the ring), so
+    some slot passes inside whatever the route. Escaping: a UAV already within that reach
+    at the revision (a threat seen first from inside its kill zone) until it first is beyond
+    it; its later steps inside count as avoidable."""
+    avoid = unavoidable = escaping = 0
     for k, tick in reveals:
         after = [t for t in revision_ticks if t >= tick]
         if not after:
             continue
         threat = layers.threats[k]
-        rows = ticks > after[0]
-        flat = position[rows][alive[rows]][:, :2]
-        count = int(sees(threat, layers.threat_masked_agl[k], layers.grid, flat, layers.params.clearance,
-                         threat.kill_radius).sum()) if len(flat) else 0
+        rows = np.flatnonzero(ticks > after[0])
+        if not len(rows):
+            continue
+        xy = position[rows][..., :2]
+        seen = sees(threat, layers.threat_masked_agl[k], layers.grid, xy.reshape(-1, 2), layers.params.clearance,
+                    threat.kill_radius).reshape(xy.shape[:2]) & alive[rows]
+        beyond = np.hypot(xy[..., 0] - threat.x, xy[..., 1] - threat.y) > threat.kill_radius + reach
+        # a UAV escapes until its first step beyond the reach (cumulative: once out, it is out)
+        out = np.cumsum(beyond, axis=0) > 0
+        escape = seen & ~out & ~beyond[:1]
+        count = int(seen.sum())
+        escaping += int(escape.sum())
         if in_kill_reach(threat, points, reach).any():
-            unavoidable += count
+            unavoidable += count - int(escape.sum())
         else:
-            avoid += count
-    return avoid, unavoidable
+            avoid += count - int(escape.sum())
+    return avoid, unavoidable, escaping
 
 
 def replay(recording, terrain, optimistic=False):

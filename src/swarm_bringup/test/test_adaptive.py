@@ -5,11 +5,15 @@ capacity, the frozen plan loses the lost sub-swarm's targets, and bad input is r
 before take-off with the entry named."""
 import os
 
+import numpy as np
 import pytest
 import yaml
 
 from router.mission import MissionError
-from swarm_bringup.adaptive import fly, load_inputs
+from swarm_bringup.adaptive import fly, killzone_steps, load_inputs
+from terrain_server.grid import Grid
+from terrain_server.layers import LayerParams, Layers
+from terrain_server.threats import Threat
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
@@ -60,3 +64,23 @@ def test_bad_adaptive_missions_are_refused_before_take_off(tmp_path, changes, me
     path, formation = mission_file(tmp_path, **changes)
     with pytest.raises(MissionError, match=message):
         fly(load_inputs(path, formation_overrides=formation), "adaptive")
+
+
+def test_kill_zone_steps_count_a_swarm_caught_inside_apart_until_it_is_out():
+    grid = Grid(100, 100, 100.0, -5000.0, -5000.0)
+    zeros = np.zeros((grid.rows, grid.cols), np.float32)
+    threat = Threat("popup", 0.0, 0.0, 10.0, 3000.0, 1000.0, 0.5, hidden=True)
+    layers = Layers(grid, [threat], LayerParams(), "", zeros, zeros, zeros, zeros, zeros, zeros[None])
+    ticks = np.arange(10)
+    # UAV 0 is inside at the revision (tick 0), flies out by tick 4 and back in at ticks 8, 9;
+    # UAV 1 flies in from outside at ticks 6 and 7
+    x0 = [500.0, 700.0, 900.0, 1100.0, 1400.0, 1600.0, 1500.0, 1300.0, 800.0, 600.0]
+    x1 = [3000.0, 2500.0, 2000.0, 1800.0, 1600.0, 1300.0, 900.0, 700.0, 1500.0, 2000.0]
+    position = np.zeros((10, 2, 2))
+    position[:, 0, 0], position[:, 1, 1] = x0, x1
+    alive = np.ones((10, 2), dtype=bool)
+    far = np.array([[4000.0, 4000.0]])
+    # the reach beyond the ring is 300 m: UAV 0 is out at tick 4 (1400 m)
+    avoid, unavoidable, escaping = killzone_steps([(0, 0)], [0], layers, ticks, position, alive, far, 300.0)
+    assert (avoid, unavoidable, escaping) == (4, 0, 2)     # ticks 1, 2 escaping; 6, 7 and 8, 9 avoidable
+    assert killzone_steps([(0, 0)], [0], layers, ticks, position, alive, np.array([[0.0, 900.0]]), 300.0) == (0, 4, 2)

@@ -28,5 +28,5 @@ string cause                        # what made the router re-plan, e.g. "subswa
 uint32[] revised_subswarms          # sub-swarms whose route this revision replaces
 uint32[] gone_subswarms             # sub-swarms with no UAV left flying
 uint32[] dropped_targets            # targets no sub-swarm serves any more ...
-string[] dropped_reasons            # ... and why (capacity, endurance, unreachable, no sub-swarm left)
+string[] dropped_reasons            # ... and why (capacity, endurance, risk, unreachable, no sub-swarm left)
 float64 replan_latency_s            # wall seconds from the clock's checkpoint request to this revision

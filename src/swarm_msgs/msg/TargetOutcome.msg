@@ -6,4 +6,4 @@ float64 first_s                     # sim time, s, the first of its UAVs passed 
 float64 last_s                      # sim time, s, the last of them did (NaN: none)
 uint32 uavs                         # how many of its UAVs passed within the radius
 float64 closest_m                   # closest horizontal pass of any of its UAVs, metres (inf: none seen)
-string dropped                      # why a plan revision dropped it (capacity, endurance, ...); empty if not
+string dropped                      # why a plan revision dropped it (capacity, endurance, risk, ...); empty if not
