@@ -257,11 +257,12 @@ def trim_for_risk(setup, fleet: Fleet, order, xy, over, value, survival, plan):
     than they bring, greedily: while leaving out one target raises the route's expected
     value (a detour deep into a kill zone that the sub-swarm may not come out of, taking the
     targets after it along), the one that raises it most is left out and the route planned
-    again (plan(order) -> plan_route's answer). A route with no exposure is kept as it is."""
+    again (plan(order) -> plan_route's answer). A route that brings its whole value is kept
+    as it is: no target's odds are below 1, and a route with fewer targets brings less."""
     dropped = []
-    if survival(route_reference(setup, fleet, xy, over)[0][:, [m.R_X, m.R_Y]])[-1] >= 1.0:
-        return order, xy, over, dropped
     best = expected_value(setup, fleet, xy, over, order, value, survival)
+    if best >= float(sum(value[t] for t in order)) - 1e-9:
+        return order, xy, over, dropped
     while len(order) > 1:            # leaving out the only target brings 0, never more
         trials = []
         for t in order:

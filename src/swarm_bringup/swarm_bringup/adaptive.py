@@ -129,8 +129,8 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
                   inputs.hidden_threats, layers.threat_masked_agl, grid, layers.params.clearance,
                   mission.adaptive.attrition, mission.adaptive.seed)
     if everything:      # the same sub-swarms take off, with every knowable event known (attrition's odds too)
-        survival = (lambda track: Monitor(truth, period, dt).survival_along(track, known)) \
-            if mission.adaptive.attrition and risk else None
+        odds = Monitor(truth, period, dt)
+        survival = (lambda track: odds.survival_along(track, known)) if mission.adaptive.attrition and risk else None
         serving, routes, sizes, fly_over, flown_ids = _clairvoyant_plan(mission, f, paths_of(known), cell, flown_ids,
                                                                         probe, survival)
     setup = build_swarm(f, routes, (layers.elevation.astype(np.float64), grid), sizes, fly_over)
@@ -281,13 +281,12 @@ def killzone_steps(reveals, revision_ticks, layers, ticks, position, alive, poin
         beyond = np.hypot(xy[..., 0] - threat.x, xy[..., 1] - threat.y) > threat.kill_radius + reach
         # a UAV escapes until its first step beyond the reach (cumulative: once out, it is out)
         out = np.cumsum(beyond, axis=0) > 0
-        escape = seen & ~out & ~beyond[:1]
-        count = int(seen.sum())
-        escaping += int(escape.sum())
+        escape = int((seen & ~out & ~beyond[:1]).sum())
+        escaping += escape
         if in_kill_reach(threat, points, reach).any():
-            unavoidable += count - int(escape.sum())
+            unavoidable += int(seen.sum()) - escape
         else:
-            avoid += count - int(escape.sum())
+            avoid += int(seen.sum()) - escape
     return avoid, unavoidable, escaping
 
 
