@@ -9,6 +9,7 @@ from swarm_processes import (
     DOMAINS,
     NodeProcess,
     crash_safe_env,
+    domains_in_use,
     executable,
     isolated_ros_env,
     lease_domain,
@@ -52,6 +53,33 @@ def test_a_domain_leased_by_another_process_is_free_once_it_is_killed():
         holder.wait(timeout=10)
     assert lease_domain(domain) == domain
     release_domain(domain)
+
+
+def test_a_domain_with_a_dds_port_bound_is_not_drawn():
+    """A socket on a domain's RTPS ports (a participant no lease covers: a process left running,
+    another container on this network) takes that domain out of the draw; asked for by
+    number, it is still handed out (the caller chose it)."""
+    import socket
+    free = sorted(set(DOMAINS) - domains_in_use())
+    taken = free[len(free) // 2]
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 7400 + 250 * taken + 11))      # a participant's user unicast port
+    drawn = []
+    try:
+        assert taken in domains_in_use()
+        while True:
+            try:
+                drawn.append(lease_domain())
+            except RuntimeError as exc:
+                assert "DDS participants on this network" in str(exc)
+                break
+        assert taken not in drawn and len(drawn) >= len(free) - 1
+        assert lease_domain(taken) == taken
+        drawn.append(taken)
+    finally:
+        sock.close()
+        for domain in drawn:
+            release_domain(domain)
 
 
 def test_crash_safe_env_leaves_loopback_discovery_to_its_profile():

@@ -23,9 +23,15 @@ def lease_domain(wanted=None) -> int:
     held by this process until release_domain() or its exit: an flock on LEASE_DIR/<id>.lock,
     which the kernel drops when the process dies, even by SIGKILL. Drawn at random so that
     graphs started at once try different domains first. Two missions or test sessions at once
-    would otherwise draw the same domain now and then and see each other's nodes."""
+    would otherwise draw the same domain now and then and see each other's nodes. A drawn
+    domain must also have no DDS participant on this network (domains_in_use): a graph the lock
+    does not cover (a process left running after its lease, another /tmp, a user's own nodes)
+    would otherwise feed its states to ours. `wanted` is the caller's choice and is only locked."""
     os.makedirs(LEASE_DIR, exist_ok=True)
+    busy = set() if wanted is not None else domains_in_use()
     for domain in [wanted] if wanted is not None else random.sample(DOMAINS, len(DOMAINS)):
+        if domain in busy:
+            continue
         handle = open(os.path.join(LEASE_DIR, f"{domain}.lock"), "a")
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -37,7 +43,30 @@ def lease_domain(wanted=None) -> int:
     if wanted is not None:
         raise RuntimeError(f"ROS_DOMAIN_ID {wanted} is held by another running graph ({LEASE_DIR}/{wanted}.lock)")
     raise RuntimeError(f"every ROS_DOMAIN_ID {DOMAINS.start}-{DOMAINS.stop - 1} is held by a running graph "
-                       f"(lock files in {LEASE_DIR}); stop one, or end the processes holding them (`fuser {LEASE_DIR}/*`)")
+                       f"(lock files in {LEASE_DIR}) or has DDS participants on this network ({len(busy)}); "
+                       f"stop one, or end the processes holding them (`fuser {LEASE_DIR}/*`)")
+
+
+RTPS_PORT_BASE, RTPS_DOMAIN_GAIN = 7400, 250    # the RTPS port mapping (Fast DDS and Cyclone DDS defaults)
+
+
+def domains_in_use() -> set:
+    """Domains of DOMAINS with a UDP socket bound to one of their RTPS ports (PB + DG * domain
+    and the next DG - 1) on this network namespace, whichever process or container it is in:
+    a live DDS participant (its discovery and user ports). /proc/net/udp lists them all."""
+    busy = set()
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(table) as handle:
+                rows = handle.read().splitlines()[1:]
+        except OSError:
+            continue
+        for row in rows:
+            port = int(row.split()[1].rsplit(":", 1)[1], 16)
+            domain = (port - RTPS_PORT_BASE) // RTPS_DOMAIN_GAIN
+            if port >= RTPS_PORT_BASE and domain in DOMAINS:
+                busy.add(domain)
+    return busy
 
 
 def release_domain(env_or_domain):

@@ -1,0 +1,54 @@
+"""Every process a system test starts is stopped by the end of its module.
+
+A process left running keeps publishing on a ROS domain that its lease no longer holds, so a
+later test that leases that domain takes its messages for its own graph's (CI saw states of
+another mission in the equivalence test). Every process started from this session inherits
+SWARM_TEST_SESSION; after each module, one still running fails the module with its command
+line, and is killed so that it cannot spoil the modules after it."""
+import os
+import signal
+import time
+
+import pytest
+
+MARKER = "SWARM_TEST_SESSION"
+GRACE_S = 10.0          # a process that is stopping (its executor shutting down) gets this long
+
+
+def pytest_configure(config):
+    os.environ[MARKER] = str(os.getpid())
+
+
+def _left_running() -> dict:
+    """pid -> command line of every process of this session other than this one."""
+    tag = f"{MARKER}={os.getpid()}".encode()
+    out = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry}/environ", "rb") as handle:
+                if tag not in handle.read().split(b"\0"):
+                    continue
+            with open(f"/proc/{entry}/cmdline", "rb") as handle:
+                out[int(entry)] = handle.read().replace(b"\0", b" ").decode(errors="replace").strip()
+        except OSError:         # gone meanwhile, or not ours to read
+            continue
+    return {pid: cmd for pid, cmd in out.items() if cmd}      # a zombie has no command line
+
+
+@pytest.fixture(scope="module", autouse=True)
+def no_process_left_running():
+    yield
+    end = time.monotonic() + GRACE_S
+    left = _left_running()
+    while left and time.monotonic() < end:
+        time.sleep(0.2)
+        left = _left_running()
+    for pid in left:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+    assert not left, "processes left running by this module (killed now): " + "; ".join(
+        f"{pid}: {cmd[:300]}" for pid, cmd in sorted(left.items()))
