@@ -62,6 +62,8 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   rc=${PIPESTATUS[0]}
   set -e
   if [[ $rc -ne 0 ]]; then echo "setup: colcon build failed (exit $rc), see log/latest_build" >&2; exit 1; fi
+  # the secure middleware builds (C++, its own colcon run) on one core while the kernels compile on the other
+  bash tools/build_cyclonedds.sh & cyclone_build=$!
   # numba's on-disk cache is keyed by each function's own file only: a kernel that calls a
   # changed kernel (or constant) of another module would keep stale machine code. So every
   # cache goes when any module of the packages with kernels changed (the hash below: their
@@ -80,6 +82,6 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   fi
   echo "$src_hash" > "$STAMPS/build"
 fi
-# the secure middleware for --rmw cyclonedds and --secure (issue 28)
-bash tools/build_cyclonedds.sh
+# the secure middleware for --rmw cyclonedds and --secure (issue 28); a failed build fails set-up
+if [[ -n ${cyclone_build:-} ]]; then wait "$cyclone_build"; else bash tools/build_cyclonedds.sh; fi
 echo "setup: ready"
