@@ -279,9 +279,10 @@ def killzone_steps(reveals, revision_ticks, layers, ticks, position, alive, poin
         seen = sees(threat, layers.threat_masked_agl[k], layers.grid, xy.reshape(-1, 2), layers.params.clearance,
                     threat.kill_radius).reshape(xy.shape[:2]) & alive[rows]
         beyond = np.hypot(xy[..., 0] - threat.x, xy[..., 1] - threat.y) > threat.kill_radius + reach
-        # a UAV escapes until its first step beyond the reach (cumulative: once out, it is out)
+        # a UAV escapes until its first step beyond the reach (cumulative: once out, it is out;
+        # one not out yet has been within the reach since the revision)
         out = np.cumsum(beyond, axis=0) > 0
-        escape = int((seen & ~out & ~beyond[:1]).sum())
+        escape = int((seen & ~out).sum())
         escaping += escape
         if in_kill_reach(threat, points, reach).any():
             unavoidable += int(seen.sum()) - escape

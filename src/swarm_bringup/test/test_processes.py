@@ -1,4 +1,5 @@
 import os
+import socket
 import subprocess
 import sys
 
@@ -7,6 +8,8 @@ import pytest
 from swarm_processes import (
     CRASH_SAFE_PROFILE,
     DOMAINS,
+    RTPS_DOMAIN_GAIN,
+    RTPS_PORT_BASE,
     NodeProcess,
     crash_safe_env,
     domains_in_use,
@@ -59,11 +62,10 @@ def test_a_domain_with_a_dds_port_bound_is_not_drawn():
     """A socket on a domain's RTPS ports (a participant no lease covers: a process left running,
     another container on this network) takes that domain out of the draw; asked for by
     number, it is still handed out (the caller chose it)."""
-    import socket
     free = sorted(set(DOMAINS) - domains_in_use())
     taken = free[len(free) // 2]
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    sock.bind(("127.0.0.1", 7400 + 250 * taken + 11))      # a participant's user unicast port
+    sock.bind(("127.0.0.1", RTPS_PORT_BASE + RTPS_DOMAIN_GAIN * taken + 11))      # a participant's user unicast port
     drawn = []
     try:
         assert taken in domains_in_use()
