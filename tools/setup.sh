@@ -49,6 +49,24 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
     echo "setup: the install tree was built without --symlink-install: building it again"
     rm -rf build install
   fi
+  # numba's on-disk cache is keyed by each function's own file only: a kernel that calls a
+  # changed kernel (or constant) of another module would keep stale machine code. So every
+  # cache goes when any module of the packages with kernels changed (the hash below: their
+  # code, not their tests); a build that touched none (the launcher, recorder, report,
+  # tests) keeps them, and the first run after it does not compile again.
+  kernel_pkgs=(terrain_server path_planner router uav_agent sim_clock)
+  kernel_hash=$(find "${kernel_pkgs[@]/#/src/}" -name '*.py' -not -path '*/test/*' -not -name setup.py -print0 \
+    | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)
+  warm_up=
+  if [[ "$(cat "$STAMPS/kernels" 2>/dev/null)" != "$kernel_hash" ]]; then
+    find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
+    # compile them now, once, rather than in every node of the first mission; beside the
+    # build (one core each): the kernels are ROS-free modules imported from src, where the
+    # symlinked install and colcon test find the same files and caches
+    echo "setup: compiling the numba kernels beside the build (about a minute)"
+    kernel_path=$(IFS=:; echo "${kernel_pkgs[*]/#/$ROOT/src/}")
+    PYTHONPATH="$kernel_path${PYTHONPATH:+:$PYTHONPATH}" python tools/warm_kernels.py & warm_up=$!
+  fi
   echo "setup: colcon build"
   set +e
   skip=()
@@ -62,22 +80,10 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
   rc=${PIPESTATUS[0]}
   set -e
   if [[ $rc -ne 0 ]]; then echo "setup: colcon build failed (exit $rc), see log/latest_build" >&2; exit 1; fi
-  # the secure middleware builds (C++, its own colcon run) on one core while the kernels compile on the other
+  # the secure middleware builds (C++, its own colcon run) while the kernels finish compiling
   bash tools/build_cyclonedds.sh & cyclone_build=$!
-  # numba's on-disk cache is keyed by each function's own file only: a kernel that calls a
-  # changed kernel (or constant) of another module would keep stale machine code. So every
-  # cache goes when any module of the packages with kernels changed (the hash below: their
-  # code, not their tests); a build that touched none (the launcher, recorder, report,
-  # tests) keeps them, and the first run after it does not compile again.
-  kernel_hash=$(find src/terrain_server src/path_planner src/router src/uav_agent src/sim_clock \
-    -name '*.py' -not -path '*/test/*' -not -name setup.py -print0 | sort -z | xargs -0 sha256sum \
-    | sha256sum | cut -c1-16)
-  if [[ "$(cat "$STAMPS/kernels" 2>/dev/null)" != "$kernel_hash" ]]; then
-    find install src -name '*.nbi' -delete -o -name '*.nbc' -delete 2>/dev/null || true
-    # compile them now, once, rather than in every node of the first mission
-    echo "setup: compiling the numba kernels (about a minute)"
-    (set +u; source tools/env.sh; python tools/warm_kernels.py) || {
-      echo "setup: compiling the kernels failed" >&2; exit 1; }
+  if [[ -n $warm_up ]]; then
+    wait "$warm_up" || { echo "setup: compiling the kernels failed" >&2; exit 1; }
     echo "$kernel_hash" > "$STAMPS/kernels"
   fi
   echo "$src_hash" > "$STAMPS/build"
