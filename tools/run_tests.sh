@@ -9,7 +9,8 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 status=0
 # The linter, configured once for the workspace (ruff.toml).
 ruff check . || status=1
-colcon --log-base log test --executor sequential --event-handlers console_direct- console_cohesion+ \
+# two packages at a time, one a core: each graph test leases a domain of its own
+colcon --log-base log test --parallel-workers 2 --event-handlers console_direct- console_cohesion+ \
   --pytest-args -q -p no:cacheprovider || status=1
 colcon test-result --verbose --test-result-base build || status=1
 # the two-host tests (network namespaces, root) and the soak run in `make test-faults` only
