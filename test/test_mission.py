@@ -140,7 +140,7 @@ def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
     replayed = state_messages(str(tmp_path / "replay"))
     assert set(replayed) == set(original)
     for topic, messages in original.items():
-        assert sorted(replayed[topic]) == sorted(messages), topic
+        assert sorted(replayed[topic]) == sorted(messages), (topic, player.stdout, recorder.log_text()[-600:])
 
 
 def chromium():

@@ -4,8 +4,14 @@
 
 Every topic of the bag (/clock included, so nodes with use_sim_time follow the replay) is
 published with the QoS its recorder saw offered, message bytes unchanged; the gaps between
-messages are the recorded ones divided by --rate. A bag whose recorder was killed is
-reindexed first."""
+messages are the recorded ones divided by --rate. Before it exits the player waits (at most
+--ack-timeout seconds) until every reliable reader has acknowledged every message: a reader
+that lags would otherwise lose the last messages of a topic, which nothing after them reveals
+as missing. Acknowledged is not taken: a reader with a KEEP_LAST queue (the recorder keeps
+5000 messages a topic) that falls further behind a fast replay still loses the oldest ones
+(at --rate 400 a re-recording of the nevada mission's bag has lost up to a third of its
+/swarm/ack messages, all on one writer here, never a state). A bag whose recorder was killed
+is reindexed first."""
 import argparse
 import sys
 import time
@@ -30,7 +36,16 @@ def rclpy_qos(conn) -> QoSProfile:
                       reliability=reliability, durability=durability)
 
 
-def play(bag, rate=1.0, loop=False, delay=1.0, log=print):
+def wait_for_readers(publishers, timeout_s) -> list:
+    """Wait until every reliable reader has acknowledged every message (one deadline for all
+    topics); the topics that still have unacknowledged messages."""
+    from rclpy.duration import Duration
+    deadline = time.monotonic() + timeout_s
+    return [topic for topic, publisher in publishers.items()
+            if not publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))]
+
+
+def play(bag, rate=1.0, loop=False, delay=1.0, ack_timeout=30.0, log=print):
     import rclpy
     reader = open_reader(bag)
     rclpy.init()
@@ -61,10 +76,14 @@ def play(bag, rate=1.0, loop=False, delay=1.0, log=print):
                 count += 1
             if not loop:
                 break
-        end = time.monotonic() + delay                   # let reliable readers take the tail
+        log(f"play: {count} messages published")
+        unacknowledged = wait_for_readers(publishers, ack_timeout)
+        if unacknowledged:
+            log(f"play: warning: after {ack_timeout:g} s {len(unacknowledged)} topics still have messages a "
+                f"reader has not acknowledged: {', '.join(unacknowledged)}")
+        end = time.monotonic() + delay                   # acknowledged is not yet taken: let readers drain
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.05)
-        log(f"play: {count} messages published")
         return count
     finally:
         reader.close()
@@ -77,13 +96,18 @@ def main(argv=None):
     parser.add_argument("bag")
     parser.add_argument("--rate", type=float, default=1.0)
     parser.add_argument("--loop", action="store_true")
-    parser.add_argument("--delay", type=float, default=1.0, help="seconds to wait for subscribers before playing")
+    parser.add_argument("--delay", type=float, default=1.0,
+                        help="seconds to wait for subscribers before playing, and for readers to take the last messages")
+    parser.add_argument("--ack-timeout", type=float, default=30.0,
+                        help="at most this many seconds to wait, after the last message, for reliable readers to "
+                             "acknowledge every message")
     args = parser.parse_args(argv)
-    if args.rate <= 0:
-        print("play: error: --rate must be positive", file=sys.stderr)
-        return 2
+    for name in ("rate", "ack_timeout"):
+        if getattr(args, name) <= 0:
+            print(f"play: error: --{name.replace('_', '-')} must be positive", file=sys.stderr)
+            return 2
     try:
-        play(args.bag, args.rate, args.loop, args.delay)
+        play(args.bag, args.rate, args.loop, args.delay, args.ack_timeout)
     except BagError as exc:
         print(f"play: error: {exc}", file=sys.stderr)
         return 2
