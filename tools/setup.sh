@@ -68,6 +68,8 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
     PYTHONPATH="$kernel_path${PYTHONPATH:+:$PYTHONPATH}" python tools/warm_kernels.py & warm_up=$!
   fi
   echo "setup: colcon build"
+  # SWARM_MSGS_CPP=OFF: every node is Python; the messages' C++ type supports would be a third
+  # of swarm_msgs' compile (src/swarm_msgs/CMakeLists.txt)
   set +e
   skip=()
   # The vendored tf2_msgs and foxglove_msgs are only for installs that lack them (the PyPI wheels).
@@ -75,7 +77,7 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
     [[ $SYSTEM_ROS == 1 ]] && python3 -c "import $pkg" 2>/dev/null && skip+=(--packages-skip "$pkg")
   done
   colcon --log-base log build --symlink-install "${skip[@]}" --event-handlers console_cohesion- status- \
-    --cmake-args -DBUILD_TESTING=ON -DPython3_EXECUTABLE="$(command -v $PY)" \
+    --cmake-args -DBUILD_TESTING=ON -DSWARM_MSGS_CPP=OFF -DPython3_EXECUTABLE="$(command -v $PY)" \
     2>&1 | grep -v -E "has no local_setup|doesn.t exist in the current|from the environment variable|byte-compiling is disabled|^$"
   rc=${PIPESTATUS[0]}
   set -e

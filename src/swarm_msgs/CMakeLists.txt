@@ -3,6 +3,14 @@ project(swarm_msgs)
 
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
+# The project's nodes are Python: they need the C type supports (and the Python module) only.
+# OFF leaves out the C++ type supports, about a third of this package's compile units (make
+# setup builds so); a colcon build of your own gets them all, for C++ nodes of yours.
+option(SWARM_MSGS_CPP "generate the C++ type supports too" ON)
+if(NOT SWARM_MSGS_CPP)
+  list(FILTER AMENT_EXTENSIONS_rosidl_generate_idl_interfaces EXCLUDE
+       REGEX "^rosidl_typesupport(_fastrtps|_introspection)?_cpp:")
+endif()
 find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
