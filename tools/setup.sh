@@ -3,6 +3,9 @@
 # in .venv), the Python dependencies, and `colcon build`. Idempotent: every step is skipped
 # when its inputs have not changed since it last succeeded.
 set -euo pipefail
+# the kernel warm-up and the Cyclone build run in the background: a step that fails does not
+# leave them running (on success every one of them has been waited for)
+trap 'jobs -p | xargs -r kill 2>/dev/null || true' EXIT
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 STAMPS=$ROOT/.venv/.stamps

@@ -1,6 +1,6 @@
 """play: republish a mission bag on its original topics, with its original timing.
 
-  play BAG [--rate R] [--loop] [--delay S]
+  play BAG [--rate R] [--loop] [--delay S] [--ack-timeout S]
 
 Every topic of the bag (/clock included, so nodes with use_sim_time follow the replay) is
 published with the QoS its recorder saw offered, message bytes unchanged; the gaps between
