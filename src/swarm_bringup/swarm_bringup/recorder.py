@@ -78,6 +78,13 @@ PARAMETERS = {
 # reader gets all of it); a reader that brought none of the wanted ones is replaced, thrice
 REPAIR_WAIT_S = 3.0
 REPAIR_ATTEMPTS = 3
+# after the last tick a UAV whose latest state is neither its last nor the final tick's has its
+# tail still on its way (a lost sample holds back the ones after it until its writer resends
+# it): the bag stays open this long for it
+TAIL_WAIT_S = 10.0
+# the bag closes when no message came for this long and in at least two flushes: a stall of the
+# whole process (a loaded machine) would look like quiet to a clock alone
+QUIET_S = 2.0
 REPAIR_QOS = QoSProfile(depth=5000, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 
 
@@ -126,6 +133,9 @@ class Recorder(Node):
         self.counts = {}
         self.ended_at = None
         self.last_message = time.monotonic()
+        self.taken = 0                  # messages taken, and how many at the last flush
+        self.taken_at_flush = 0
+        self.quiet_flushes = 0          # flushes in a row with no message taken since the one before
         self.closed = False
         self.mission_name = p["mission_name"]
         self.accounting = None          # from the plan on: the mission's outcome, state by state
@@ -198,11 +208,12 @@ class Recorder(Node):
         if self.closed:
             return
         self.last_message = time.monotonic()
+        self.taken += 1
         if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
-            uav, tick, epoch = self._account(data)
+            uav, tick, epoch, mode = self._account(data)
             self._write(topic, data, self._sim_ns(tick))
             self._keep_for_markers(uav, tick, epoch, data)
-            self.gaps.observe(uav, tick, epoch)
+            self.gaps.observe(uav, tick, epoch, last=mode in (UavState.MODE_FINISHED, UavState.MODE_LOST))
             if self.gaps.missing(uav) and uav not in self.repairs:
                 self._repair(uav, topic)
             return
@@ -249,7 +260,7 @@ class Recorder(Node):
         uav, tick, epoch, x, y, _, _, subswarm, _, mode = state_record(data)
         if self.accounting is not None:
             self.accounting.observe(uav, subswarm, tick, epoch, x, y, mode)
-        return uav, tick, epoch
+        return uav, tick, epoch, mode
 
     # --- states that never arrived -------------------------------------------------------------
     def _repair(self, uav, topic, attempts=0):
@@ -365,11 +376,22 @@ class Recorder(Node):
             return
         flush_chunk(self.writer)
         self.check_repairs()
-        # after the last tick, close once the other topics' queues have run dry too, and
-        # every state that never arrived was fetched again or given up on
-        if (self.stop_after_end and self.ended_at and time.monotonic() - self.last_message > 2.0
-                and not self.repairs):
-            self.close()
+        self.quiet_flushes = self.quiet_flushes + 1 if self.taken == self.taken_at_flush else 0
+        self.taken_at_flush = self.taken
+        # after the last tick, close once the other topics' queues have run dry too, every
+        # state that never arrived was fetched again or given up on, and every UAV's tail came
+        now = time.monotonic()
+        if (not self.stop_after_end or not self.ended_at or now - self.last_message <= QUIET_S
+                or self.quiet_flushes < 2 or self.repairs):
+            return
+        waiting = self.gaps.unfinished(self.last_tick, self.lost_uavs)
+        if waiting and now - self.ended_at < TAIL_WAIT_S:
+            return
+        if waiting:
+            self.get_logger().warning(
+                f"UAVs {waiting}: their last states never arrived (latest ticks "
+                f"{[self.gaps.last[u][1] for u in waiting]}, the clock's last {self.last_tick})")
+        self.close()
 
     def close(self):
         if self.closed:

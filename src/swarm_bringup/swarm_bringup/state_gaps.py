@@ -21,6 +21,7 @@ class StateGaps:
     found: int = 0                                    # states found missing, in all
     filled: int = 0                                   # of them, recorded later
     abandoned: int = 0                                # of them, given up on (never recorded)
+    finished: set = field(default_factory=set)        # UAVs whose latest state is their last (home, lost)
 
     def tick(self, tick: int, epoch: int):
         """A clock tick: the first of an epoch fixes where that epoch's states begin."""
@@ -31,14 +32,15 @@ class StateGaps:
         for switch in waiting:
             self._switch(*switch)
 
-    def observe(self, uav: int, tick: int, epoch: int) -> bool:
-        """A state as it arrived. True when it was a wanted one (recorded late)."""
+    def observe(self, uav: int, tick: int, epoch: int, last: bool = False) -> bool:
+        """A state as it arrived; last: it is the UAV's last (home or lost), none follows. True
+        when it was a wanted one (recorded late)."""
         if self._take(uav, tick, epoch):
             return True
         prev = self.last.get(uav)
         if prev is None:
             self._want(uav, range(0, tick), ANY_EPOCH)       # joined late: tick 0 on are wanted
-            self.last[uav] = (epoch, tick)
+            self._latest(uav, tick, epoch, last)
             return False
         p_epoch, p_tick = prev
         if epoch == p_epoch and tick > p_tick:
@@ -47,8 +49,23 @@ class StateGaps:
             self._switch(uav, p_epoch, p_tick, epoch, tick)
         else:
             return False                                      # an older epoch's straggler
-        self.last[uav] = (epoch, tick)
+        self._latest(uav, tick, epoch, last)
         return False
+
+    def unfinished(self, final_tick: int, lost=()) -> list:
+        """After the clock's end (its tick of window 0, `final_tick`; the last states are of the
+        tick before it): the UAVs whose stream stops short, their latest state neither their last
+        nor of the last tick, and not declared `lost`. Their tail is still on its way, or lost; no
+        state after it can show that gap."""
+        return sorted(u for u, (_, t) in self.last.items()
+                      if u not in self.finished and u not in lost and t < final_tick - 1)
+
+    def _latest(self, uav, tick, epoch, last):
+        self.last[uav] = (epoch, tick)
+        if last:
+            self.finished.add(uav)
+        else:
+            self.finished.discard(uav)
 
     def fill(self, uav: int, tick: int, epoch: int) -> bool:
         """A state fetched again: True when it is wanted (the caller records it)."""

@@ -64,3 +64,30 @@ def test_a_late_first_state_wants_everything_before_it_from_any_epoch():
     gaps.observe(5, 3, 0)
     assert gaps.wanted[5] == {0: ANY_EPOCH, 1: ANY_EPOCH, 2: ANY_EPOCH}
     assert gaps.fill(5, 1, 4) and gaps.missing(5) == 2
+
+
+def test_a_stream_that_stops_short_of_its_last_state_is_unfinished_at_the_end():
+    gaps = StateGaps()
+    gaps.tick(0, 0)
+    feed(gaps, 1, range(0, 40), 0)
+    gaps.observe(1, 40, 0, last=True)                 # home: nothing follows
+    feed(gaps, 2, range(0, 100), 0)                   # flying to the end (the clock's end is tick 100)
+    feed(gaps, 3, range(0, 70), 0)                    # its tail, 70 on, still on its way
+    feed(gaps, 4, range(0, 50), 0)                    # declared lost
+    assert gaps.unfinished(100, lost={4}) == [3] and gaps.missing() == 0
+    gaps.observe(3, 70, 0)
+    assert gaps.unfinished(100, lost={4}) == [3]
+    gaps.observe(3, 71, 0, last=True)
+    assert gaps.unfinished(100, lost={4}) == []
+
+
+def test_a_rollback_after_a_uav_came_home_makes_it_fly_again():
+    gaps = StateGaps()
+    gaps.tick(0, 0)
+    feed(gaps, 1, range(0, 30), 0)
+    gaps.observe(1, 30, 0, last=True)
+    gaps.tick(20, 1)                                  # rolled back to 20: it flies 21 on again
+    feed(gaps, 1, range(21, 25), 1)
+    assert gaps.unfinished(100) == [1]
+    gaps.observe(1, 31, 1, last=True)
+    assert gaps.unfinished(100) == []
