@@ -11,7 +11,8 @@ as missing. Acknowledged is not taken: a reader with a KEEP_LAST queue (the reco
 5000 messages a topic) that falls further behind a fast replay still loses the oldest ones
 (at --rate 400 a re-recording of the nevada mission's bag has lost up to a third of its
 /swarm/ack messages, all on one writer here, never a state). A bag whose recorder was killed
-is reindexed first."""
+is reindexed first. A reader that lags so far that a writer's history stays full slows the
+replay down (each message is retried, for at most --ack-timeout)."""
 import argparse
 import sys
 import time
@@ -45,6 +46,27 @@ def wait_for_readers(publishers, timeout_s) -> list:
             if not publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))]
 
 
+class ReaderStalled(RuntimeError):
+    """A reader acknowledged nothing for --ack-timeout: the replay cannot go on."""
+
+
+def publish(publisher, topic, data, timeout_s):
+    """Publish, waiting while a reader that lags keeps the writer's KEEP_ALL history full (the
+    middleware gives up after its own short blocking time): a slow reader slows the replay down
+    instead of ending it."""
+    from rclpy.impl.implementation_singleton import rclpy_implementation
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            publisher.publish(data)
+            return
+        except rclpy_implementation.RCLError as exc:
+            if time.monotonic() > deadline:
+                raise ReaderStalled(f"{topic}: a reader has acknowledged nothing for {timeout_s:g} s "
+                               f"(--ack-timeout), the message cannot be published: {exc}") from None
+            time.sleep(0.01)
+
+
 def play(bag, rate=1.0, loop=False, delay=1.0, ack_timeout=30.0, log=print):
     import rclpy
     reader = open_reader(bag)
@@ -72,7 +94,7 @@ def play(bag, rate=1.0, loop=False, delay=1.0, ack_timeout=30.0, log=print):
                 wait = due - time.monotonic()
                 if wait > 0:
                     time.sleep(wait)
-                publishers[conn.topic].publish(data)
+                publish(publishers[conn.topic], conn.topic, data, ack_timeout)
                 count += 1
             if not loop:
                 break
@@ -108,7 +130,7 @@ def main(argv=None):
             return 2
     try:
         play(args.bag, args.rate, args.loop, args.delay, args.ack_timeout)
-    except BagError as exc:
+    except (BagError, ReaderStalled) as exc:
         print(f"play: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
