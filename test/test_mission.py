@@ -6,6 +6,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections import Counter
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ import yaml
 
 from swarm_bringup.bag import open_reader
 from swarm_processes import NodeProcess, isolated_ros_env
+from uav_agent.state_codec import read_tick
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 SHARED = os.environ.get("SWARM_SHARED", os.path.join(ROOT, "..", "shared"))
@@ -139,8 +141,16 @@ def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
     original = state_messages(mission_run["bag"])
     replayed = state_messages(str(tmp_path / "replay"))
     assert set(replayed) == set(original)
+    # what differs, as (tick, epoch) per topic, with what the player and the recorder said
+    # (a list of raw states would hide both in a truncated log)
+    differ = {}
     for topic, messages in original.items():
-        assert sorted(replayed[topic]) == sorted(messages), (topic, player.stdout, recorder.log_text()[-600:])
+        missing = Counter(messages) - Counter(replayed[topic])
+        extra = Counter(replayed[topic]) - Counter(messages)
+        if missing or extra:
+            differ[topic] = dict(missing=sorted(read_tick(m) for m in missing.elements()),
+                                 extra=sorted(read_tick(m) for m in extra.elements()))
+    assert not differ, (differ, player.stdout, recorder.log_text()[-1500:])
 
 
 def chromium():
