@@ -7,11 +7,10 @@ published with the QoS its recorder saw offered, message bytes unchanged; the ga
 messages are the recorded ones divided by --rate. Before it exits the player waits (at most
 --ack-timeout seconds) until every reliable reader has acknowledged every message: a reader
 that lags would otherwise lose the last messages of a topic, which nothing after them reveals
-as missing. Acknowledged is not taken: a reader with a KEEP_LAST queue (the recorder keeps
-5000 messages a topic) that falls further behind a fast replay still loses the oldest ones
-(at --rate 400 a re-recording of the nevada mission's bag has lost up to a third of its
-/swarm/ack messages, all on one writer here, never a state). A bag whose recorder was killed
-is reindexed first. A reader that lags so far that a writer's history stays full slows the
+as missing. Acknowledged is not taken: a reader with a KEEP_LAST queue that falls further
+behind a fast replay still loses the oldest ones (the recorder keeps 5000 messages a topic,
+100,000 of /swarm/ack, every UAV's acks on one topic). A bag whose recorder was killed is
+reindexed first. A reader that lags so far that a writer's history stays full slows the
 replay down (each message is retried, for at most --ack-timeout)."""
 import argparse
 import sys

@@ -85,7 +85,13 @@ TAIL_WAIT_S = 10.0
 # the bag closes when no message came for this long and in at least two flushes: a stall of the
 # whole process (a loaded machine) would look like quiet to a clock alone
 QUIET_S = 2.0
-REPAIR_QOS = QoSProfile(depth=5000, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+# the messages a topic's reader keeps while the recorder lags (KEEP_LAST: KEEP_ALL would let a
+# busy recorder throttle the swarm); /swarm/ack carries every UAV's acks on one topic, so it
+# gets the depth of many (a replay at rate 400 of the nevada bag lost up to a third of its
+# 15,498 acks in a queue of 5000)
+QUEUE_DEPTH = 5000
+SHARED_QUEUE_DEPTH = {topics.ACK: 100_000}
+REPAIR_QOS = QoSProfile(depth=QUEUE_DEPTH, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 
 
 @dataclass
@@ -176,8 +182,7 @@ class Recorder(Node):
             offered = publishers[0].qos_profile
             volatile = any(i.qos_profile.durability == DurabilityPolicy.VOLATILE for i in publishers)
             best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in publishers)
-            # KEEP_LAST, deep: KEEP_ALL would let a busy recorder throttle the swarm itself
-            qos = QoSProfile(depth=5000,
+            qos = QoSProfile(depth=SHARED_QUEUE_DEPTH.get(topic, QUEUE_DEPTH),
                              durability=DurabilityPolicy.VOLATILE if volatile else DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE)
             type_name = types[0]
@@ -193,7 +198,7 @@ class Recorder(Node):
         """A bag connection and a raw subscription for `topic`; qos: the subscription's (default:
         reliable, volatile and deep, which matches any reliable publisher: subscribed from the
         start, it has nothing to catch up on)."""
-        qos = qos or QoSProfile(depth=5000, durability=DurabilityPolicy.VOLATILE,
+        qos = qos or QoSProfile(depth=SHARED_QUEUE_DEPTH.get(topic, QUEUE_DEPTH), durability=DurabilityPolicy.VOLATILE,
                                 reliability=ReliabilityPolicy.RELIABLE)
         type_name = f"{msg_class.__module__.split('.')[0]}/msg/{msg_class.__name__}"
         self.connections[topic] = self.writer.add_connection(
