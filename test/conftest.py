@@ -52,3 +52,29 @@ def no_process_left_running():
             pass
     assert not left, "processes left running by this module (killed now): " + "; ".join(
         f"{pid}: {cmd[:300]}" for pid, cmd in sorted(left.items()))
+
+
+@pytest.fixture
+def ros_graph(monkeypatch, tmp_path):
+    """(graph, node): a Graph on a leased ROS domain of its own (logs in tmp_path), and this
+    process's node on that domain, which the graph spins while it waits; every process it
+    started is stopped at the end."""
+    import rclpy
+
+    from swarm_bringup.graph import Graph
+    from swarm_processes import isolated_ros_env, release_domain
+    env = isolated_ros_env()
+    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
+        monkeypatch.setenv(key, env[key])
+    monkeypatch.delenv("ROS_LOCALHOST_ONLY", raising=False)
+    rclpy.init()
+    node = rclpy.create_node("system_test")
+    graph = Graph(env, str(tmp_path), timeout=300.0, what="the test's graph")
+    graph.node = node
+    try:
+        yield graph, node
+    finally:
+        graph.stop_all()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        release_domain(env)

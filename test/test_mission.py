@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 import yaml
 
+from sim_clock.status import StatusBoard
 from swarm_bringup.bag import open_reader
-from swarm_processes import NodeProcess, isolated_ros_env
+from swarm_msgs.msg import ProcessStatus
 from uav_agent.state_codec import read_tick
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
@@ -124,20 +125,19 @@ def state_messages(bag):
     return out
 
 
-def test_replay_recorded_again_carries_the_same_states(mission_run, tmp_path):
-    env = isolated_ros_env()
-    recorder = NodeProcess("swarm_bringup", "recorder", [
-        "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=replay",
-        "-p", "mission_name:=replay"], env=env, log_path=str(tmp_path / "recorder.log"))
-    try:
-        assert recorder.wait_for_log("recording to", 30.0)
-        player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
-                                 "--rate", "400", "--delay", "3"], env=env, capture_output=True,
-                                text=True, timeout=300)
-        assert player.returncode == 0, player.stderr
-        assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
-    finally:
-        recorder.stop()
+def test_replay_recorded_again_carries_the_same_states(mission_run, ros_graph, tmp_path):
+    graph, node = ros_graph
+    board = StatusBoard(node)           # the recorder's start and closed bag, from its events
+    recorder = graph.start("swarm_bringup", "recorder", [
+        "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=replay", "-p", "mission_name:=replay"])
+    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_RECORDING) is not None, "recorder", 30.0,
+                     proc=recorder)
+    player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
+                             "--rate", "400", "--delay", "3"], env=graph.env, capture_output=True,
+                            text=True, timeout=300)
+    assert player.returncode == 0, player.stderr
+    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+                     "recorder (closing the bag)", 60.0, allowed_exits={recorder}, proc=recorder)
     original = state_messages(mission_run["bag"])
     replayed = state_messages(str(tmp_path / "replay"))
     assert set(replayed) == set(original)

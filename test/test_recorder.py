@@ -8,18 +8,14 @@ state is neither its last (home, lost) nor of the last tick."""
 import os
 import time
 
-import pytest
-import rclpy
 from rclpy.duration import Duration
 
 from sim_clock import topics
 from sim_clock.qos import TICK_QOS, state_qos
 from sim_clock.status import StatusBoard
 from swarm_bringup.bag import open_reader
-from swarm_bringup.graph import Graph
 from swarm_bringup.recorder import QUIET_S, TAIL_WAIT_S
 from swarm_msgs.msg import ProcessStatus, Tick, UavState
-from swarm_processes import isolated_ros_env, release_domain
 from uav_agent.ros_io import state_record, state_topic
 
 STEP_S = 0.5
@@ -36,27 +32,8 @@ def uav_state(uav, tick):
     return msg
 
 
-@pytest.fixture
-def graph_node(monkeypatch, tmp_path):
-    env = isolated_ros_env()
-    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        monkeypatch.setenv(key, env[key])
-    monkeypatch.delenv("ROS_LOCALHOST_ONLY", raising=False)
-    rclpy.init()
-    node = rclpy.create_node("late_tail_writer")
-    graph = Graph(env, str(tmp_path), timeout=120.0, what="the recorder's graph")
-    graph.node = node
-    try:
-        yield graph, node
-    finally:
-        graph.stop_all()
-        node.destroy_node()
-        rclpy.try_shutdown()
-        release_domain(env)
-
-
-def test_a_tail_that_comes_after_the_clock_end_is_recorded(graph_node, tmp_path):
-    graph, node = graph_node
+def test_a_tail_that_comes_after_the_clock_end_is_recorded(ros_graph, tmp_path):
+    graph, node = ros_graph
     board = StatusBoard(node)
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=tail", "-p", "mission_name:=tail"])
