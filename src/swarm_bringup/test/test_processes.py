@@ -61,27 +61,25 @@ def test_a_domain_leased_by_another_process_is_free_once_it_is_killed():
 def test_a_domain_with_a_dds_port_bound_is_not_drawn():
     """A socket on a domain's RTPS ports (a participant no lease covers: a process left running,
     another container on this network) takes that domain out of the draw; asked for by
-    number, it is still handed out (the caller chose it)."""
+    number, it is still handed out (the caller chose it). Drawn among a few domains, so that the
+    graphs of tests running beside this one still find theirs."""
     free = sorted(set(DOMAINS) - domains_in_use())
     taken = free[len(free) // 2]
+    among = [taken] + [d for d in free if d != taken][:3]
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.bind(("127.0.0.1", RTPS_PORT_BASE + RTPS_DOMAIN_GAIN * taken + 11))      # a participant's user unicast port
-    drawn = []
     try:
         assert taken in domains_in_use()
-        while True:
-            try:
-                drawn.append(lease_domain())
-            except RuntimeError as exc:
-                assert "DDS participants on this network" in str(exc)
-                break
-        assert taken not in drawn and len(drawn) >= len(free) - 1
+        with pytest.raises(RuntimeError, match="DDS participants on this network"):
+            lease_domain(among=[taken])
+        for _ in range(12):             # drawn at random: unfiltered, `taken` would come up
+            domain = lease_domain(among=among)
+            release_domain(domain)
+            assert domain != taken
         assert lease_domain(taken) == taken
-        drawn.append(taken)
+        release_domain(taken)
     finally:
         sock.close()
-        for domain in drawn:
-            release_domain(domain)
 
 
 def test_crash_safe_env_leaves_loopback_discovery_to_its_profile():

@@ -18,7 +18,7 @@ LEASE_DIR = os.path.join(tempfile.gettempdir(), "swarm_ros_domains")
 _leases = {}                    # domain -> the open lock file that holds it for this process
 
 
-def lease_domain(wanted=None) -> int:
+def lease_domain(wanted=None, among=DOMAINS) -> int:
     """A ROS_DOMAIN_ID no other isolated graph on this machine holds (or `wanted`, if free),
     held by this process until release_domain() or its exit: an flock on LEASE_DIR/<id>.lock,
     which the kernel drops when the process dies, even by SIGKILL. Drawn at random so that
@@ -26,10 +26,11 @@ def lease_domain(wanted=None) -> int:
     would otherwise draw the same domain now and then and see each other's nodes. A drawn
     domain must also have no DDS participant on this network (domains_in_use): a graph the lock
     does not cover (a process left running after its lease, another /tmp, a user's own nodes)
-    would otherwise feed its states to ours. `wanted` is the caller's choice and is only locked."""
+    would otherwise feed its states to ours. `wanted` is the caller's choice and is only locked;
+    `among`: the domains drawn from (all of DOMAINS)."""
     os.makedirs(LEASE_DIR, exist_ok=True)
     busy = set() if wanted is not None else domains_in_use()
-    for domain in [wanted] if wanted is not None else random.sample(DOMAINS, len(DOMAINS)):
+    for domain in [wanted] if wanted is not None else random.sample(list(among), len(among)):
         if domain in busy:
             continue
         handle = open(os.path.join(LEASE_DIR, f"{domain}.lock"), "a")
