@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from sim_clock.status import StatusBoard
+from sim_clock.topics import is_state_topic
 from swarm_bringup.bag import open_reader
 from swarm_msgs.msg import ProcessStatus
 from uav_agent.state_codec import read_tick
@@ -119,7 +120,7 @@ def state_messages(bag):
     reader = open_reader(bag)
     out = {}
     for conn, _, data in reader.messages():
-        if conn.topic.startswith("/swarm/uav_") and conn.topic.endswith("/state"):
+        if is_state_topic(conn.topic):
             out.setdefault(conn.topic, []).append(bytes(data))
     reader.close()
     return out

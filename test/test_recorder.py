@@ -69,7 +69,7 @@ def test_a_tail_that_comes_after_the_clock_end_is_recorded(ros_graph, tmp_path):
     reader = open_reader(os.path.join(str(tmp_path), "tail"))
     recorded = {}
     for conn, _, data in reader.messages():
-        if conn.topic.startswith("/swarm/uav_") and conn.topic.endswith("/state"):
+        if topics.is_state_topic(conn.topic):
             uav, tick = state_record(bytes(data))[:2]
             recorded.setdefault(uav, []).append(tick)
     reader.close()

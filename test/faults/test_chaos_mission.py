@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from sim_clock.status import EXIT_INCOMPLETE
+from sim_clock.topics import is_state_topic
 from swarm_bringup.bag import open_reader
 from uav_agent.ros_io import state_record
 
@@ -81,7 +82,7 @@ def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
     lost = set(read_result(bag)["lost_uav_ids"])
     reader = open_reader(bag)
     ticks, final_mode, count = {}, {}, 0
-    states = [c for c in reader.connections if c.topic.startswith("/swarm/uav_") and c.topic.endswith("/state")]
+    states = [c for c in reader.connections if is_state_topic(c.topic)]
     ends = [c for c in reader.connections if c.topic == "/swarm/tick"]
     for _, _, data in reader.messages(connections=states):
         uav, tick, *_, mode = state_record(bytes(data))

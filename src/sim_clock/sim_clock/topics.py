@@ -46,6 +46,11 @@ def state_topic(uav: int) -> str:
     return f"{SWARM_NAMESPACE}/{uav_node_name(uav)}/state"
 
 
+def is_state_topic(topic: str) -> bool:
+    """Whether `topic` is a UAV's state topic (state_topic of some UAV)."""
+    return topic.startswith(f"{SWARM_NAMESPACE}/uav_") and topic.endswith("/state")
+
+
 def planner_action(planner: str, action: str) -> str:
     """A planner's action by its node name (planner_0) and the action (PLAN_TRIPLET(S))."""
     return f"{POOL_NAMESPACE}/{planner}/{action}"

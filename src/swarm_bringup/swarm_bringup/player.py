@@ -16,6 +16,8 @@ import argparse
 import sys
 import time
 
+from rclpy.duration import Duration
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .bag import BagError, message_class, open_reader
@@ -39,7 +41,6 @@ def rclpy_qos(conn) -> QoSProfile:
 def wait_for_readers(publishers, timeout_s) -> list:
     """Wait until every reliable reader has acknowledged every message (one deadline for all
     topics); the topics that still have unacknowledged messages."""
-    from rclpy.duration import Duration
     deadline = time.monotonic() + timeout_s
     return [topic for topic, publisher in publishers.items()
             if not publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))]
@@ -53,13 +54,13 @@ def publish(publisher, topic, data, timeout_s):
     """Publish, waiting while a reader that lags keeps the writer's KEEP_ALL history full (the
     middleware gives up after its own short blocking time): a slow reader slows the replay down
     instead of ending it."""
-    from rclpy.impl.implementation_singleton import rclpy_implementation
-    deadline = time.monotonic() + timeout_s
+    deadline = None                     # from the first refusal on
     while True:
         try:
             publisher.publish(data)
             return
         except rclpy_implementation.RCLError as exc:
+            deadline = deadline or time.monotonic() + timeout_s
             if time.monotonic() > deadline:
                 raise ReaderStalled(f"{topic}: a reader has acknowledged nothing for {timeout_s:g} s "
                                f"(--ack-timeout), the message cannot be published: {exc}") from None

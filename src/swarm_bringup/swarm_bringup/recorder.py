@@ -214,7 +214,7 @@ class Recorder(Node):
             return
         self.last_message = time.monotonic()
         self.taken += 1
-        if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
+        if topics.is_state_topic(topic):
             uav, tick, epoch, mode = self._account(data)
             self._write(topic, data, self._sim_ns(tick))
             self._keep_for_markers(uav, tick, epoch, data)

@@ -60,7 +60,7 @@ class Recording:
         self.topics = {c.topic: c.msgtype for c in reader.connections}
         for conn, _, data in reader.messages():
             topic = conn.topic
-            if topic.startswith("/swarm/uav_") and topic.endswith("/state"):
+            if topics.is_state_topic(topic):
                 rec = state_record(data)
                 key = (rec[0], rec[1])
                 if key not in states or rec[2] >= states[key][2]:
