@@ -24,7 +24,18 @@ from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
 
 from . import topics
-from .protocol import FLAG_WAITING, MAX_WINDOW_STEPS, MODE_NAMES, SyncTiming, cuts_window, lost_at_timeout, stamp_ns, steps
+from .protocol import (
+    DEFAULT_MAX_WINDOW,
+    FLAG_WAITING,
+    MAX_WINDOW_STEPS,
+    MODE_NAMES,
+    SyncTiming,
+    cuts_window,
+    heard_within,
+    lost_at_timeout,
+    stamp_ns,
+    steps,
+)
 from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
 from .status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
@@ -34,7 +45,8 @@ PARAMETERS = {
     **{f.name: (f.default, f"formation: {SyncTiming.TEXT[f.name]}") for f in fields(SyncTiming)},
     "num_uavs": (0, "agents to wait for (0: NumInitUavs)"),
     "schedule": ("lockstep", "lockstep (conservative) or warp (optimistic windows with rollback)"),
-    "max_window": (60, "longest optimistic window, steps"),
+    "max_window": (DEFAULT_MAX_WINDOW, "longest optimistic window, steps (the agent hosts' max_window must be "
+                                       "at least this)"),
     "duration_s": (300.0, "simulated seconds to run (the run also ends when every UAV is done)"),
     "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
     "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
@@ -164,7 +176,11 @@ class SimClock(Node):
             missing = lost_at_timeout(sorted(self.schedule.live - set(self.acks)), self.heard_waiting, now,
                                       self.grant_started, self.ack_timeout)
             for uav in missing:
-                self._declare_lost(uav, self.grant.tick, f"no ack within {now - self.grant_started:.1f} s")
+                # one heard waiting was alive: stuck, not gone with its host
+                stuck = heard_within(uav, self.heard_waiting, now, self.ack_timeout)
+                self._declare_lost(uav, self.grant.tick, f"no ack within {now - self.grant_started:.1f} s"
+                                   + (" (it said it waits for its neighbours' states)" if stuck else ""),
+                                   UavLost.CAUSE_TIMEOUT if stuck else UavLost.CAUSE_HOST)
                 self.schedule.remove(uav)
             if missing and self.schedule.live:
                 # the survivors may be waiting for a lost neighbour: restart the step without it

@@ -20,6 +20,7 @@ FLAG_WAITING = 128
 
 
 MAX_WINDOW_STEPS = 1000     # longest optimistic window the clock grants (its max_window is refused above)
+DEFAULT_MAX_WINDOW = 60     # the clock's longest window unless its max_window says otherwise
 MAX_EPOCHS_AHEAD = 4        # a neighbour's epoch can lead an agent's by the grants not yet delivered
 
 
@@ -50,6 +51,16 @@ class SyncTiming:
             if self.syncDuration < self.simTimeInterval:
                 out.append(("syncDuration", "must be at least one step"))
         return out
+
+
+def neighbour_depth(max_window: int) -> int:
+    """The history a neighbour's state reader keeps: every state a step can still need lies
+    within two windows of that neighbour's newest (the window it flew ahead, and the same
+    again in a rollback's new epoch). Shallow on purpose, whatever the writers keep for the
+    recorder: on Fast DDS 2.14 a reader deeper than 5000 samples that joins a writer of the
+    same process holding more than 5000 gets only the oldest 5000 and never the newest, so an
+    agent subscribing to a neighbour late in a long mission waited for its state for good."""
+    return 2 * max_window + 8
 
 
 def stamp_ns(tick: int, step_s: float) -> int:
@@ -102,7 +113,14 @@ def lost_at_timeout(missing, heard_waiting, now, grant_started, timeout):
     elapsed = now - grant_started
     if elapsed <= timeout:
         return []
-    silent = [u for u in missing if now - heard_waiting.get(u, float("-inf")) > timeout]
+    silent = [u for u in missing if not heard_within(u, heard_waiting, now, timeout)]
     if silent:
         return silent
     return sorted(missing) if elapsed > 3.0 * timeout else []
+
+
+def heard_within(uav, heard_waiting, now, timeout) -> bool:
+    """Whether `uav` said it waits (FLAG_WAITING) within `timeout` (s) of `now`: an agent the
+    clock then declares lost was alive but stuck (UavLost.CAUSE_TIMEOUT), not gone with its
+    host (CAUSE_HOST)."""
+    return now - heard_waiting.get(uav, float("-inf")) <= timeout

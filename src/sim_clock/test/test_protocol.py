@@ -39,6 +39,9 @@ def test_an_agent_heard_waiting_is_not_declared_lost_with_the_dead_it_waits_for(
     # all missing say they wait (for one that acked, then died): all of them after 3 x timeout
     assert protocol.lost_at_timeout([5, 6], {5: 29.5, 6: 29.9}, 29.9, 0.0, 10.0) == []
     assert protocol.lost_at_timeout([5, 6], {5: 30.5, 6: 30.9}, 31.0, 0.0, 10.0) == [5, 6]
+    # those were alive, stuck (lost for a time-out); the silent ones went with their host
+    assert protocol.heard_within(5, {5: 30.5}, 31.0, 10.0) and not protocol.heard_within(3, heard, 11.0, 10.0)
+    assert not protocol.heard_within(5, {5: 10.5}, 21.0, 10.0)
 
 
 def test_a_rollback_voids_the_earlier_epochs_states_after_its_tick():

@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 from uav_agent.targets import TARGET_RADIUS_M, horizontal_miss, reached
 
 MODE_FINISHED = 4               # UavState.MODE_FINISHED
-LOSS_CAUSES = ("host", "threat", "event")   # by UavLost.CAUSE_HOST, CAUSE_THREAT, CAUSE_EVENT
+LOSS_CAUSES = ("host", "threat", "event", "timeout")   # by UavLost.CAUSE_HOST, _THREAT, _EVENT, _TIMEOUT
 NO_SUBSWARM = 4294967295        # a target no plan gave a sub-swarm (dropped before any served it)
 
 

@@ -459,9 +459,9 @@ def _finish_time_plot(fig, axes, title, path):
 def result_dict(msg) -> dict:
     """A MissionResult message as outcome.Accounting.result() gives it."""
     fields = ("target_radius_m", "all_targets_reached", "targets_total", "targets_reached", "uavs_total",
-              "uavs_home", "uavs_lost", "uavs_lost_host", "uavs_lost_threat", "uavs_lost_event",
+              "uavs_home", "uavs_lost", "uavs_lost_host", "uavs_lost_threat", "uavs_lost_event", "uavs_lost_timeout",
               "tot_arrival_spread_s", "tot_arrival_error_s")
-    out = {k: getattr(msg, k) for k in fields}
+    out = {k: getattr(msg, k, 0) for k in fields}      # a bag of older code has no uavs_lost_timeout
     out["lost_uav_ids"] = [int(u) for u in msg.lost_uav_ids]
     out["targets"] = [{k: getattr(t, k) for k in ("target_id", "subswarm_id", "reached", "first_s", "last_s",
                                                   "uavs", "closest_m", "dropped")} for t in msg.targets]

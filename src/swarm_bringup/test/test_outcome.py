@@ -68,8 +68,8 @@ def test_the_outcomes_constants_are_the_messages():
     from swarm_msgs.msg import UavLost, UavState, Waypoint
     assert outcome.MODE_FINISHED == UavState.MODE_FINISHED
     assert outcome.NO_SUBSWARM == Waypoint.TARGET_NONE == 2 ** 32 - 1
-    assert [outcome.LOSS_CAUSES.index(c) for c in ("host", "threat", "event")] == [
-        UavLost.CAUSE_HOST, UavLost.CAUSE_THREAT, UavLost.CAUSE_EVENT]
+    assert [outcome.LOSS_CAUSES.index(c) for c in ("host", "threat", "event", "timeout")] == [
+        UavLost.CAUSE_HOST, UavLost.CAUSE_THREAT, UavLost.CAUSE_EVENT, UavLost.CAUSE_TIMEOUT]
 
 
 def test_losses_are_counted_by_cause_and_named_in_the_result_line():
@@ -85,3 +85,8 @@ def test_losses_are_counted_by_cause_and_named_in_the_result_line():
     only_host.observe(0, 0, 10, 0, 0.0, 0.0, 0)
     only_host.declare_lost(0)
     assert result_line(only_host.result(0.5)).endswith("1 lost (UAVs 0)")
+    stuck = Accounting([(0, [(0, 1000.0, 0.0)])], radius_m=150.0)      # alive, waiting: not its host
+    stuck.observe(28, 0, 10, 0, 0.0, 0.0, 0)
+    stuck.declare_lost(28, 3)
+    assert stuck.result(0.5)["uavs_lost_timeout"] == 1 and stuck.result(0.5)["uavs_lost_host"] == 0
+    assert result_line(stuck.result(0.5)).endswith("1 lost (UAVs 28; timeout 1)")

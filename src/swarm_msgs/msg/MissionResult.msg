@@ -13,6 +13,7 @@ uint32[] lost_uav_ids               # which, ascending
 uint32 uavs_lost_host               # of them: their agent stopped answering (UavLost.CAUSE_HOST)
 uint32 uavs_lost_threat             # shot down by a threat (CAUSE_THREAT)
 uint32 uavs_lost_event              # lost by a scripted mission event (CAUSE_EVENT)
+uint32 uavs_lost_timeout            # alive but stuck: waited for a state until the clock gave up (CAUSE_TIMEOUT)
 TargetOutcome[] targets             # one per target of the plan, by target id
 float64 tot_arrival_spread_s        # time on target: latest minus earliest first arrival at the timed targets (NaN: none)
 float64 tot_arrival_error_s         # largest |first arrival - set time| at the timed targets (NaN: simultaneous or none)

@@ -27,7 +27,7 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 
 from sim_clock import topics
-from sim_clock.protocol import FLAG_WAITING
+from sim_clock.protocol import DEFAULT_MAX_WINDOW, FLAG_WAITING, MAX_WINDOW_STEPS, neighbour_depth
 from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
 from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit
@@ -63,7 +63,10 @@ HOST_PARAMETERS = {
     "num_agents": (0, "UAVs this host flies (0: all from first_uav on)"),
     "uav_id": (-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)"),
     "revisions_topic": (topics.REVISIONS, "plan revisions in flight (every revision kept)"),
-    "history_depth": (128, "state topic history: at least the longest optimistic window"),
+    "history_depth": (128, "states each agent's writer keeps (the recorder fetches a missed one from there): "
+                           "at least two windows"),
+    "max_window": (DEFAULT_MAX_WINDOW, "the sim clock's max_window: a neighbour's state reader keeps the states "
+                                       "of two windows"),
     "exit_at_end": (True, "exit when the clock ends the simulation"),
 }
 
@@ -76,13 +79,15 @@ WAITING_REPORT_S = 0.5     # a step waiting this long says so to the clock (abou
 class AgentNode(Node):
     """One UAV: moves messages between the ROS graph and its AgentCore."""
 
-    def __init__(self, core: AgentCore, depth: int, num_uavs: int, context=None):
+    def __init__(self, core: AgentCore, depth: int, num_uavs: int, context=None, max_window=DEFAULT_MAX_WINDOW):
+        """depth: the states this agent's writer keeps; max_window: the clock's longest window,
+        which bounds what its neighbour readers keep (protocol.neighbour_depth)."""
         # no parameter, type description or log endpoints: 160 agents' would crowd discovery
         super().__init__(topics.uav_node_name(core.uav), namespace=topics.SWARM_NAMESPACE, start_parameter_services=False,
                          enable_rosout=False, context=context,
                          parameter_overrides=[Parameter("start_type_description_service", value=False)])
         self.core = core
-        self.depth = depth
+        self.neighbour_depth = neighbour_depth(max_window)
         self.step_s = core.setup.formation.simTimeInterval
         self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
         self.ack_pub = self.create_publisher(TickAck, topics.ACK, ack_qos(num_uavs))
@@ -185,7 +190,7 @@ class AgentNode(Node):
     def _subscribe(self, uav):
         self.neighbour_subs[uav] = self.create_subscription(
             UavState, state_topic(uav), lambda data, u=uav: self.on_state(u, data),
-            state_qos(self.depth), raw=True)
+            state_qos(self.neighbour_depth), raw=True)
         self.subscriptions_made += 1
 
     def report_waiting(self, now):
@@ -224,6 +229,8 @@ class AgentHost(Node):
         for key, (default, text) in HOST_PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         p = {key: self.get_parameter(key).value for key in HOST_PARAMETERS}
+        if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
+            raise SwarmInputError(f"max_window={p['max_window']}: must be 1 to {MAX_WINDOW_STEPS} steps")
         formation = formation_from_dict(
             {name: self.get_parameter(name).value for name in FORMATION_FIELDS},
             where=f"{self.get_name()} parameters")
@@ -245,7 +252,7 @@ class AgentHost(Node):
                                       f"has UAVs 0..{n - 1}")
             self.uavs = list(range(first, first + count))
         self.agents = [AgentNode(AgentCore(u, self.setup, neighbour_state), p["history_depth"], n,
-                                 context=self.context) for u in self.uavs]
+                                 context=self.context, max_window=p["max_window"]) for u in self.uavs]
         self.exit_at_end = p["exit_at_end"]
         # one /swarm/tick subscription per process, handed to each of its agents: 160 agents
         # each taking every tick from DDS cost 160 deliveries per step
