@@ -25,8 +25,8 @@
     guide_margin: 14               # the guide's box: the triplet's box + 14 cells
     guide_reach: 1                 # the guide's moves: 1 = 8 headings (2 = 16: slower, same plans)
     knee_guides: [0.1, 0.3]        # more guides, risk weights x each (the front's knee, ~1.5 ms each); [0.0]: none
-    vehicle_speed: 25.0            # m/s
-    vehicle_max_bank_deg: 40.0
+    # the vehicle: the formation's uavSpeed and maxBank (give the planner config/formation.yaml, or
+    # the mission's, as a second --params-file; the launcher does), with this turn limit per waypoint
     turn_limit_deg: 45.0
     # default weights of eq. 3.1 / 3.2 (a goal with all-zero weights uses these)
     alpha: 1.0                     # per metre of path

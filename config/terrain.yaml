@@ -13,5 +13,5 @@ terrain_server:
     hideability_radius: 7500.0       # R = 10 cells
     observer_height: 2.0
     curvature_coeff: 0.75            # 4/3-earth radio horizon
-    cache_dir: cache/terrain
+    layer_cache_dir: cache/terrain
     frame_id: map

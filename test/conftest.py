@@ -21,20 +21,8 @@ def pytest_configure(config):
 
 def _left_running() -> dict:
     """pid -> command line of every process of this session other than this one."""
-    tag = f"{MARKER}={os.getpid()}".encode()
-    out = {}
-    for entry in os.listdir("/proc"):
-        if not entry.isdigit() or int(entry) == os.getpid():
-            continue
-        try:
-            with open(f"/proc/{entry}/environ", "rb") as handle:
-                if tag not in handle.read().split(b"\0"):
-                    continue
-            with open(f"/proc/{entry}/cmdline", "rb") as handle:
-                out[int(entry)] = handle.read().replace(b"\0", b" ").decode(errors="replace").strip()
-        except OSError:         # gone meanwhile, or not ours to read
-            continue
-    return {pid: cmd for pid, cmd in out.items() if cmd}      # a zombie has no command line
+    from swarm_processes import processes_with
+    return processes_with(MARKER, str(os.getpid()))
 
 
 @pytest.fixture(scope="module", autouse=True)

@@ -45,7 +45,7 @@ def terrain_file(tmp_path_factory):
     (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
         terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
         synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5, threats_file="",
-        clearance=60.0, hideability_radius=1000.0, cache_dir=str(tmp / "cache"))}}))
+        clearance=60.0, hideability_radius=1000.0, layer_cache_dir=str(tmp / "cache"))}}))
     (tmp / "mission.yaml").write_text(yaml.safe_dump(MISSION))
     return tmp
 

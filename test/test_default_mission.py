@@ -4,7 +4,6 @@ step), and accounted for by the recorder's rule (swarm_bringup.outcome)."""
 import os
 
 import numpy as np
-import yaml
 
 from path_planner.config import load_planner_yaml
 from path_planner.problem import Surface
@@ -30,10 +29,8 @@ def test_every_target_of_the_default_mission_is_reached_and_every_uav_comes_home
     terrain = build_terrain(settings)
     layers = load_or_compute(terrain, load_threats(settings.threats_file, terrain), settings.layer_params(),
                              str(tmp_path / "cache"))
-    planner_settings, vehicle, _ = load_planner_yaml(os.path.join(ROOT, "config", "planner.yaml"))
-    with open(mission_file) as handle:
-        overrides = yaml.safe_load(handle)["simulation"]["formation"]
-    formation = load_formation(os.path.join(ROOT, "config", "formation.yaml"), overrides)
+    formation = load_formation(os.path.join(ROOT, "config", "formation.yaml"), mission.formation)
+    planner_settings, vehicle, _ = load_planner_yaml(os.path.join(ROOT, "config", "planner.yaml"), formation)
     plan, _ = route_mission(mission, Surface.from_layers(layers), terrain.grid, planner_settings, vehicle, formation)
     assert len(plan.routes) <= len(mission.subswarm_uavs)
     assert sorted(t for r in plan.routes for t in r.target_ids) == list(range(len(mission.targets)))

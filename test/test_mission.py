@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 import yaml
 
-from sim_clock.status import StatusBoard
-from sim_clock.topics import is_state_topic
 from swarm_bringup.bag import open_reader
-from swarm_msgs.msg import ProcessStatus
+from swarm_contracts import names
+from swarm_contracts.names import is_state_topic
+from swarm_contracts.status import BAG_CLOSED, READY, StatusBoard
 from uav_agent.state_codec import read_tick
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
@@ -72,8 +72,8 @@ def test_bag_opens_with_rosbags_and_mcap_with_every_schema(mission_run):
     topics = {c.topic: c for c in reader.connections}
     counts = {c.topic: c.msgcount for c in reader.connections}
     reader.close()
-    for needed in ("/mission/plan", "/swarm/tick", "/swarm/uav_0/state", "/tf_static",
-                   "/terrain/markers", "/mission/markers", "/swarm/markers", "/clock"):
+    for needed in (names.PLAN, names.TICK, names.state_topic(0), names.TF_STATIC, names.TERRAIN_MARKERS,
+                   names.ROUTE_MARKERS, names.UAV_MARKERS, names.CLOCK):
         assert counts.get(needed, 0) > 0, f"{needed} missing from the bag"
     assert all(c.msgdef.data for c in topics.values())
     mcap_file = [f for f in os.listdir(bag) if f.endswith(".mcap")][0]
@@ -99,9 +99,9 @@ def test_the_bag_in_foxglove_one_time_base_markers_above_ground_no_stale_uavs(mi
         headers = [msg.header] if hasattr(msg, "header") else []
         headers += [m.header for m in getattr(msg, "markers", [])] + [t.header for t in getattr(msg, "transforms", [])]
         wall_stamped += [conn.topic for h in headers if h.stamp.sec > 10 ** 7]      # sim time is far below
-        if conn.topic == "/swarm/markers":
+        if conn.topic == names.UAV_MARKERS:
             arrays.append(msg)
-        if conn.topic == "/mission/markers":
+        if conn.topic == names.ROUTE_MARKERS:
             ground = min(m.pose.position.z for m in msg.markers if m.ns in ("targets", "depot"))
     reader.close()
     assert not wall_stamped, f"wall-clock stamps on {sorted(set(wall_stamped))}"
@@ -129,15 +129,15 @@ def state_messages(bag):
 def test_replay_recorded_again_carries_the_same_states(mission_run, ros_graph, tmp_path):
     graph, node = ros_graph
     board = StatusBoard(node)           # the recorder's start and closed bag, from its events
-    recorder = graph.start("swarm_bringup", "recorder", [
+    recorder = graph.start("swarm_bringup", names.RECORDER, [
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=replay", "-p", "mission_name:=replay"])
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_RECORDING) is not None, "recorder", 30.0,
+    graph.spin_until(lambda: board.get(names.RECORDER, READY) is not None, "recorder", 30.0,
                      proc=recorder)
     player = subprocess.run([sys.executable, "-m", "swarm_bringup.player", mission_run["bag"],
                              "--rate", "400", "--delay", "3"], env=graph.env, capture_output=True,
                             text=True, timeout=300)
     assert player.returncode == 0, player.stderr
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+    graph.spin_until(lambda: board.get(names.RECORDER, BAG_CLOSED) is not None,
                      "recorder (closing the bag)", 60.0, allowed_exits={recorder}, proc=recorder)
     original = state_messages(mission_run["bag"])
     replayed = state_messages(str(tmp_path / "replay"))
@@ -218,14 +218,14 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
     assert abs((reader.end_time - reader.start_time) / 1e9 - sim_s) <= step
     markers, fixes, geojson = [], {}, None
     for conn, stamp, data in reader.messages():
-        if conn.topic == "/swarm/markers":
+        if conn.topic == names.UAV_MARKERS:
             msg = deserialize_message(data, message_class(conn.msgtype))
             markers.append((stamp / 1e9, {m.id for m in msg.markers[1:] if m.points}))
         elif conn.topic.endswith("/fix"):
             fix = deserialize_message(data, message_class(conn.msgtype))
             assert 38.0 < fix.latitude < 39.0 and -115.0 < fix.longitude < -114.0 and fix.altitude > 1400.0
             fixes.setdefault(stamp, set()).add(int(conn.topic.split("_")[1].split("/")[0]))
-        elif conn.topic == "/mission/geojson":
+        elif conn.topic == names.MISSION_GEOJSON:
             geojson = json.loads(deserialize_message(data, message_class(conn.msgtype)).geojson)
     types = {c.topic: c.msgtype for c in reader.connections}
     reader.close()
@@ -236,8 +236,8 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
     missing = [(t, subs - fixes.get(round(t * 1e9), set())) for t, subs in markers if subs - fixes.get(round(t * 1e9), set())]
     assert not missing, missing[:5]
     assert {f["properties"]["kind"] for f in geojson["features"]} >= {"route", "target", "depot", "threat_kill"}
-    assert types["/swarm/subswarm_0/fix"] == "sensor_msgs/msg/NavSatFix"
-    assert types["/mission/geojson"] == "foxglove_msgs/msg/GeoJSON"
+    assert types[names.subswarm_fix_topic(0)] == "sensor_msgs/msg/NavSatFix"
+    assert types[names.MISSION_GEOJSON] == "foxglove_msgs/msg/GeoJSON"
     layout = json.load(open(os.path.join(ROOT, "config", "foxglove", "mission_layout.json")))
     panel = next(v for k, v in layout["configById"].items() if k.startswith("Map!"))
     assert panel["followTopic"] in types

@@ -10,12 +10,12 @@ import time
 
 from rclpy.duration import Duration
 
-from sim_clock import topics
-from sim_clock.qos import TICK_QOS, state_qos
-from sim_clock.status import StatusBoard
 from swarm_bringup.bag import open_reader
 from swarm_bringup.recorder import QUIET_S, TAIL_WAIT_S
-from swarm_msgs.msg import ProcessStatus, Tick, UavState
+from swarm_contracts import names
+from swarm_contracts.qos import TICK_QOS, state_qos
+from swarm_contracts.status import BAG_CLOSED, READY, StatusBoard
+from swarm_msgs.msg import Tick, UavState
 from uav_agent.ros_io import state_record, state_topic
 
 STEP_S = 0.5
@@ -37,9 +37,9 @@ def test_a_tail_that_comes_after_the_clock_end_is_recorded(ros_graph, tmp_path):
     board = StatusBoard(node)
     recorder = graph.start("swarm_bringup", "recorder", [
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=tail", "-p", "mission_name:=tail"])
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_RECORDING) is not None, "recorder", 30.0,
+    graph.spin_until(lambda: board.get(names.RECORDER, READY) is not None, "recorder", 30.0,
                      proc=recorder)
-    ticks = node.create_publisher(Tick, topics.TICK, TICK_QOS)
+    ticks = node.create_publisher(Tick, names.TICK, TICK_QOS)
     states = {uav: node.create_publisher(UavState, state_topic(uav), state_qos(64)) for uav in HOME_AT}
     writers = [ticks, *states.values()]
     graph.spin_until(lambda: all(w.get_subscription_count() for w in writers), "the recorder's subscriptions",
@@ -59,17 +59,17 @@ def test_a_tail_that_comes_after_the_clock_end_is_recorded(ros_graph, tmp_path):
     # within its wait for tails: the time is the fault here, no progress of the graph marks it
     pause_until = time.monotonic() + QUIET_S + 3.0
     graph.spin_until(lambda: time.monotonic() > pause_until, "a pause", QUIET_S + 10.0, proc=recorder)
-    assert board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is None, "the bag closed before UAV 1's tail came"
+    assert board.get(names.RECORDER, BAG_CLOSED) is None, "the bag closed before UAV 1's tail came"
     for tick in range(HELD_FROM, HOME_AT[1] + 1):
         states[1].publish(uav_state(1, tick))
-    graph.spin_until(lambda: board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+    graph.spin_until(lambda: board.get(names.RECORDER, BAG_CLOSED) is not None,
                      "recorder (closing the bag)", TAIL_WAIT_S + 10.0, allowed_exits={recorder}, proc=recorder)
-    closed = board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED)
+    closed = board.get(names.RECORDER, BAG_CLOSED)
     assert closed["states_never_recorded"] == 0, closed
     reader = open_reader(os.path.join(str(tmp_path), "tail"))
     recorded = {}
     for conn, _, data in reader.messages():
-        if topics.is_state_topic(conn.topic):
+        if names.is_state_topic(conn.topic):
             uav, tick = state_record(bytes(data))[:2]
             recorded.setdefault(uav, []).append(tick)
     reader.close()

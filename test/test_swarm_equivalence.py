@@ -32,7 +32,7 @@ def scenario(tmp_path_factory):
     terrain_file.write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
         terrain_source="synthetic", cell_size=100.0, synthetic_rows=80, synthetic_cols=80,
         synthetic_relief=250.0, synthetic_base=200.0, synthetic_seed=3, threats_file="",
-        clearance=60.0, hideability_radius=300.0, cache_dir=str(tmp / "cache"))}}))
+        clearance=60.0, hideability_radius=300.0, layer_cache_dir=str(tmp / "cache"))}}))
     routes = thesis_routes(depot=(4000.0, 800.0), trunk_m=500.0, leg_m=700.0, legs=5,
                            zigzag_deg=45.0)
     routes_file = tmp / "routes.yaml"

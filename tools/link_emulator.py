@@ -26,6 +26,8 @@ import subprocess
 import sys
 import time
 
+from swarm_contracts.exits import EXIT_BAD_INPUT
+
 TUNSETIFF = 0x400454CA
 IFF_TAP = 0x0002
 IFF_NO_PI = 0x1000
@@ -167,7 +169,7 @@ def main():
         if link:
             link.close()
         print(f"link_emulator: error: {exc}", file=sys.stderr, flush=True)
-        sys.exit(2)
+        sys.exit(EXIT_BAD_INPUT)
     try:
         if stale:
             print(f"link_emulator: removed stale namespaces {', '.join(stale)}", file=sys.stderr, flush=True)

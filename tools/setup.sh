@@ -67,7 +67,7 @@ if [[ ! -f install/setup.bash || "$(cat "$STAMPS/build" 2>/dev/null)" != "$src_h
     # build (one core each): the kernels are ROS-free modules imported from src, where the
     # symlinked install and colcon test find the same files and caches
     echo "setup: compiling the numba kernels beside the build (about a minute)"
-    kernel_path=$(IFS=:; echo "${kernel_pkgs[*]/#/$ROOT/src/}")
+    kernel_path=$(IFS=:; echo "${kernel_pkgs[*]/#/$ROOT/src/}"):$ROOT/src/swarm_contracts
     PYTHONPATH="$kernel_path${PYTHONPATH:+:$PYTHONPATH}" python tools/warm_kernels.py & warm_up=$!
   fi
   echo "setup: colcon build"

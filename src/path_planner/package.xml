@@ -6,6 +6,7 @@
   <description>Triplet path planner: the multi-objective evolutionary planner, the exact lattice reference and the planner node.</description>
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>swarm_contracts</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
   <exec_depend>sim_clock</exec_depend>

@@ -6,6 +6,7 @@
   <description>Genetic vehicle router with triplet costs bought from the planner pool.</description>
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>swarm_contracts</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>

@@ -6,6 +6,7 @@
   <description>Mission launcher (one OS process per node), bag recorder and player, report.</description>
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>swarm_contracts</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_processes</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>

@@ -6,6 +6,7 @@
   <description>Node executables as OS processes, stopped by PID; isolated ROS environments (used by the mission launcher and by the node and system tests).</description>
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>swarm_contracts</exec_depend>
   <export>
     <build_type>ament_python</build_type>
   </export>

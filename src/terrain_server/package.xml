@@ -7,6 +7,7 @@
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>swarm_contracts</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>

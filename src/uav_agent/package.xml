@@ -6,6 +6,7 @@
   <description>Swarm behaviour model, batch engine, metrics and the UAV agent node.</description>
   <maintainer email="swarm-team@example.com">Swarm team</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>swarm_contracts</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>swarm_msgs</exec_depend>
   <exec_depend>sim_clock</exec_depend>

@@ -37,14 +37,14 @@ def is_forgery(topic, data):
     from rclpy.serialization import deserialize_message
     from rosgraph_msgs.msg import Clock
 
-    from sim_clock import topics
+    from swarm_contracts import names
     from swarm_msgs.msg import MissionPlan, Tick
     from uav_agent.ros_io import state_record
-    if topic == topics.TICK:
+    if topic == names.TICK:
         return deserialize_message(data, Tick).plan_revision == FORGED_REVISION
-    if topic == topics.CLOCK:
+    if topic == names.CLOCK:
         return deserialize_message(data, Clock).clock.sec == FORGED_CLOCK_S
-    if topic == topics.PLAN:
+    if topic == names.PLAN:
         return deserialize_message(data, MissionPlan).mission_name == FORGED_NAME
     if topic.endswith("/state"):
         rec = state_record(data)
@@ -93,8 +93,8 @@ def intrude(args):
     from rclpy.utilities import get_rmw_implementation_identifier
     from rosgraph_msgs.msg import Clock
 
-    from sim_clock import topics
-    from sim_clock.qos import CLOCK_QOS, LATCHED_QOS, TICK_QOS, state_qos
+    from swarm_contracts import names
+    from swarm_contracts.qos import CLOCK_QOS, LATCHED_QOS, TICK_QOS, state_qos
     from swarm_msgs.msg import (
         Checkpoint,
         CheckpointRequest,
@@ -118,10 +118,10 @@ def intrude(args):
         return 2
     any_writer = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
     latched = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    wanted = [(topics.TICK, Tick), (topics.CLOCK, Clock), (topics.ROLLBACK, Rollback), (topics.LOST, UavLost),
-              (topics.ACK, TickAck), (topics.CHECKPOINT_REQUEST, CheckpointRequest), (topics.CHECKPOINT, Checkpoint),
-              (topics.PLAN, MissionPlan), (topics.REVISIONS, MissionPlan), (topics.ANNOUNCE, PlannerAnnounce),
-              (topics.PROCESS_STATUS, ProcessStatus)] + [(topics.state_topic(u), UavState) for u in range(args.uavs)]
+    wanted = [(names.TICK, Tick), (names.CLOCK, Clock), (names.ROLLBACK, Rollback), (names.LOST, UavLost),
+              (names.ACK, TickAck), (names.CHECKPOINT_REQUEST, CheckpointRequest), (names.CHECKPOINT, Checkpoint),
+              (names.PLAN, MissionPlan), (names.REVISIONS, MissionPlan), (names.ANNOUNCE, PlannerAnnounce),
+              (names.PROCESS_STATUS, ProcessStatus)] + [(names.state_topic(u), UavState) for u in range(args.uavs)]
 
     def count(topic):
         def on_message(data):
@@ -143,11 +143,11 @@ def intrude(args):
             return None
     forgers = {}
     if args.forge:
-        forgers = dict(plan=writer(MissionPlan, topics.PLAN, LATCHED_QOS), tick=writer(Tick, topics.TICK, TICK_QOS),
-                       clock=writer(Clock, topics.CLOCK, CLOCK_QOS),
-                       states=[writer(UavState, topics.state_topic(u), state_qos(16)) for u in range(args.uavs)])
+        forgers = dict(plan=writer(MissionPlan, names.PLAN, LATCHED_QOS), tick=writer(Tick, names.TICK, TICK_QOS),
+                       clock=writer(Clock, names.CLOCK, CLOCK_QOS),
+                       states=[writer(UavState, names.state_topic(u), state_qos(16)) for u in range(args.uavs)])
     for uav in args.forbidden_states:
-        writer(UavState, topics.state_topic(uav), state_qos(16))
+        writer(UavState, names.state_topic(uav), state_qos(16))
     _write(args.out, {"ready": True})
     stop = []
     signal.signal(signal.SIGINT, lambda *a: stop.append(1))

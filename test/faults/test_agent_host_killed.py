@@ -1,14 +1,14 @@
 """Fault: an agent host killed (SIGKILL) mid-mission. The sim clock declares its UAVs lost
 within its ack timeout, the rest of the swarm flies on (removeUAV semantics: they drop the
 lost from their neighbourhoods), the loss is in the bag, and the simulation completes."""
-import json
 import os
-import re
 import time
 
 import yaml
 
 from swarm_bringup.bag import open_reader
+from swarm_contracts import names
+from swarm_contracts.status import BAG_CLOSED, READY, SIMULATION_ENDED, StatusBoard
 from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 from uav_agent.scenarios import thesis_routes
 
@@ -21,19 +21,29 @@ KILL_AT_TICK = 40            # 20 s of sim time: after the split, long before th
 
 class TickWatch:
     """Follows /swarm/tick from before the clock ticks (a simulation may now run its 400 s
-    in a few seconds: a watcher matched after the start would miss it)."""
+    in a few seconds: a watcher matched after the start would miss it), /swarm/lost and what
+    the processes say (/process_status)."""
 
     def __init__(self, env):
         import rclpy
 
-        from sim_clock.qos import TICK_QOS
-        from swarm_msgs.msg import Tick
-        self.rclpy, self.seen = rclpy, []
+        from swarm_contracts.qos import EVENT_QOS, TICK_QOS
+        from swarm_msgs.msg import Tick, UavLost
+        self.rclpy, self.seen, self.lost = rclpy, [], []
         self.env = in_ros_env(env)
         self.env.__enter__()
         rclpy.init()
         self.node = rclpy.create_node("fault_injector")
-        self.node.create_subscription(Tick, "/swarm/tick", lambda m: self.seen.append(m.tick), TICK_QOS)
+        self.node.create_subscription(Tick, names.TICK, lambda m: self.seen.append(m.tick), TICK_QOS)
+        self.node.create_subscription(UavLost, names.LOST, self.lost.append, EVENT_QOS)
+        self.board = StatusBoard(self.node)
+
+    def spin_until(self, done, timeout):
+        """Whether done() held within `timeout` wall seconds."""
+        deadline = time.monotonic() + timeout
+        while not done() and time.monotonic() < deadline:
+            self.rclpy.spin_once(self.node, timeout_sec=0.05)
+        return done()
 
     def wait_for(self, tick, timeout):
         """Whether /swarm/tick reached `tick` within `timeout` wall seconds."""
@@ -46,9 +56,9 @@ class TickWatch:
         """Whether the clock's /swarm/tick publisher was discovered within `timeout` wall s
         (then no tick it sends is missed: start the agents, which it waits for, after)."""
         deadline = time.monotonic() + timeout
-        while self.node.count_publishers("/swarm/tick") == 0 and time.monotonic() < deadline:
+        while self.node.count_publishers(names.TICK) == 0 and time.monotonic() < deadline:
             self.rclpy.spin_once(self.node, timeout_sec=0.05)
-        return self.node.count_publishers("/swarm/tick") > 0
+        return self.node.count_publishers(names.TICK) > 0
 
     def close(self):
         self.node.destroy_node()
@@ -63,44 +73,47 @@ def test_killed_agent_host_is_declared_lost_and_the_swarm_goes_on(tmp_path):
     probe_env = isolated_ros_env()
     env = crash_safe_env(probe_env, ROOT)          # a host is SIGKILLed: no shared memory
     common = ["--ros-args", "--params-file", FORMATION, "-p", "NumInitUavs:=20"]
-    recorder = NodeProcess("swarm_bringup", "recorder", [
+    recorder = NodeProcess("swarm_bringup", names.RECORDER, [
         "--ros-args", "-p", f"output_dir:={tmp_path}", "-p", "bag_name:=lost"], env=env,
         log_path=str(tmp_path / "recorder.log"))
-    assert recorder.wait_for_log("recording to", 30.0)
     watch = TickWatch(probe_env)
-    clock = NodeProcess("sim_clock", "sim_clock", common + [
+    watch.board.wait_for(names.RECORDER, READY, 30.0, proc=recorder)
+    clock = NodeProcess(names.SIM_CLOCK, names.SIM_CLOCK, common + [
         "-p", "num_uavs:=20", "-p", "duration_s:=400.0", "-p", "schedule:=warp",
         "-p", "ack_timeout_s:=3.0"], env=env, log_path=str(tmp_path / "clock.log"))
     hosts = []
     try:
         # the watcher must see the clock before the agents exist: the run is over in seconds
         assert watch.wait_for_clock(60.0), clock.log_text()[-2000:]
-        hosts += [NodeProcess("uav_agent", "agent_host", common + [
-            "-r", f"__node:=agent_host_{k}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
+        hosts += [NodeProcess("uav_agent", names.AGENT_HOST, common + [
+            "-r", f"__node:={names.agent_host_name(k)}", "-p", f"routes_file:={tmp_path / 'routes.yaml'}",
             "-p", "terrain_service:=''", "-p", f"first_uav:={10 * k}", "-p", "num_agents:=10"],
             env=env, log_path=str(tmp_path / f"host_{k}.log")) for k in range(2)]
         # inject on the simulation's own progress (a tick), never after a wall-clock sleep
         assert watch.wait_for(KILL_AT_TICK, 180.0), clock.log_text()[-2000:]
         killed_at = time.monotonic()
         hosts[1].kill()
-        assert "simulation ended" not in clock.log_text(), "the run ended before the fault"
-        assert clock.wait_for_log("lost at tick", 30.0), clock.log_text()[-2000:]
+        assert watch.board.get(names.SIM_CLOCK, SIMULATION_ENDED) is None, "the run ended before the fault"
+        assert watch.spin_until(lambda: watch.lost, 30.0), clock.log_text()[-2000:]
         declared_after = time.monotonic() - killed_at
         clock.proc.wait(timeout=180)
         assert clock.proc.returncode == 0, clock.log_text()[-3000:]
         hosts[0].proc.wait(timeout=30)
-        assert recorder.wait_for_log("bag closed", 30.0), recorder.log_text()
+        summary = watch.board.wait_for(names.SIM_CLOCK, SIMULATION_ENDED, 30.0)
+        watch.board.wait_for(names.RECORDER, BAG_CLOSED, 30.0, proc=recorder)
+        watch.spin_until(lambda: len(watch.lost) >= 10, 10.0)
     finally:
         watch.close()
         for p in [recorder, clock] + hosts:
             p.stop()
-    summary = json.loads(re.search(r"simulation ended: (\{.*\})", clock.log_text()).group(1))
     assert sorted(summary["lost"]) == list(range(10, 20))
+    from swarm_msgs.msg import UavLost
+    assert {m.cause for m in watch.lost} == {UavLost.CAUSE_HOST}    # silent: gone with their host, not stuck
     assert declared_after < 3.0 + 5.0                   # the ack timeout plus slack
     assert summary["sim_time_s"] > 60.0
     reader = open_reader(str(tmp_path / "lost"))
-    lost = [c for c in reader.connections if c.topic == "/swarm/lost"]
-    states = [c for c in reader.connections if c.topic == "/swarm/uav_0/state"]
+    lost = [c for c in reader.connections if c.topic == names.LOST]
+    states = [c for c in reader.connections if c.topic == names.state_topic(0)]
     assert sum(c.msgcount for c in lost) == 10
     ticks = max(int(data[4 + 24]) | int(data[4 + 25]) << 8 for _, _, data in reader.messages(connections=states))
     reader.close()

@@ -13,9 +13,10 @@ import sys
 import pytest
 import yaml
 
-from sim_clock.status import EXIT_INCOMPLETE
-from sim_clock.topics import is_state_topic
 from swarm_bringup.bag import open_reader
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_INCOMPLETE
+from swarm_contracts.names import is_state_topic
 from uav_agent.ros_io import state_record
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -39,7 +40,7 @@ def chaos_run(tmp_path_factory):
     if SCALE < 1.0:
         (tmp / "mission.yaml").write_text(yaml.safe_dump(SHORT))
         (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
-            SHORT_TERRAIN, cache_dir=str(tmp / "cache"))}}))
+            SHORT_TERRAIN, layer_cache_dir=str(tmp / "cache"))}}))
         mission, faults = str(tmp / "mission.yaml"), "host"
         extra = ["--terrain-config", str(tmp / "terrain.yaml")]
     else:
@@ -69,9 +70,8 @@ def test_the_chaos_mission_finishes_and_says_what_it_lost(chaos_run):
     assert result["uavs_lost"] == len(result["lost_uav_ids"]) > 0
     last = proc.stdout.strip().splitlines()[-1]
     assert last.startswith("mission: result: INCOMPLETE") and f"{result['uavs_lost']} lost (UAVs" in last, last
-    if "planner" in chaos_run["faults"]:
-        log = open(os.path.join(chaos_run["logs"], "router.log")).read()
-        assert "re-dispatch" in log or "redispatched=" in log, log[-2000:]
+    if "planner" in chaos_run["faults"]:       # the router's pool, as it said when its plan was ready
+        assert stages["router"]["pool"]["redispatched"] >= 1, stages["router"]
 
 
 def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
@@ -83,7 +83,7 @@ def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
     reader = open_reader(bag)
     ticks, final_mode, count = {}, {}, 0
     states = [c for c in reader.connections if is_state_topic(c.topic)]
-    ends = [c for c in reader.connections if c.topic == "/swarm/tick"]
+    ends = [c for c in reader.connections if c.topic == names.TICK]
     for _, _, data in reader.messages(connections=states):
         uav, tick, *_, mode = state_record(bytes(data))
         ticks.setdefault(uav, set()).add(tick)
@@ -97,8 +97,8 @@ def test_the_chaos_bag_holds_every_surviving_uav_at_every_tick(chaos_run):
     reader.close()
     survivors = sorted(set(ticks) - lost)
     assert survivors and lost
-    recorder_log = open(os.path.join(chaos_run["logs"], "recorder.log")).read()
-    assert "states never recorded: 0," in recorder_log, recorder_log[-3000:]
+    stages = json.load(open(os.path.join(bag, "stages.json")))
+    assert stages["states_never_recorded"] == 0, stages           # as the recorder said when it closed the bag
     for uav in survivors:
         seen = ticks[uav]
         assert seen == set(range(max(seen) + 1)), f"UAV {uav}: ticks missing from the bag"

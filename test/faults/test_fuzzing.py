@@ -16,9 +16,10 @@ from rclpy.action import ActionClient
 
 from router.mission import MissionError, load_mission
 from swarm_bringup.mission import MissionFailed, read_mission
+from swarm_contracts import names
 from swarm_msgs.action import PlanTriplet
 from swarm_msgs.srv import QueryVisibility
-from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
+from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env, wait_ready
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # `make test-faults` runs the full counts; `make test` sets SWARM_FUZZ_SCALE=0.2 to fit its time
@@ -27,6 +28,7 @@ GOALS = int(1000 * SCALE)
 QUERIES = int(1000 * SCALE)
 MISSIONS = 300
 EXTREMES = [float("nan"), float("inf"), -float("inf"), 1e308, -1e308, -1.0, 0.0, 1e-300, 5e5]
+PLANNER = "planner_fuzz"
 
 
 @pytest.fixture(scope="module")
@@ -42,15 +44,16 @@ def graph(tmp_path_factory):
             synthetic_seed: 4
             threats_file: ""
             hideability_radius: 1000.0
-            cache_dir: {tmp}/cache
+            layer_cache_dir: {tmp}/cache
         """))
     env = isolated_ros_env()
-    server = NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
-                         env=env, log_path=str(tmp / "terrain.log"))
-    planner = NodeProcess("path_planner", "planner", ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
-                                                      "-r", "__node:=planner_fuzz"], env=env, log_path=str(tmp / "planner.log"))
+    server = NodeProcess(names.TERRAIN_SERVER, names.TERRAIN_SERVER,
+                         ["--ros-args", "--params-file", str(tmp / "terrain.yaml")], env=env, log_path=str(tmp / "terrain.log"))
+    planner = NodeProcess("path_planner", names.PLANNER,
+                          ["--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:={PLANNER}"],
+                          env=env, log_path=str(tmp / "planner.log"))
     try:
-        assert planner.wait_for_log("ready:", 300.0), planner.log_text()
+        wait_ready(env, {PLANNER: planner}, 300.0)
         with in_ros_env(env):
             rclpy.init()
             node = rclpy.create_node("fuzzer")
@@ -95,7 +98,7 @@ def fuzz_goal(rng):
 
 def test_a_thousand_bad_goals_never_crash_the_planner(graph):
     node = graph["node"]
-    client = ActionClient(node, PlanTriplet, "/planner_pool/planner_fuzz/plan_triplet")
+    client = ActionClient(node, PlanTriplet, names.planner_action(PLANNER, names.PLAN_TRIPLET))
     assert client.wait_for_server(timeout_sec=60.0)
     rng = random.Random(7)
     refused = solved = 0
@@ -126,7 +129,7 @@ def test_a_thousand_bad_goals_never_crash_the_planner(graph):
 
 def test_a_thousand_bad_visibility_queries_never_crash_the_server(graph):
     node = graph["node"]
-    client = node.create_client(QueryVisibility, "/terrain_server/query_visibility")
+    client = node.create_client(QueryVisibility, names.QUERY_VISIBILITY)
     assert client.wait_for_service(timeout_sec=60.0)
     rng = random.Random(11)
     refused = 0

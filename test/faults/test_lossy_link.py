@@ -19,6 +19,7 @@ from lossy_link import Link, lossy_link
 from test_planner_killed import plan_once, routes_of
 
 from swarm_bringup.swarm_graph import deviation_from_batch, run_swarm_graph
+from swarm_contracts import names
 from uav_agent.batch import run_batch
 from uav_agent.formation import load_formation
 from uav_agent.scenarios import load_routes, thesis_routes
@@ -38,10 +39,10 @@ def test_planners_across_a_lossy_link(tmp_path):
     single = plan_once(tmp_path / "single")[0]
     with lossy_link(0.10, 20.0, 10.0) as link:
         (tmp_path / "lossy").mkdir()
-        lossy, log = plan_once(tmp_path / "lossy", env_local=link.env_local, env_remote=link.env_remote,
-                               planner_wrapper=link.wrapper)
+        lossy, ready, _ = plan_once(tmp_path / "lossy", env_local=link.env_local, env_remote=link.env_remote,
+                                    planner_wrapper=link.wrapper)
     print(f"link: {link.counts}")
-    assert "found planner_0" in log and "found planner_1" in log
+    assert set(ready["pool"]["per_planner"]) == {names.planner_name(0), names.planner_name(1)}, ready   # both solved
     assert link.counts["out_dropped"] > 0 and link.counts["in_dropped"] > 0
     assert routes_of(lossy) == routes_of(single)
 

@@ -5,12 +5,16 @@ server killed and restarted mid-plan: it loads its layers from its cache, and th
 and the router carry on to the same plan."""
 import os
 import textwrap
+import time
 
 import pytest
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from swarm_msgs.msg import MissionPlan
+from swarm_contracts import names
+from swarm_contracts.qos import ANNOUNCE_QOS
+from swarm_contracts.status import READY, StatusBoard
+from swarm_msgs.msg import MissionPlan, PlannerAnnounce
 from swarm_processes import NodeProcess, crash_safe_env, in_ros_env, isolated_ros_env
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -24,7 +28,7 @@ terrain_server:
     synthetic_seed: 5
     threats_file: ""
     hideability_radius: 3000.0
-    cache_dir: {cache}
+    layer_cache_dir: {cache}
 """
 MISSION = """
 name: faults
@@ -53,48 +57,56 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=
     planner_env = env_remote(base) if env_remote else env
     (tmp / "terrain.yaml").write_text(textwrap.dedent(TERRAIN.format(cache=tmp / "cache")))
     (tmp / "mission.yaml").write_text(textwrap.dedent(MISSION))
-    procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
+    procs = [NodeProcess(names.TERRAIN_SERVER, names.TERRAIN_SERVER, ["--ros-args", "--params-file", str(tmp / "terrain.yaml")],
                          env=env, log_path=str(tmp / "terrain.log"))]
-    for k in range(2):
-        procs.append(NodeProcess("path_planner", "planner", [
-            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"],
-            env=planner_env, log_path=str(tmp / f"planner_{k}.log"), wrapper=planner_wrapper))
+    planners = [names.planner_name(k) for k in range(2)]
+    for name in planners:
+        procs.append(NodeProcess("path_planner", names.PLANNER, [
+            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:={name}"],
+            env=planner_env, log_path=str(tmp / f"{name}.log"), wrapper=planner_wrapper))
     with in_ros_env(probe_env):
         rclpy.init()
         node = rclpy.create_node("fault_test")
+        board = StatusBoard(node)
+        announced = {}                  # planner -> its latest PlannerAnnounce (jobs done)
+        node.create_subscription(PlannerAnnounce, names.ANNOUNCE, lambda m: announced.__setitem__(m.name, m),
+                                 ANNOUNCE_QOS)
         try:
-            for p in procs[1:]:
-                assert p.wait_for_log("ready:", timeout=300), p.log_text()
-            router = NodeProcess("router", "router", [
+            for name, p in zip(planners, procs[1:]):
+                board.wait_for(name, READY, 300.0, proc=p)
+            router = NodeProcess(names.ROUTER, names.ROUTER, [
                 "--ros-args", "-p", f"mission_file:={tmp / 'mission.yaml'}",
-                "-p", f"cache_dir:={tmp / 'triplets'}", "-p", "min_planners:=2"],
+                "-p", f"triplet_cache_dir:={tmp / 'triplets'}", "-p", "min_planners:=2"],
                 env=env, log_path=str(tmp / "router.log"))
             procs.append(router)
             if restart_terrain:
                 procs[0].kill()
-                procs[0] = NodeProcess("terrain_server", "terrain_server", [
+                # the new server's ready event, not the killed one's (its history is gone with it)
+                board.events.pop((names.TERRAIN_SERVER, READY), None)
+                procs[0] = NodeProcess(names.TERRAIN_SERVER, names.TERRAIN_SERVER, [
                     "--ros-args", "--params-file", str(tmp / "terrain.yaml")], env=env,
                     log_path=str(tmp / "terrain_restarted.log"))
-                assert procs[0].wait_for_log("ready: serving", 120.0), procs[0].log_text()
-                assert "layers loaded from cache" in procs[0].log_text()
+                ready = board.wait_for(names.TERRAIN_SERVER, READY, 120.0, proc=procs[0])
+                assert ready["layers_from_cache"], ready
             if kill_after_first_job:
-                for _ in range(3000):
-                    if "job " in procs[2].log_text() or not router.alive():
-                        break
+                # on the planner's own progress: its first job solved (it says so on the announce topic)
+                deadline = time.monotonic() + 150.0
+                while (announced.get(planners[1]) is None or announced[planners[1]].jobs_done < 1) \
+                        and router.alive() and time.monotonic() < deadline:
                     rclpy.spin_once(node, timeout_sec=0.05)
-                assert "job " in procs[2].log_text(), router.log_text()[-2000:]
+                assert announced.get(planners[1]) and announced[planners[1]].jobs_done >= 1, router.log_text()[-2000:]
                 procs[2].kill()                     # SIGKILL while the pool keeps it busy
             plans = []
             latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
-            node.create_subscription(MissionPlan, "/mission/plan", plans.append, latched)
-            for _ in range(6000):
+            node.create_subscription(MissionPlan, names.PLAN, plans.append, latched)
+            # the router says it is ready once the plan is published, with the pool's figures
+            ready = board.wait_for(names.ROUTER, READY, 300.0, proc=router)
+            deadline = time.monotonic() + 30.0
+            while not plans and time.monotonic() < deadline:
                 rclpy.spin_once(node, timeout_sec=0.05)
-                if plans or not router.alive():
-                    break
             assert plans, router.log_text()[-3000:]
-            router.wait_for_log("plan published", 30.0)     # logged just after publishing, with the pool's stats
-            return plans[0], router.log_text()
+            return plans[0], ready, router.log_text()
         finally:
             node.destroy_node()
             rclpy.try_shutdown()
@@ -114,8 +126,8 @@ def clean(tmp_path_factory):
 
 def test_killed_planner_changes_nothing_in_the_plan(tmp_path, clean):
     (tmp_path / "fault").mkdir()
-    faulty, log = plan_once(tmp_path / "fault", kill_after_first_job=True)
-    assert "re-dispatch" in log or "redispatched=" in log
+    faulty, ready, _ = plan_once(tmp_path / "fault", kill_after_first_job=True)
+    assert ready["pool"]["redispatched"] >= 1, ready     # the killed planner's goal went to the other
     assert routes_of(faulty) == routes_of(clean)
     assert abs(faulty.total_cost - clean.total_cost) < 1e-6
     served = sorted(t for r in faulty.routes for t in r.target_ids)
@@ -123,11 +135,11 @@ def test_killed_planner_changes_nothing_in_the_plan(tmp_path, clean):
     assert all(len(r.target_ids) <= 3 for r in faulty.routes) and len(faulty.routes) <= 3   # the fleet
     assert all(len(r.waypoints) >= 3 and r.cost > 0 for r in faulty.routes)
     assert abs(faulty.routes[0].waypoints[0].position.x - 4000.0) < 750     # starts at the depot
-    assert "generation 3/3" in log and "prefetched=" in log
+    assert faulty.generations == 3 and ready["pool"]["solved"] > 0
     assert os.listdir(tmp_path / "fault" / "triplets")                      # cache persisted
 
 
 def test_terrain_server_restarted_mid_plan(tmp_path, clean):
     (tmp_path / "restart").mkdir()
-    restarted, _ = plan_once(tmp_path / "restart", restart_terrain=True)
+    restarted = plan_once(tmp_path / "restart", restart_terrain=True)[0]
     assert routes_of(restarted) == routes_of(clean)

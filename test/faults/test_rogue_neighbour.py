@@ -11,16 +11,15 @@ content: a new subscription is sent both writers' histories in either order. Tha
 authenticated publishers: DDS Security, whose attack tests (test_security.py) count 0 such
 forgeries taken. `make test` runs a few rogue steps, `make
 test-faults` the whole run."""
-import json
 import math
 import os
-import re
 
 import numpy as np
 import yaml
 
-from sim_clock.qos import state_qos
 from swarm_bringup.swarm_graph import deviation_from_batch, run_swarm_graph
+from swarm_contracts import names
+from swarm_contracts.qos import state_qos
 from uav_agent import state_codec
 from uav_agent.batch import run_batch
 from uav_agent.formation import load_formation
@@ -58,8 +57,8 @@ class Rogue:
 
     def __init__(self, node):
         from swarm_msgs.msg import UavState
-        self.pubs = {u: node.create_publisher(UavState, f"/swarm/uav_{u}/state", state_qos(128)) for u in VICTIMS}
-        self.subs = [node.create_subscription(UavState, f"/swarm/uav_{u}/state", lambda d, u=u: self.on_state(u, d),
+        self.pubs = {u: node.create_publisher(UavState, names.state_topic(u), state_qos(128)) for u in VICTIMS}
+        self.subs = [node.create_subscription(UavState, names.state_topic(u), lambda d, u=u: self.on_state(u, d),
                                               state_qos(1024), raw=True) for u in VICTIMS]
         self.last = {u: -1 for u in VICTIMS}
         self.steps = {u: 0 for u in VICTIMS}
@@ -105,15 +104,13 @@ def test_rogue_neighbour_states_are_dropped_and_change_nothing(tmp_path):
     worst, missing = deviation_from_batch(run.positions, batch.track, NUM_UAVS)
     assert not missing, f"{len(missing)} states never seen, first {missing[:5]}"
     assert worst <= 1e-6, f"the rogue moved the swarm by {worst} m"
-    dropped, offences = {}, 0
-    for label, text in run.logs.items():
-        if "agent_host" not in label:
-            continue
-        found = re.search(r"bogus neighbour states dropped: (\{.*\})", text)
-        assert found, f"{label} did not finish cleanly:\n{text[-2000:]}"
-        for kind, count in json.loads(found.group(1)).items():
+    assert sorted(run.host_done) == [names.agent_host_name(k) for k in range(2)], run.host_done   # both ended cleanly
+    dropped = {}
+    for said in run.host_done.values():                # what each host counted, as it said at its end
+        for kind, count in said["rejected"].items():
             dropped[kind] = dropped.get(kind, 0) + count
-        offences += text.count("dropping bogus states on")
+    # and logged once per offender and kind, not per state
+    offences = sum(text.count("dropping bogus states on") for label, text in run.logs.items() if names.AGENT_HOST in label)
     bogus = set(rogue.sent)
     assert set(dropped) == bogus, dropped       # every bogus kind seen and dropped, nothing else
     assert 0 < offences <= len(VICTIMS) * len(bogus) * NUM_UAVS    # a line per offender and kind, not per state

@@ -33,6 +33,8 @@ from swarm_bringup.graph import host_slices
 from swarm_bringup.keystore import create_enclave, create_keystore, smime_sign
 from swarm_bringup.report import Recording, read_result
 from swarm_bringup.security import Grants, GraphShape, graph_grants
+from swarm_contracts import names
+from swarm_contracts.names import is_state_topic
 from swarm_processes import isolated_ros_env, lease_domain, middleware_env, release_domain
 from terrain_server.scenario import build_terrain
 from terrain_server.summary import settings_from_yaml
@@ -172,7 +174,7 @@ def test_no_intruder_receives_anything_of_the_mission(flight):
     control = got["observer"]
     assert control.get("rmw") == "rmw_cyclonedds_cpp", control
     mission = control["received"].get("mission", {})
-    assert sum(v for t, v in mission.items() if t.endswith("/state")) > 100 and mission.get("/swarm/tick", 0) > 10, \
+    assert sum(v for t, v in mission.items() if is_state_topic(t)) > 100 and mission.get(names.TICK, 0) > 10, \
         f"the legitimate observer got too little: {mission}"
     assert not control["received"].get("forged"), "the observer took an unsecured intruder's forgeries"
     for name in ("fastdds_unsecured", "cyclonedds_unsecured", "other_identity_ca", "other_permissions_ca"):
@@ -194,8 +196,8 @@ def test_agent_host_0_cannot_publish_agent_host_1s_states(flight):
     insider = flight["intruders"]["agent_host_0"]
     assert insider.get("ready"), insider
     first, count = host_slices(NUM_UAVS, HOSTS)[1]
-    refused = [r[0] for r in insider["refused"] if r[0].endswith("/state")]
-    assert refused == [f"/swarm/uav_{u}/state" for u in range(first, first + count)], insider
+    refused = [r[0] for r in insider["refused"] if is_state_topic(r[0])]
+    assert refused == [names.state_topic(u) for u in range(first, first + count)], insider
 
 
 def test_no_state_payload_crosses_the_loopback_in_clear(flight):

@@ -4,8 +4,8 @@ Fast DDS shared-memory segment it made is left in /dev/shm, no participant is le
 domain, and its bag reads with rosbags and the mcap library; the launcher process's resident
 memory grows by at most 10 % from the 2nd mission to the last. `make test-faults` flies 20
 (3 with SWARM_FUZZ_SCALE below 1); `make test` leaves it out (marker `long`)."""
+import json
 import os
-import re
 import signal
 import time
 
@@ -13,7 +13,8 @@ import pytest
 import yaml
 
 from swarm_bringup.bag import open_reader
-from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, release_domain, shared_memory_mapped
+from swarm_contracts.names import is_state_topic
+from swarm_processes import in_ros_env, isolated_ros_env, lease_domain, processes_with, release_domain, shared_memory_mapped
 
 pytestmark = pytest.mark.long
 
@@ -31,7 +32,7 @@ MISSION = {
 
 def rss_kb() -> int:
     with open("/proc/self/status") as handle:
-        return int(re.search(r"VmRSS:\s+(\d+)", handle.read()).group(1))
+        return next(int(line.split()[1]) for line in handle if line.startswith("VmRSS:"))
 
 
 def shm_segments() -> set:
@@ -52,12 +53,10 @@ def in_use(names) -> set:
     return {name for name in names if segment(name) in mapped}
 
 
-def alive(pid) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as handle:
-            return handle.read().split()[2] != "Z"
-    except FileNotFoundError:
-        return False
+def started_here() -> dict:
+    """The processes this test started that still run: every node a launcher starts inherits
+    this process's environment, with the session's marker (test/conftest.py)."""
+    return processes_with("SWARM_TEST_SESSION", os.environ["SWARM_TEST_SESSION"])
 
 
 def participants_left(domain) -> list:
@@ -90,7 +89,7 @@ def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
     (tmp_path / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
         terrain_source="synthetic", cell_size=250.0, synthetic_rows=32, synthetic_cols=32, synthetic_relief=200.0,
         synthetic_base=200.0, synthetic_seed=9, threats_file="", clearance=60.0, hideability_radius=800.0,
-        cache_dir=str(tmp_path / "cache"))}}))
+        layer_cache_dir=str(tmp_path / "cache"))}}))
     before = shm_segments()
     memory = []
     cwd, sigterm = os.getcwd(), signal.getsignal(signal.SIGTERM)     # the launcher sets its own
@@ -103,16 +102,15 @@ def test_missions_in_a_row_leave_nothing_behind(tmp_path, capfd):
             captured = capfd.readouterr()
             out = captured.out
             assert code == 0, f"mission {k + 1}: exit {code}\n{out[-3000:]}\n{captured.err[-3000:]}"
-            pids = [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", out)]
-            assert len(pids) >= 5 and not [p for p in pids if alive(p)], f"mission {k + 1}: processes left"
+            assert not started_here(), f"mission {k + 1}: processes left: {started_here()}"
             left = shm_segments() - before
             left -= in_use(left)
             assert not left, f"mission {k + 1}: shared memory left in /dev/shm: {sorted(left)}"
-            domain = int(re.search(r"ROS_DOMAIN_ID=(\d+)", out).group(1))
-            assert participants_left(domain) == [], f"mission {k + 1}: nodes left on domain {domain}"
             bag = next((tmp_path / f"bags_{k}").iterdir())
+            domain = json.load(open(bag / "stages.json"))["ros_domain_id"]     # as the launcher wrote it
+            assert participants_left(domain) == [], f"mission {k + 1}: nodes left on domain {domain}"
             reader = open_reader(str(bag))
-            states = sum(c.msgcount for c in reader.connections if c.topic.endswith("/state"))
+            states = sum(c.msgcount for c in reader.connections if is_state_topic(c.topic))
             reader.close()
             mcap_file = next(p for p in bag.iterdir() if p.suffix == ".mcap")
             with open(mcap_file, "rb") as handle:

@@ -11,6 +11,8 @@ import pytest
 from lossy_link import two_host_env
 from test_planner_killed import plan_once, routes_of
 
+from swarm_contracts import names
+
 NS = f"swarm_ns_{os.getpid()}"
 HOST_IP, NS_IP = "10.77.0.1", "10.77.0.2"
 pytestmark = pytest.mark.netns
@@ -49,6 +51,6 @@ def single(tmp_path_factory):
 
 
 def test_planners_on_another_host(tmp_path, link, single):
-    two, log = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
-    assert "found planner_0" in log and "found planner_1" in log
+    two, ready, _ = plan_once(tmp_path, planner_wrapper=("ip", "netns", "exec", link), **SPLIT)
+    assert set(ready["pool"]["per_planner"]) == {names.planner_name(0), names.planner_name(1)}, ready   # both solved
     assert routes_of(two) == routes_of(single)

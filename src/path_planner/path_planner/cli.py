@@ -7,6 +7,7 @@ import argparse
 import json
 import sys
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
 from terrain_server.errors import TerrainInputError
 from terrain_server.layers import load_or_compute
 from terrain_server.scenario import build_terrain, load_threats
@@ -51,7 +52,7 @@ def main(argv=None):
         triplet = plan_triplet(surface, *points, weights, vehicle, settings, args.seed)
     except (TerrainInputError, PlanningError, OSError) as exc:
         print(f"plan: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     if args.png:
         from .plots import route_and_front
         route_and_front(args.png, layers, triplet, points)
@@ -64,7 +65,7 @@ def main(argv=None):
         pareto=[dict(cost=p.cost, risk=p.risk, measures=dict(zip(keys, p.measures.round(3).tolist())),
                      waypoints=p.waypoints.round(1).tolist()) for p in triplet.pareto],
         solve_time_s=round(triplet.solve_time_s, 4), seed=args.seed, png=args.png)))
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

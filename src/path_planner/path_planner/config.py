@@ -4,8 +4,9 @@ import hashlib
 import json
 import math
 
-from sim_clock import topics
+from swarm_contracts import names, timeouts
 from terrain_server.params_file import ParamsFileError, read_parameters
+from uav_agent.formation import Formation
 
 from .problem import PlannerSettings, PlanningError, VehicleModel, Weights
 
@@ -49,11 +50,12 @@ WEIGHTS_TEXT = {
     "omega": "default weight of TERRAIN (per observer)",
 }
 PARAMETERS = {
-    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service to fetch layers from"),
-    "terrain_timeout": (120.0, "seconds to wait for the terrain server at start-up"),
+    "terrain_service": (names.GET_TERRAIN, "GetTerrain service to fetch layers from"),
+    "terrain_timeout": (timeouts.TERRAIN_S, "seconds to wait for the terrain server at start-up"),
     **{name: (_default(PlannerSettings, name), text) for name, text in SETTINGS_TEXT.items()},
-    "vehicle_speed": (VehicleModel.speed, "m/s"),
-    "vehicle_max_bank_deg": (round(math.degrees(VehicleModel.max_bank), 9), "degrees"),
+    # the vehicle is the formation's (config/formation.yaml, or the mission's merged one)
+    "uavSpeed": (Formation.uavSpeed, "formation: cruise speed, m/s (the planner's turn radius and least leg)"),
+    "maxBank": (Formation.maxBank, "formation: bank limit, degrees (the planner's turn radius and least leg)"),
     "turn_limit_deg": (round(math.degrees(VehicleModel.turn_limit), 9),
                        "largest heading change at a waypoint, degrees"),
     **{name: (_default(Weights, name), text) for name, text in WEIGHTS_TEXT.items()},
@@ -72,8 +74,7 @@ def planner_config(params: dict):
     settings = PlannerSettings(selection_quota=tuple(p["selection_quota"]),
                                knee_guides=tuple(float(k) for k in p["knee_guides"]),
                                **{k: p[k] for k in SETTINGS_KEYS})
-    vehicle = VehicleModel(float(p["vehicle_speed"]), math.radians(p["vehicle_max_bank_deg"]),
-                           math.radians(p["turn_limit_deg"]))
+    vehicle = VehicleModel(float(p["uavSpeed"]), math.radians(p["maxBank"]), math.radians(p["turn_limit_deg"]))
     weights = Weights(**{k: float(p[k]) for k in WEIGHTS_TEXT})
     settings.validate()
     vehicle.validate()
@@ -95,12 +96,16 @@ def settings_hash(settings, vehicle) -> str:
     return hashlib.sha256(json.dumps(material, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def load_planner_yaml(path):
-    """The `/**` (or first) ros__parameters section of a planner parameter file."""
+def load_planner_yaml(path, formation=None):
+    """(PlannerSettings, VehicleModel, Weights) of the `/**` (or first) ros__parameters
+    section of a planner parameter file; the vehicle that of `formation` (a uav_agent
+    Formation: the one the mission flies) when given."""
     try:
         params = read_parameters(path)
     except ParamsFileError as exc:
         raise PlanningError(f"planner config: {exc}") from None
     for key in ("terrain_service", "terrain_timeout"):
         params.pop(key, None)
+    if formation is not None:
+        params.update(uavSpeed=float(formation.uavSpeed), maxBank=float(formation.maxBank))
     return planner_config(params)

@@ -18,9 +18,9 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
-from sim_clock import topics
-from sim_clock.qos import ANNOUNCE_QOS
-from sim_clock.status import node_or_exit, spin_until_shutdown
+from swarm_contracts import names
+from swarm_contracts.qos import ANNOUNCE_QOS
+from swarm_contracts.status import READY, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletSolution
 from terrain_server.client import fetch_terrain, layers_of
@@ -35,7 +35,7 @@ from .ros_convert import fill_result, goal_problem, surface_from_response
 class PlannerNode(Node):
     def __init__(self):
         # the pool member's name is the node name: remap it with `-r __node:=planner_3`
-        super().__init__("planner_0", namespace=topics.POOL_NAMESPACE)
+        super().__init__(names.planner_name(0), namespace=names.POOL_NAMESPACE)
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
@@ -48,18 +48,22 @@ class PlannerNode(Node):
         self.goals_done = 0
         self.jobs_done = 0
         group = ReentrantCallbackGroup()
-        self.announce_pub = self.create_publisher(PlannerAnnounce, topics.ANNOUNCE, ANNOUNCE_QOS)
-        self.action_name = f"{self.get_fully_qualified_name()}/plan_triplet"
-        self.batch_action_name = f"{self.action_name}s"
-        self.server = ActionServer(self, PlanTriplet, "~/" + topics.PLAN_TRIPLET, execute_callback=self.execute,
+        self.announce_pub = self.create_publisher(PlannerAnnounce, names.ANNOUNCE, ANNOUNCE_QOS)
+        self.action_name = f"{self.get_fully_qualified_name()}/{names.PLAN_TRIPLET}"
+        self.batch_action_name = f"{self.get_fully_qualified_name()}/{names.PLAN_TRIPLETS}"
+        self.server = ActionServer(self, PlanTriplet, "~/" + names.PLAN_TRIPLET, execute_callback=self.execute,
                                    goal_callback=self.on_goal, cancel_callback=self.on_cancel,
                                    callback_group=group)
-        self.batch_server = ActionServer(self, PlanTriplets, "~/" + topics.PLAN_TRIPLETS, execute_callback=self.execute_batch,
+        self.batch_server = ActionServer(self, PlanTriplets, "~/" + names.PLAN_TRIPLETS, execute_callback=self.execute_batch,
                                          goal_callback=self.on_goal, cancel_callback=self.on_cancel,
                                          callback_group=group)
         self.announce(PlannerAnnounce.STATE_IDLE)
-        self.get_logger().info(f"ready: {self.action_name} (vehicle turn limit "
-                               f"{math.degrees(self.vehicle.turn_limit):.0f} deg, min leg {self.vehicle.min_leg:.0f} m)")
+        self.get_logger().info(f"ready: {self.action_name} (vehicle {self.vehicle.speed:g} m/s, turn radius "
+                               f"{self.vehicle.turn_radius:.0f} m, turn limit {math.degrees(self.vehicle.turn_limit):.0f} "
+                               f"deg, min leg {self.vehicle.min_leg:.0f} m)")
+        StatusWriter(self).send(READY, action=self.action_name, batch_action=self.batch_action_name,
+                                terrain_hash=self.surface.content_hash, settings_hash=self.settings_hash,
+                                turn_radius_m=self.vehicle.turn_radius, min_leg_m=self.vehicle.min_leg)
 
     def _fetch_terrain(self, service, timeout):
         try:
@@ -243,7 +247,7 @@ class PlannerNode(Node):
 
 
 def main(args=None):
-    node = node_or_exit("planner", PlannerNode, (PlanningError,), args)
+    node = node_or_exit(names.PLANNER, PlannerNode, (PlanningError,), args)
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
 

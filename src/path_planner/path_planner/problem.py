@@ -4,7 +4,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-GRAVITY = 9.80665
+from terrain_server.layers import LayerParams
+from uav_agent.airframe import turn_radius
+from uav_agent.formation import Formation
+
 MIN_TURN_LIMIT = math.radians(45.0)   # the repair octagon's exterior angle (repair.py)
 
 
@@ -36,16 +39,21 @@ class Weights:
 class VehicleModel:
     """Fixed-wing turn model (thesis 7.2): a heading change of at most `turn_limit` per
     waypoint, flown as a coordinated turn at `max_bank`; a leg must be long enough to hold
-    the turn arcs at both of its ends. The one set of vehicle defaults: config.py's
-    parameters (and so the node, the CLI and config/planner.yaml's documented values) take
-    theirs from here."""
-    speed: float = 25.0                     # m/s
-    max_bank: float = math.radians(40.0)    # rad
-    turn_limit: float = math.radians(45.0)  # rad, largest heading change at a waypoint
+    the turn arcs at both of its ends. The vehicle is the one the formation flies: its speed
+    and bank are the formation's uavSpeed and maxBank (of_formation; the defaults are the
+    Formation's), its turn radius the airframe's rule (uav_agent.airframe)."""
+    speed: float = Formation.uavSpeed                    # m/s
+    max_bank: float = math.radians(Formation.maxBank)    # rad
+    turn_limit: float = MIN_TURN_LIMIT                   # rad, largest heading change at a waypoint
+
+    @classmethod
+    def of_formation(cls, formation, turn_limit=MIN_TURN_LIMIT) -> "VehicleModel":
+        """The vehicle of a uav_agent Formation: its cruise speed and bank limit."""
+        return cls(float(formation.uavSpeed), math.radians(formation.maxBank), turn_limit)
 
     @property
     def turn_radius(self):
-        return self.speed ** 2 / (GRAVITY * math.tan(self.max_bank))
+        return turn_radius(self.speed, self.max_bank)
 
     @property
     def min_leg(self):
@@ -124,7 +132,7 @@ class Surface:
     kill: np.ndarray
     terrain: np.ndarray
     cell_size: float
-    clearance: float = 60.0
+    clearance: float = LayerParams.clearance    # metres AGL: the terrain server's set clearance
     content_hash: str = ""
     origin_x: float = 0.0
     origin_y: float = 0.0

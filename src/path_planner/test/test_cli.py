@@ -15,7 +15,7 @@ terrain_server:
     synthetic_cols: 40
     threats_file: {threats}
     hideability_radius: 2250.0
-    cache_dir: {cache}
+    layer_cache_dir: {cache}
 """
 THREATS = ("threats:\n  - {name: r1, x: 15000.0, y: 15000.0, antenna_height: 10.0, detect_radius: 6000.0, "
            "kill_radius: 3000.0, lethality: 0.5}\n")

@@ -10,10 +10,13 @@ from geometry_msgs.msg import Point
 from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from swarm_contracts import names
+from swarm_contracts.status import READY, StatusBoard
 from swarm_msgs.action import PlanTriplet, PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletJob, TripletSolution
 from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 
+PLANNER = names.planner_name(7)
 TERRAIN = """
 terrain_server:
   ros__parameters:
@@ -24,7 +27,7 @@ terrain_server:
     synthetic_seed: 3
     threats_file: {threats}
     hideability_radius: 3000.0
-    cache_dir: {cache}
+    layer_cache_dir: {cache}
 """
 
 # a pop-up threat: in no layer the terrain server serves, known to a goal that names it revealed
@@ -45,12 +48,12 @@ def graph(tmp_path_factory):
                          env=env, log_path=str(tmp / "terrain.log"))]
     procs.append(NodeProcess("path_planner", "planner",
                              ["--ros-args", "--params-file", os.path.join(repo, "config/planner.yaml"),
-                              "-r", "__node:=planner_7"], env=env, log_path=str(tmp / "planner.log")))
+                              "-r", f"__node:={PLANNER}"], env=env, log_path=str(tmp / "planner.log")))
     with in_ros_env(env):
         rclpy.init()
         node = rclpy.create_node("planner_test_client")
         try:
-            assert procs[1].wait_for_log("ready:", timeout=240), procs[1].log_text()
+            StatusBoard(node).wait_for(PLANNER, READY, 240.0, proc=procs[1])
             yield node, procs
         finally:
             node.destroy_node()
@@ -59,8 +62,8 @@ def graph(tmp_path_factory):
     assert codes == [0, 0], [p.log_text()[-2000:] for p in procs]
 
 
-def send(node, goal, timeout=120.0, cancel_after=None, action=PlanTriplet, name="plan_triplet"):
-    client = ActionClient(node, action, f"/planner_pool/planner_7/{name}")
+def send(node, goal, timeout=120.0, cancel_after=None, action=PlanTriplet, name=names.PLAN_TRIPLET):
+    client = ActionClient(node, action, names.planner_action(PLANNER, name))
     assert client.wait_for_server(timeout_sec=30)
     feedback = []
     future = client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f.feedback))
@@ -89,19 +92,19 @@ def test_a_goal_is_solved_with_feedback_and_the_planner_announces_itself(graph):
     node, procs = graph
     announced = []
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    node.create_subscription(PlannerAnnounce, "/planner_pool/announce", announced.append, latched)
+    node.create_subscription(PlannerAnnounce, names.ANNOUNCE, announced.append, latched)
     for _ in range(100):
         rclpy.spin_once(node, timeout_sec=0.1)
         if announced:
             break
-    assert announced and announced[-1].action_name == "/planner_pool/planner_7/plan_triplet"
-    assert announced[-1].batch_action_name == "/planner_pool/planner_7/plan_triplets"
+    assert announced and announced[-1].action_name == names.planner_action(PLANNER, names.PLAN_TRIPLET)
+    assert announced[-1].batch_action_name == names.planner_action(PLANNER, names.PLAN_TRIPLETS)
     assert announced[-1].state == PlannerAnnounce.STATE_IDLE
 
     response, feedback = send(node, goal((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0)))
     result = response.result
     assert result.success, result.message
-    assert result.job_id == "t1" and result.planner_name == "planner_7"
+    assert result.job_id == "t1" and result.planner_name == PLANNER
     assert len(result.waypoints) >= 3 and 0 < result.mid_index < len(result.waypoints) - 1
     assert abs(result.waypoints[result.mid_index].x - 25000.0) < 750 and len(result.pareto) >= 1
     assert 0 < result.half_cost < result.full_cost and 0 <= result.half_risk <= result.risk
@@ -146,9 +149,9 @@ def test_a_batch_answers_every_job_in_order_and_a_bad_job_does_not_spoil_the_oth
     jobs = [TripletJob(start=Point(x=s[0], y=s[1]), mid=Point(x=m[0], y=m[1]), end=Point(x=e[0], y=e[1]),
                        seed=3, job_id=f"b{k}") for k, (s, m, e) in enumerate(trips)]
     response, feedback = send(node, PlanTriplets.Goal(jobs=jobs, omit_pareto=True), action=PlanTriplets,
-                              name="plan_triplets")
+                              name=names.PLAN_TRIPLETS)
     result = response.result
-    assert result.success and result.planner_name == "planner_7"
+    assert result.success and result.planner_name == PLANNER
     assert [s.job_id for s in result.solutions] == ["b0", "b1", "b2"]
     first, bad, third = result.solutions
     assert first.success and third.success and not first.pareto and len(first.pareto_cost) >= 1
@@ -164,7 +167,7 @@ def test_a_batch_with_bad_shared_settings_is_aborted_with_a_clear_message(graph)
     jobs = [TripletJob(start=Point(x=3000.0, y=4000.0), mid=Point(x=25000.0, y=40000.0),
                        end=Point(x=42000.0, y=8000.0), seed=1, job_id="x")]
     response, _ = send(node, PlanTriplets.Goal(jobs=jobs, population=100000), action=PlanTriplets,
-                       name="plan_triplets")
+                       name=names.PLAN_TRIPLETS)
     assert not response.result.success and response.result.code == PlanTriplets.Result.CODE_BAD_GOAL
     assert "population" in response.result.message and procs[1].alive()
 

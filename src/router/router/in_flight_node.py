@@ -17,8 +17,8 @@ import numpy as np
 from geometry_msgs.msg import Point
 
 from path_planner.problem import PlanningError
-from sim_clock import topics
-from sim_clock.qos import EVENT_QOS
+from swarm_contracts import names
+from swarm_contracts.qos import EVENT_QOS
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
 from terrain_server.client import layers_of
 from terrain_server.errors import TerrainInputError
@@ -64,12 +64,12 @@ class InFlightRouter:
         self.inflight = InFlight(mission, monitor, serving, self._paths_for, grid.cell_size,
                                  replanning=mission.adaptive.replan, progress=node.get_logger().info,
                                  exposure_for=self.surfaces.exposure, avoid_margin_m=self.surfaces.margin_m)
-        self.revision_pub = node.create_publisher(MissionPlan, topics.REVISIONS, EVENT_QOS)
-        self.verdict_pub = node.create_publisher(Checkpoint, topics.CHECKPOINT, EVENT_QOS)
+        self.revision_pub = node.create_publisher(MissionPlan, names.REVISIONS, EVENT_QOS)
+        self.verdict_pub = node.create_publisher(Checkpoint, names.CHECKPOINT, EVENT_QOS)
         self.requests = []
         self.declared = []
-        node.create_subscription(CheckpointRequest, topics.CHECKPOINT_REQUEST, self.requests.append, EVENT_QOS)
-        node.create_subscription(UavLost, topics.LOST, lambda msg: self.declared.append(int(msg.uav_id)), EVENT_QOS)
+        node.create_subscription(CheckpointRequest, names.CHECKPOINT_REQUEST, self.requests.append, EVENT_QOS)
+        node.create_subscription(UavLost, names.LOST, lambda msg: self.declared.append(int(msg.uav_id)), EVENT_QOS)
         self.judged = 0
         node.get_logger().info(f"in flight: judging checkpoints every {formation.syncPeriod:g} s of sim time")
 

@@ -1,16 +1,17 @@
 """Mission files (config/missions/*.yaml): depot, targets and demands, capacity,
 sub-swarm sizes, planner weights, router settings. Errors name the file and the field."""
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 
 import numpy as np
 import yaml
 
 from path_planner.problem import PlanningError, Weights
+from sim_clock.protocol import Simulation
 from terrain_server.geo import POSITION_KEYS, GeoError, MapFrame, position_of
 from uav_agent.targets import TARGET_RADIUS_M
 
-from .mission_geojson import SOURCE_KEY, mission_from_geojson
+from .mission_geojson import SOURCE_KEY, GeoJsonMissionError, mission_from_geojson
 
 
 class MissionError(ValueError):
@@ -32,13 +33,15 @@ class Mission:
     tot_time_s: float = math.nan     # their first UAVs arrive at this sim time (nan: all together)
     value: np.ndarray = None         # (n,) what serving each target is worth (default 1)
     hidden: np.ndarray = None        # (n,) bool: a target of opportunity, unknown until a UAV senses it
-    endurance_s: float = math.inf    # flight time a UAV has, s
-    duration_s: float = 3600.0       # simulation.duration_s: simulated seconds at most
+    endurance_s: float = math.inf    # vehicles.endurance_s: flight time a UAV has, s
     threats: list = field(default_factory=list)   # mission threats (dicts, parsed against the grid later)
     hidden_threats: tuple = ()       # their names that are hidden (pop-up threats)
     adaptive: "Adaptive" = None
     events: list = field(default_factory=list)    # scripted Event entries
     search_areas: np.ndarray = None  # (k, 3) x, y, radius_m: where targets of opportunity are expected
+    simulation: Simulation = Simulation()         # the simulation: section (schedule, duration)
+    formation: dict = field(default_factory=dict)  # simulation.formation: formation parameters it overrides
+    has_adaptive_section: bool = False            # the file has an adaptive: section (even an empty one)
 
     def __post_init__(self):
         n = len(self.targets)
@@ -50,6 +53,11 @@ class Mission:
             np.asarray(self.search_areas, dtype=float).reshape(-1, 3)
         if self.router is None:
             self.router = RouterSettings()
+
+    @property
+    def duration_s(self) -> float:
+        """simulation.duration_s: simulated seconds at most."""
+        return self.simulation.duration_s
 
     @property
     def fleet(self) -> dict:
@@ -130,6 +138,24 @@ class RouterSettings:
     LEAST = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}
     CHOICES = {"triplets": ("formation", "single_vehicle")}
 
+    def problem(self, key, value):
+        """What is wrong with `value` for field `key`, or None."""
+        if key in self.CHOICES:
+            return None if value in self.CHOICES[key] else f"expected one of {', '.join(self.CHOICES[key])}, got {value!r}"
+        if key not in self.LEAST:
+            return f"unknown setting (known: {', '.join([*self.LEAST, *self.CHOICES])})"
+        if isinstance(value, bool) or not isinstance(value, int) or not self.LEAST[key] <= value <= 10**9:
+            return f"expected an integer >= {self.LEAST[key]}, got {value!r}"
+        return None
+
+    def overridden(self, values: dict) -> "RouterSettings":
+        """These settings with `values` (a node's router.* parameters) in place; ValueError naming the field."""
+        for key, value in values.items():
+            why = self.problem(key, value)
+            if why:
+                raise ValueError(f"router.{key}: {why}")
+        return replace(self, **values)
+
 
 def _num(value, where):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
@@ -147,7 +173,10 @@ def load_mission_doc(path) -> dict:
     except yaml.YAMLError as exc:
         raise MissionError(f"mission {path}: not valid YAML or JSON ({exc})") from None
     if isinstance(doc, dict) and (doc.get("type") == "FeatureCollection" or str(path).endswith((".geojson", ".json"))):
-        doc = mission_from_geojson(doc, f"mission {path}")
+        try:
+            doc = mission_from_geojson(doc, f"mission {path}")
+        except GeoJsonMissionError as exc:
+            raise MissionError(str(exc)) from None
     if not isinstance(doc, dict):
         raise MissionError(f"mission {path}: expected a mapping at the top level")
     return doc
@@ -159,107 +188,197 @@ def check_mission(path) -> None:
     load_mission(path, unplaced=True)
 
 
-def load_mission(path, grid=None, unplaced=False) -> Mission:
-    """The mission of a file. grid: the terrain's planning Grid (terrain_server.grid), which
-    places lat/lon positions (on a georeferenced terrain) and refuses positions off the map;
-    without it, positions must be map x/y metres and are not checked against a map
-    (unplaced: lat/lon positions are checked as degrees and left NaN, for check_mission)."""
-    doc = load_mission_doc(path)
-    where = f"mission {path}"
-    frame = MapFrame.of(grid) if grid is not None else None
+REQUIRED = ("name", "depot", "targets", "vehicles", "subswarm_uavs")
+TARGET_DEFAULTS = {"demand": 1, "value": 1.0, "hidden": False}     # a target's optional fields
+SECTIONS = (*REQUIRED, "target_radius_m", "weights", "router", "simulation", "time_on_target", "threats",
+            "adaptive", "events", "search_areas")
 
-    def position(entry, label):
+
+@dataclass(frozen=True)
+class Vehicles:
+    """The mission's `vehicles:` section."""
+    capacity: int                    # targets' demand a sub-swarm can serve
+    endurance_s: float = math.inf    # flight time a UAV has, s
+
+
+class _Reader:
+    """One mission file read section by section: each parser takes its section, checks it and
+    names the field at fault (`where`: the file); positions are placed on `grid`."""
+
+    def __init__(self, path, grid, unplaced):
+        self.doc = load_mission_doc(path)
+        self.where = f"mission {path}"
+        self.grid, self.unplaced = grid, unplaced
+        self.frame = MapFrame.of(grid) if grid is not None else None
+
+    def fail(self, text):
+        raise MissionError(f"{self.where}: {text}")
+
+    def position(self, entry, label):
         try:
-            if grid is None and ("lat" in entry or "lon" in entry) and not unplaced:
+            if self.grid is None and ("lat" in entry or "lon" in entry) and not self.unplaced:
                 raise GeoError(f"{label}: lat/lon given, but the mission is read without its terrain "
                                "(pass the planning grid) to place it")
-            return position_of(entry, label, frame, grid, place=not unplaced)
+            return position_of(entry, label, self.frame, self.grid, place=not self.unplaced)
         except GeoError as exc:
-            raise MissionError(f"{where}: {exc}") from None
-    for key in ("name", "depot", "targets", "vehicles", "subswarm_uavs"):
-        if key not in doc:
-            raise MissionError(f"{where}: missing '{key}'")
-    depot = doc["depot"]
-    if not isinstance(depot, dict):
-        raise MissionError(f"{where}: depot: expected {{x: .., y: ..}} or {{lat: .., lon: ..}}")
-    depot_xy = position(depot, depot.get(SOURCE_KEY, "depot"))
-    targets = doc["targets"]
-    if not isinstance(targets, list) or not targets:
-        raise MissionError(f"{where}: targets: expected a non-empty list")
-    xy, demand, values, hidden = [], [0], [], []
-    for i, t in enumerate(targets):
-        if not isinstance(t, dict):
-            raise MissionError(f"{where}: targets[{i}]: expected a mapping")
-        t = dict(t)
-        xy.append(position(t, t.pop(SOURCE_KEY, f"targets[{i}]")))
-        d = t.get("demand", 1)
-        if isinstance(d, bool) or not isinstance(d, int) or d < 1:
-            raise MissionError(f"{where}: targets[{i}].demand: expected an integer >= 1, got {d!r}")
-        demand.append(d)
-        v = t.get("value", 1.0)
-        values.append(_num(v, f"{where}: targets[{i}].value"))
-        if values[-1] <= 0:
-            raise MissionError(f"{where}: targets[{i}].value: must be > 0, got {v!r}")
-        h = t.get("hidden", False)
-        if not isinstance(h, bool):
-            raise MissionError(f"{where}: targets[{i}].hidden: expected true or false, got {h!r}")
-        hidden.append(h)
-        unknown = set(t) - set(POSITION_KEYS) - {"demand", "value", "hidden"}
+            raise MissionError(f"{self.where}: {exc}") from None
+
+    def top_level(self):
+        for key in REQUIRED:
+            if key not in self.doc:
+                self.fail(f"missing '{key}'")
+        unknown = sorted(set(self.doc) - set(SECTIONS))
         if unknown:
-            raise MissionError(f"{where}: targets[{i}].{sorted(unknown)[0]}: unknown field "
-                               "(known: x, y or lat, lon; demand, value, hidden)")
-    vehicles = doc["vehicles"]
-    capacity = vehicles.get("capacity") if isinstance(vehicles, dict) else None
-    if isinstance(capacity, bool) or not isinstance(capacity, int) or capacity < 1:
-        raise MissionError(f"{where}: vehicles.capacity: expected an integer >= 1, got {capacity!r}")
-    if max(demand) > capacity:
-        raise MissionError(f"{where}: a target's demand {max(demand)} exceeds vehicles.capacity {capacity}")
-    uavs = doc["subswarm_uavs"]
-    if not isinstance(uavs, list) or not uavs or any(isinstance(u, bool) or not isinstance(u, int) or u < 1 for u in uavs):
-        raise MissionError(f"{where}: subswarm_uavs: expected a list of integers >= 1, got {uavs!r}")
+            self.fail(f"{unknown[0]}: unknown section (known: {', '.join(SECTIONS)})")
+        name = self.doc["name"]
+        if not isinstance(name, str) or not name:
+            self.fail(f"name: expected a non-empty string, got {name!r}")
+        return name
+
+    def depot(self):
+        depot = self.doc["depot"]
+        if not isinstance(depot, dict):
+            self.fail("depot: expected {x: .., y: ..} or {lat: .., lon: ..}")
+        return self.position(depot, depot.get(SOURCE_KEY, "depot"))
+
+    def targets(self):
+        """(xy, demand with the depot's 0 first, values, hidden) of the `targets:` list."""
+        targets = self.doc["targets"]
+        if not isinstance(targets, list) or not targets:
+            self.fail("targets: expected a non-empty list")
+        xy, demand, values, hidden = [], [0], [], []
+        for i, t in enumerate(targets):
+            if not isinstance(t, dict):
+                self.fail(f"targets[{i}]: expected a mapping")
+            t = dict(t)
+            xy.append(self.position(t, t.pop(SOURCE_KEY, f"targets[{i}]")))
+            d = t.get("demand", TARGET_DEFAULTS["demand"])
+            if isinstance(d, bool) or not isinstance(d, int) or d < 1:
+                self.fail(f"targets[{i}].demand: expected an integer >= 1, got {d!r}")
+            demand.append(d)
+            v = t.get("value", TARGET_DEFAULTS["value"])
+            values.append(_num(v, f"{self.where}: targets[{i}].value"))
+            if values[-1] <= 0:
+                self.fail(f"targets[{i}].value: must be > 0, got {v!r}")
+            h = t.get("hidden", TARGET_DEFAULTS["hidden"])
+            if not isinstance(h, bool):
+                self.fail(f"targets[{i}].hidden: expected true or false, got {h!r}")
+            hidden.append(h)
+            unknown = set(t) - set(POSITION_KEYS) - {"demand", "value", "hidden"}
+            if unknown:
+                self.fail(f"targets[{i}].{sorted(unknown)[0]}: unknown field (known: x, y or lat, lon; demand, value, hidden)")
+        if not any(not h for h in hidden):
+            self.fail("targets: every target is hidden; the take-off plan needs one it knows")
+        return xy, demand, values, hidden
+
+    def vehicles(self):
+        section = self.doc["vehicles"]
+        if not isinstance(section, dict):
+            self.fail("vehicles: expected a mapping of capacity (and endurance_s)")
+        unknown = sorted(set(section) - {"capacity", "endurance_s"})
+        if unknown:
+            self.fail(f"vehicles.{unknown[0]}: unknown field (known: capacity, endurance_s)")
+        capacity = section.get("capacity")
+        if isinstance(capacity, bool) or not isinstance(capacity, int) or capacity < 1:
+            self.fail(f"vehicles.capacity: expected an integer >= 1, got {capacity!r}")
+        endurance = section.get("endurance_s", Vehicles.endurance_s)
+        if endurance != math.inf:
+            endurance = _num(endurance, f"{self.where}: vehicles.endurance_s")
+            if endurance <= 0:
+                self.fail(f"vehicles.endurance_s: expected seconds > 0, got {endurance!r}")
+        return Vehicles(capacity, float(endurance))
+
+    def subswarm_uavs(self):
+        uavs = self.doc["subswarm_uavs"]
+        if not isinstance(uavs, list) or not uavs or any(isinstance(u, bool) or not isinstance(u, int) or u < 1
+                                                         for u in uavs):
+            self.fail(f"subswarm_uavs: expected a list of integers >= 1, got {uavs!r}")
+        return uavs
+
+    def target_radius(self):
+        radius = self.doc.get("target_radius_m", TARGET_RADIUS_M)
+        if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
+            self.fail(f"target_radius_m: expected metres > 0, got {radius!r}")
+        return float(radius)
+
+    def router(self):
+        section = self.doc.get("router") or {}
+        if not isinstance(section, dict):
+            self.fail(f"router: expected a mapping of {', '.join([*RouterSettings.LEAST, *RouterSettings.CHOICES])}")
+        try:
+            return RouterSettings().overridden(section)
+        except ValueError as exc:
+            raise MissionError(f"{self.where}: {exc}") from None
+
+    def simulation(self):
+        """(Simulation, the formation parameters it overrides) of the `simulation:` section."""
+        section = self.doc.get("simulation") or {}
+        keys = [f.name for f in fields(Simulation)] + ["formation"]
+        if not isinstance(section, dict) or set(section) - set(keys):
+            self.fail(f"simulation: expected a mapping with keys {keys}, got {section!r}")
+        values = {k: section[k] for k in keys[:-1] if k in section}
+        if isinstance(values.get("duration_s"), int) and not isinstance(values["duration_s"], bool):
+            values["duration_s"] = float(values["duration_s"])
+        simulation = Simulation(**values)
+        for key, what in simulation.problems():
+            self.fail(f"simulation.{key}: {what}")
+        formation = section.get("formation") or {}
+        if not isinstance(formation, dict):
+            self.fail("simulation.formation: expected a mapping of formation parameters")
+        from uav_agent.formation import SwarmInputError, formation_from_dict
+        try:
+            formation_from_dict(formation, where="values")
+        except SwarmInputError as exc:
+            self.fail(f"simulation.formation: {exc}")
+        return simulation, dict(formation)
+
+    def list_of(self, name):
+        section = self.doc.get(name)
+        if section is None:
+            return []
+        if not isinstance(section, list):
+            self.fail(f"{name}: expected a list")
+        return section
+
+
+def mission_defaults() -> dict:
+    """Every optional field of a mission file and its default (dotted: `router.population`),
+    from the sections' dataclasses, their one home."""
+    out = {"target_radius_m": TARGET_RADIUS_M, **{f"targets[].{k}": v for k, v in TARGET_DEFAULTS.items()}}
+    for section, cls in (("vehicles", Vehicles), ("router", RouterSettings), ("simulation", Simulation),
+                         ("adaptive", Adaptive), ("weights", Weights)):
+        out.update({f"{section}.{f.name}": f.default for f in fields(cls) if f.default is not MISSING})
+    return out
+
+
+def load_mission(path, grid=None, unplaced=False) -> Mission:
+    """The mission of a file, every section checked. grid: the terrain's planning Grid
+    (terrain_server.grid), which places lat/lon positions (on a georeferenced terrain) and
+    refuses positions off the map; without it, positions must be map x/y metres and are not
+    checked against a map (unplaced: lat/lon positions are checked as degrees and left NaN,
+    for check_mission)."""
+    r = _Reader(path, grid, unplaced)
+    name = r.top_level()
+    depot = r.depot()
+    xy, demand, values, hidden = r.targets()
+    vehicles = r.vehicles()
+    uavs = r.subswarm_uavs()
+    if max(demand) > vehicles.capacity:
+        r.fail(f"a target's demand {max(demand)} exceeds vehicles.capacity {vehicles.capacity}")
     known = sum(d for d, h in zip(demand[1:], hidden) if not h)
-    if known > capacity * len(uavs):
-        raise MissionError(f"{where}: the targets' demand {known} exceeds what {len(uavs)} sub-swarms "
-                           f"(subswarm_uavs) x vehicles.capacity {capacity} can serve ({capacity * len(uavs)})")
-    if not any(not h for h in hidden):
-        raise MissionError(f"{where}: targets: every target is hidden; the take-off plan needs one it knows")
-    endurance = vehicles.get("endurance_s", math.inf)
-    if endurance != math.inf:
-        endurance = _num(endurance, f"{where}: vehicles.endurance_s")
-        if endurance <= 0:
-            raise MissionError(f"{where}: vehicles.endurance_s: expected seconds > 0, got {endurance!r}")
-    duration = (doc.get("simulation") or {}).get("duration_s", 3600.0) if isinstance(doc.get("simulation"), dict) \
-        else 3600.0
-    duration = _num(duration, f"{where}: simulation.duration_s")
-    weights = _weights(doc.get("weights"), where)
-    router = doc.get("router") or {}
-    least, choices = RouterSettings.LEAST, RouterSettings.CHOICES
-    known = ", ".join([*least, *choices])
-    if not isinstance(router, dict):
-        raise MissionError(f"{where}: router: expected a mapping of {known}")
-    for k, v in router.items():
-        if k in choices:
-            if v not in choices[k]:
-                raise MissionError(f"{where}: router.{k}: expected one of {', '.join(choices[k])}, got {v!r}")
-            continue
-        if k not in least:
-            raise MissionError(f"{where}: router.{k}: unknown setting (known: {known})")
-        if isinstance(v, bool) or not isinstance(v, int) or not least[k] <= v <= 10**9:
-            raise MissionError(f"{where}: router.{k}: expected an integer >= {least[k]}, got {v!r}")
-    if not isinstance(doc["name"], str) or not doc["name"]:
-        raise MissionError(f"{where}: name: expected a non-empty string, got {doc['name']!r}")
-    radius = doc.get("target_radius_m", TARGET_RADIUS_M)
-    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not 0 < radius < 1e5:
-        raise MissionError(f"{where}: target_radius_m: expected metres > 0, got {radius!r}")
-    tot_targets, tot_time = _time_on_target(doc.get("time_on_target"), len(xy), len(uavs), where)
-    threats, hidden_threats = _threats(doc.get("threats"), where)
-    adaptive = _adaptive(doc.get("adaptive"), where)
-    events = [_event(e, i, len(xy), uavs, duration, where) for i, e in enumerate(_list(doc.get("events"), "events", where))]
-    areas = _search_areas(doc.get("search_areas"), adaptive.sensor_range_m, position, where)
-    return Mission(doc["name"], depot_xy, np.array(xy), np.array(demand, np.int64), capacity, uavs,
-                   weights, RouterSettings(**router), float(radius), tot_targets, tot_time,
-                   np.array(values), np.array(hidden, dtype=bool), float(endurance), duration, threats,
-                   hidden_threats, adaptive, events, areas)
+    if known > vehicles.capacity * len(uavs):
+        r.fail(f"the targets' demand {known} exceeds what {len(uavs)} sub-swarms (subswarm_uavs) x "
+               f"vehicles.capacity {vehicles.capacity} can serve ({vehicles.capacity * len(uavs)})")
+    simulation, formation = r.simulation()
+    tot_targets, tot_time = _time_on_target(r.doc.get("time_on_target"), len(xy), len(uavs), r.where)
+    threats, hidden_threats = _threats(r.doc.get("threats"), r.where)
+    adaptive = _adaptive(r.doc.get("adaptive"), r.where)
+    events = [_event(e, i, len(xy), uavs, simulation.duration_s, r.where) for i, e in enumerate(r.list_of("events"))]
+    areas = _search_areas(r.doc.get("search_areas"), adaptive.sensor_range_m, r.position, r.where)
+    return Mission(name, depot, np.array(xy), np.array(demand, np.int64), vehicles.capacity, uavs,
+                   _weights(r.doc.get("weights"), r.where), r.router(), r.target_radius(), tot_targets, tot_time,
+                   np.array(values), np.array(hidden, dtype=bool), vehicles.endurance_s, threats, hidden_threats,
+                   adaptive, events, areas, simulation, formation, "adaptive" in r.doc)
 
 
 def mission_threats(mission: Mission, grid, terrain_threats) -> list:

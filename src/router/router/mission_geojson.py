@@ -34,16 +34,7 @@ def _point(feature, label):
 
 
 def mission_from_geojson(doc: dict, where: str) -> dict:
-    """The mission mapping of a FeatureCollection (raises the loader's MissionError via
-    GeoJsonMissionError, naming the feature)."""
-    from .mission import MissionError
-    try:
-        return _convert(doc, where)
-    except GeoJsonMissionError as exc:
-        raise MissionError(str(exc)) from None
-
-
-def _convert(doc, where):
+    """The mission mapping of a FeatureCollection; GeoJsonMissionError naming the feature."""
     if doc.get("type") != "FeatureCollection" or not isinstance(doc.get("features"), list):
         raise GeoJsonMissionError(f"{where}: a GeoJSON mission must be a FeatureCollection with a features list")
     settings = doc.get("properties") or {}

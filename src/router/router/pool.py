@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import rclpy
 from rclpy.action import ActionClient
 
-from sim_clock import topics
-from sim_clock.qos import ANNOUNCE_QOS
+from swarm_contracts import names, timeouts
+from swarm_contracts.parameters import setting
+from swarm_contracts.qos import ANNOUNCE_QOS
 from swarm_msgs.action import PlanTriplets
 from swarm_msgs.msg import PlannerAnnounce, TripletJob
 
@@ -72,8 +73,26 @@ def batch_goal(goals):
     return batch
 
 
+@dataclass(frozen=True)
+class PoolSettings:
+    """How the router uses its planner pool: the one home of these defaults (the router
+    node's parameters are derived from them)."""
+    min_planners: int = setting(1, "planners to wait for before starting")
+    planner_wait: float = setting(300.0, "seconds to wait for them")
+    goal_timeout: float = setting(timeouts.GOAL_S, "seconds without progress (a triplet of the goal solved) before "
+                                                   "its goal is re-dispatched to another planner")
+    max_batch: int = setting(8, "triplets per planner goal at most (PlanTriplets batches; 1: one a goal)")
+
+    def problems(self) -> list:
+        checks = (("min_planners", self.min_planners >= 1, "must be >= 1"),
+                  ("planner_wait", self.planner_wait > 0, "must be > 0 s"),
+                  ("goal_timeout", self.goal_timeout > 0, "must be > 0 s"),
+                  ("max_batch", self.max_batch >= 1, "must be >= 1 triplet per goal"))
+        return [(name, what) for name, ok, what in checks if not ok]
+
+
 class PlannerPool:
-    def __init__(self, node, goal_timeout=60.0, executor=None, max_batch=8):
+    def __init__(self, node, goal_timeout=PoolSettings.goal_timeout, executor=None, max_batch=PoolSettings.max_batch):
         self.node = node
         self.max_batch = max_batch      # triplets per goal at most (1: one a goal)
         self._batch_ids = itertools.count()
@@ -86,7 +105,7 @@ class PlannerPool:
         self.slots = {}                 # name -> dispatch.Slot, the policy's view
         self.stats = Stats()
         self.identity = None            # once set, planners announcing another one are not used
-        node.create_subscription(PlannerAnnounce, topics.ANNOUNCE, self._on_announce, ANNOUNCE_QOS)
+        node.create_subscription(PlannerAnnounce, names.ANNOUNCE, self._on_announce, ANNOUNCE_QOS)
 
     def _on_announce(self, msg):
         slot = self.slots.get(msg.name)

@@ -72,6 +72,23 @@ def flown(surface, weights, ticks, xy, alive, subswarm, step_s) -> dict:
     return out
 
 
+def against_flown(routes, surface, weights, ticks, xy, alive, subswarm, step_s) -> dict:
+    """sub-swarm -> dict(predicted, flown, error_pct) of a plan's routes (swarm_msgs Route, with
+    their predicted figures) and the recorded tracks (flown's arguments): what the report
+    shows, from the two rules above."""
+    flew = flown(surface, weights, ticks, xy, alive, subswarm, step_s)
+    out = {}
+    for route in routes:
+        s = int(route.subswarm_id)
+        if s not in flew:
+            continue
+        m = route.predicted
+        plan = dict(zip(MEASURES, (m.path, m.climb, m.detect, m.kill, m.terrain)), cost=route.predicted_cost,
+                    duration_s=route.predicted_duration_s)
+        out[s] = dict(predicted=plan, flown=flew[s], error_pct=errors(plan, flew[s]))
+    return out
+
+
 def errors(predicted_figures, flown_figures) -> dict:
     """field -> (flown - predicted) / predicted in percent (None where nothing was predicted)."""
     return {k: (100.0 * (flown_figures[k] - predicted_figures[k]) / predicted_figures[k]

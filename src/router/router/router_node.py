@@ -6,20 +6,20 @@ runs the GA, buying every generation's missing triplets at once (figure 3.18: on
 planner, the next to whichever finishes first; goals of a planner that dies or times out
 go to another), persists the triplet cache, and latches the plan."""
 import time
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
 from path_planner.problem import PlanningError
 from path_planner.ros_convert import surface_from_response
-from sim_clock import topics
-from sim_clock.qos import LATCHED_QOS
-from sim_clock.status import node_or_exit, spin_until_shutdown
+from swarm_contracts import names, timeouts
+from swarm_contracts.parameters import declare, declare_overrides, setting, table
+from swarm_contracts.qos import LATCHED_QOS
+from swarm_contracts.status import READY, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import MeasuresOfMerit, MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
 from terrain_server.client import fetch_terrain, grid_of
 from terrain_server.errors import TerrainInputError
@@ -32,46 +32,47 @@ from .goals import triplet_goal
 from .gvr import Gvr, GvrSettings
 from .in_flight_node import InFlightRouter
 from .joints import JointRule
-from .mission import MissionError, check_mission, load_mission
+from .mission import MissionError, RouterSettings, check_mission, load_mission
 from .oracle_ga import evolve_with_triplets
 from .plan import assemble_plan, cache_key_material, goal_seed, joints_check, pool_identity, prefetch_key, unplannable_entry
-from .pool import PlannerPool
+from .pool import PlannerPool, PoolSettings
 from .predicted import predicted
 from .swath import store_triplet, triplet_vehicle
 from .triplets import TripletCache
 
-PARAMETERS = {
-    "mission_file": ("config/missions/default.yaml", "mission YAML"),
-    "cache_dir": ("cache/triplets", "triplet cache directory; empty disables persistence"),
-    "min_planners": (1, "planners to wait for before starting"),
-    "planner_wait": (300.0, "seconds to wait for them"),
-    "goal_timeout": (120.0, "seconds without progress (a triplet of the goal solved) before its goal is "
-                            "re-dispatched to another planner"),
-    "max_batch": (8, "triplets per planner goal at most (PlanTriplets batches; 1: one a goal)"),
-    "generations": (-1, "GA generations (-1: the mission's router.generations)"),
-    "population": (-1, "GA population (-1: the mission's router.population)"),
-    "seed": (-1, "seed (-1: the mission's router.seed)"),
-    "frame_id": ("map", "frame of the plan"),
-    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service: the planning grid of the plan and its joints"),
-    "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
-    "in_flight": (False, "re-task in flight: judge the sim clock's checkpoints (/mission/checkpoint_request) with "
-                         "the mission monitor and publish plan revisions on /mission/revisions"),
-    "formation_file": ("config/formation.yaml", "the formation the agents fly (their references): the plan's "
-                                                "predicted durations, and in flight the re-planning"),
-}
+
+@dataclass(frozen=True)
+class RouterNodeSettings:
+    """The router node's own parameters (the pool's are PoolSettings', the GA's the mission's
+    router: section, overridden by router.* parameters)."""
+    mission_file: str = setting("config/missions/default.yaml", "mission YAML or GeoJSON")
+    triplet_cache_dir: str = setting("cache/triplets", "triplet cache directory; empty disables persistence")
+    frame_id: str = setting(names.MAP_FRAME, "frame of the plan")
+    terrain_service: str = setting(names.GET_TERRAIN, "GetTerrain service: the planning grid of the plan and its joints")
+    terrain_timeout: float = setting(timeouts.TERRAIN_S, "seconds to wait for the terrain server")
+    in_flight: bool = setting(False, "re-task in flight: judge the sim clock's checkpoints "
+                                     f"({names.CHECKPOINT_REQUEST}) with the mission monitor and publish plan "
+                                     f"revisions on {names.REVISIONS}")
+    formation_file: str = setting("", "the formation the agents fly (their references): the plan's predicted "
+                                      "durations, and in flight the re-planning (empty: the defaults, as "
+                                      "config/formation.yaml)")
+
+
+PARAMETERS = {**table(RouterNodeSettings), **table(PoolSettings)}
 
 
 class RouterNode(Node):
     def __init__(self):
-        super().__init__("router")
-        for key, (default, text) in PARAMETERS.items():
-            self.declare_parameter(key, default, ParameterDescriptor(description=text))
-        self.p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        super().__init__(names.ROUTER)
+        settings = declare(self, RouterNodeSettings)
+        pool = declare(self, PoolSettings)
+        self.router_overrides = declare_overrides(self, RouterSettings, "router.", "the mission's router")
+        self.p = {**asdict(settings), **asdict(pool)}
         check_mission(self.p["mission_file"])      # refused at once; placed on the terrain's grid in load()
-        self.plan_pub = self.create_publisher(MissionPlan, topics.PLAN, LATCHED_QOS)
-        if self.p["max_batch"] < 1:
-            raise MissionError(f"max_batch: must be >= 1 triplet per goal, got {self.p['max_batch']}")
-        self.pool = PlannerPool(self, goal_timeout=self.p["goal_timeout"], max_batch=self.p["max_batch"])
+        for key, what in pool.problems():
+            raise MissionError(f"{key}: {what}, got {self.p[key]}")
+        self.plan_pub = self.create_publisher(MissionPlan, names.PLAN, LATCHED_QOS)
+        self.pool = PlannerPool(self, goal_timeout=pool.goal_timeout, max_batch=pool.max_batch)
 
     def load(self):
         """The planning grid from the terrain server, then the mission placed on it (lat/lon
@@ -89,10 +90,11 @@ class RouterNode(Node):
         self.full_mission = load_mission(self.p["mission_file"], self.grid)
         # the take-off plan serves the targets known at take-off; target_ids maps back to the mission's ids
         self.mission, self.target_ids = self.full_mission.take_off()
-        cfg = self.mission.router
-        self.generations = self.p["generations"] if self.p["generations"] >= 0 else cfg.generations
-        self.population = self.p["population"] if self.p["population"] > 0 else cfg.population
-        self.seed = self.p["seed"] if self.p["seed"] >= 0 else cfg.seed
+        try:
+            cfg = self.mission.router.overridden(self.router_overrides)
+        except ValueError as exc:
+            raise MissionError(f"router parameters: {exc}") from None
+        self.generations, self.population, self.seed = cfg.generations, cfg.population, cfg.seed
 
     def run(self):
         log = self.get_logger()
@@ -100,7 +102,7 @@ class RouterNode(Node):
         m = self.mission
         found = self.pool.wait_for_planners(self.p["min_planners"], self.p["planner_wait"])
         if found < self.p["min_planners"]:
-            raise MissionError(f"min_planners: only {found} planner(s) on /planner_pool/announce after "
+            raise MissionError(f"min_planners: only {found} planner(s) on {names.ANNOUNCE} after "
                                f"{self.p['planner_wait']:.0f} s")
         identity = pool_identity(self.pool.planners)
         self.pool.identity = identity
@@ -109,7 +111,7 @@ class RouterNode(Node):
         self.joint_rule = JointRule(self.grid, planner.turn_limit, planner.min_leg_m)
         self.vehicle = triplet_vehicle(m, load_formation(self.p["formation_file"],
                                                          {"NumInitUavs": int(sum(m.subswarm_uavs))}))
-        self.cache = TripletCache(self.p["cache_dir"], cache_key_material(
+        self.cache = TripletCache(self.p["triplet_cache_dir"], cache_key_material(
             identity, asdict(m.weights), m.points, self.seed, self.vehicle.describe() if self.vehicle else None))
         costed = (f"as a {len(self.vehicle.body)}-UAV formation flies them (turn radius "
                   f"{self.vehicle.turn_radius_m():.0f} m)" if self.vehicle else "for one vehicle")
@@ -135,6 +137,8 @@ class RouterNode(Node):
         self.plan_pub.publish(plan)
         log.info(f"plan published: {len(plan.routes)} routes, cost {plan.total_cost:.0f}, "
                  f"{time.monotonic() - t0:.1f} s, pool {self.pool.stats}")
+        StatusWriter(self).send(READY, routes=len(plan.routes), cost=plan.total_cost, planning_s=time.monotonic() - t0,
+                                cache_hit_rate=plan.cache_hit_rate, pool=asdict(self.pool.stats))
         return plan
 
     def _goal(self, key):
@@ -223,7 +227,7 @@ def main(args=None):
         node = RouterNode()
         plan = node.run()
         return node, InFlightRouter(node, plan) if node.p["in_flight"] else None
-    node, flight = node_or_exit("router", planned, (MissionError, SwarmInputError), args)
+    node, flight = node_or_exit(names.ROUTER, planned, (MissionError, SwarmInputError), args)
     # in flight: serve checkpoints; else keep the latched plan available
     spin_until_shutdown(node, (lambda: flight.spin(rclpy)) if flight is not None else (lambda: rclpy.spin(node)))
 

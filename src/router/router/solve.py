@@ -7,6 +7,8 @@ import json
 import sys
 import time
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
+
 from .cvrplib import InstanceError, read_vrp, rounded_distances
 from .gvr import Gvr, GvrSettings, feasible
 
@@ -21,10 +23,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not args.time_limit > 0:
         print("solve: error: --time-limit must be > 0 seconds", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     if args.vehicles is not None and args.vehicles < 1:
         print("solve: error: --vehicles must be >= 1", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     try:
         instance = read_vrp(args.instance)
         t0 = time.perf_counter()
@@ -33,7 +35,7 @@ def main(argv=None):
                      seed=args.seed, max_routes=args.vehicles)
     except (InstanceError, ValueError) as exc:
         print(f"solve: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     result = router.run(time_limit=args.time_limit)
     routes = [[int(c) for c in r] for r in result.best.routes]
     print(json.dumps(dict(instance=instance.name, cost=int(round(result.best.cost)), routes=routes,
@@ -41,7 +43,7 @@ def main(argv=None):
                           generations=result.generations,
                           feasible=feasible(routes, instance.demand, instance.capacity, instance.customers,
                                             args.vehicles))))
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

@@ -4,7 +4,9 @@ test/faults/test_planner_killed.py.)"""
 import os
 import textwrap
 
-from swarm_processes import NodeProcess, isolated_ros_env
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_BAD_INPUT
+from swarm_processes import NodeProcess, isolated_ros_env, wait_ready
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TERRAIN = """
@@ -17,7 +19,7 @@ terrain_server:
     synthetic_seed: 5
     threats_file: ""
     hideability_radius: 3000.0
-    cache_dir: {cache}
+    layer_cache_dir: {cache}
 """
 MISSION = """
 name: test
@@ -43,15 +45,16 @@ def start_pool(tmp_path, env, planner_extras=([], [])):
     procs = [NodeProcess("terrain_server", "terrain_server", ["--ros-args", "--params-file", str(tmp_path / "terrain.yaml")],
                          env=env, log_path=str(tmp_path / "terrain.log"))]
     for k, extra in enumerate(planner_extras):
-        procs.append(NodeProcess("path_planner", "planner", [
-            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"), "-r", f"__node:=planner_{k}"] + extra,
+        procs.append(NodeProcess("path_planner", names.PLANNER, [
+            "--ros-args", "--params-file", os.path.join(ROOT, "config/planner.yaml"),
+            "-r", f"__node:={names.planner_name(k)}"] + extra,
             env=env, log_path=str(tmp_path / f"planner_{k}.log")))
     return procs
 
 
 def start_router(tmp_path, env):
     return NodeProcess("router", "router", ["--ros-args", "-p", f"mission_file:={tmp_path / 'mission.yaml'}",
-                                            "-p", f"cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
+                                            "-p", f"triplet_cache_dir:={tmp_path / 'triplets'}", "-p", "min_planners:=2"],
                        env=env, log_path=str(tmp_path / "router.log"))
 
 
@@ -59,11 +62,10 @@ def test_the_router_refuses_a_pool_whose_planners_disagree(tmp_path):
     env = isolated_ros_env()
     procs = start_pool(tmp_path, env, ([], ["-p", "population:=40"]))
     try:
-        for p in procs[1:]:
-            assert p.wait_for_log("ready:", timeout=300), p.log_text()
+        wait_ready(env, {names.planner_name(k): p for k, p in enumerate(procs[1:])}, 300.0)
         router = start_router(tmp_path, env)
         procs.append(router)
-        assert router.proc.wait(timeout=120) == 2
+        assert router.proc.wait(timeout=120) == EXIT_BAD_INPUT
         log = router.log_text()
         assert "the planners disagree on terrain or settings" in log and "planner_1" in log, log
         assert "Traceback" not in log

@@ -6,7 +6,7 @@ import pytest
 from path_planner.problem import Surface, Weights
 from router.flown import track_measures
 from router.mission import MissionError
-from router.swath import FormationVehicle, slot_tracks, store_triplet, swath_measures, triplet_costs
+from router.swath import FormationVehicle, store_triplet, swath_measures, triplet_costs
 from router.triplets import TripletCache
 from uav_agent.formation import Formation
 
@@ -25,13 +25,28 @@ def vehicle():
     return FormationVehicle.for_mission(Formation(NumInitUavs=16, swarmWidth=4, swarmHeight=1), [16])
 
 
-def test_the_swath_is_the_mean_of_the_slots_tracks_by_the_flown_rule(vehicle):
-    surface = flat()
-    table, end, fore, lane = vehicle.fly([(2000.0, 6000.0), (9000.0, 6000.0)], [False, False], from_depot=False)
-    xy = slot_tracks(table, 0, end, fore, lane)
-    assert xy.shape == (end, len(fore), 2)
-    expected = track_measures(xy, np.ones(xy.shape[:2], dtype=bool), surface).mean(axis=0)
-    np.testing.assert_allclose(swath_measures(surface, table, 0, end, fore, lane), expected)
+def test_a_straight_swath_flies_the_references_metres_and_counts_a_stripe_under_its_lanes(vehicle):
+    """Worked by hand on a straight leg east along y = 6040 m (no slot on a cell boundary):
+    every slot flies parallel to the reference, so as many metres; a stripe of seen cells one
+    row wide (y 6000-6100 m), lying under some of the formation's lanes, is crossed cell by
+    cell by exactly the slots in that row."""
+    from uav_agent import model as m
+    y = 6040.0
+    table, end, fore, lane = vehicle.fly([(2000.0, y), (9000.0, y)], [False, False], from_depot=False)
+    ref = table[:end]
+    flown = float(np.hypot(np.diff(ref[:, m.R_X]), np.diff(ref[:, m.R_Y])).sum())
+    assert np.ptp(ref[:, m.R_Y]) < 1e-6                     # the reference flies the row
+    row_y = 6000.0                                            # the stripe's row: the centre line's
+    in_stripe = [(y + lane_m) // CELL == row_y // CELL for lane_m in lane]
+    assert 0 < sum(in_stripe) < len(lane)                    # under some lanes, not all
+    detect = np.zeros((N, N))
+    detect[N - 1 - int(row_y // CELL), :] = 1.0
+    length, climb, seen, _, hidden = swath_measures(flat(detect), table, 0, end, fore, lane)
+    assert length == pytest.approx(flown, rel=1e-9)
+    assert climb == 0.0
+    cells_along = (ref[-1, m.R_X] - ref[0, m.R_X]) / CELL    # cells a slot crosses along the row, +-1
+    assert abs(seen - sum(in_stripe) / len(lane) * cells_along) <= 1.0 + 1e-9
+    assert abs(hidden - cells_along) <= 2.0                  # hideability 1 in every cell entered
 
 
 def test_risk_under_an_outer_lane_counts_where_the_centre_line_sees_none(vehicle):

@@ -21,14 +21,19 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from swarm_msgs.msg import Checkpoint, CheckpointRequest, ProcessStatus, Rollback, Tick, TickAck, UavLost
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_FAILED, EXIT_OK
+from swarm_contracts.qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
+from swarm_contracts.schedules import WARP as WARP_SCHEDULE
+from swarm_contracts.status import READY, SIMULATION_ENDED, StatusWriter, node_or_exit, spin_until_shutdown
+from swarm_msgs.msg import Checkpoint, CheckpointRequest, Rollback, Tick, TickAck, UavLost
 
-from . import topics
 from .protocol import (
     DEFAULT_MAX_WINDOW,
     FLAG_WAITING,
     MAX_WINDOW_STEPS,
     MODE_NAMES,
+    Simulation,
     SyncTiming,
     cuts_window,
     heard_within,
@@ -36,18 +41,16 @@ from .protocol import (
     stamp_ns,
     steps,
 )
-from .qos import CLOCK_QOS, EVENT_QOS, TICK_QOS, ack_qos
 from .schedule import Ack, Schedule
-from .status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
 
 PARAMETERS = {
     # the formation's timing (config/formation.yaml): defaults and checks from SyncTiming
     **{f.name: (f.default, f"formation: {SyncTiming.TEXT[f.name]}") for f in fields(SyncTiming)},
+    # the mission's simulation section: defaults and checks from Simulation
+    **{f.name: (f.default, f"simulation: {Simulation.TEXT[f.name]}") for f in fields(Simulation)},
     "num_uavs": (0, "agents to wait for (0: NumInitUavs)"),
-    "schedule": ("lockstep", "lockstep (conservative) or warp (optimistic windows with rollback)"),
     "max_window": (DEFAULT_MAX_WINDOW, "longest optimistic window, steps (the agent hosts' max_window must be "
                                        "at least this)"),
-    "duration_s": (300.0, "simulated seconds to run (the run also ends when every UAV is done)"),
     "ack_timeout_s": (10.0, "wall seconds to wait for an ack before declaring the agent lost"),
     "start_timeout_s": (300.0, "wall seconds to wait for every agent's ready ack"),
     "checkpoints": (False, "adaptive missions: at every scheduled sync ask the router's monitor "
@@ -70,11 +73,10 @@ class SimClock(Node):
         for key, (default, text) in PARAMETERS.items():
             self.declare_parameter(key, default, ParameterDescriptor(description=text))
         p = {key: self.get_parameter(key).value for key in PARAMETERS}
-        if p["schedule"] not in ("lockstep", "warp"):
-            raise ClockError(f"schedule={p['schedule']!r}: must be 'lockstep' or 'warp'")
-        for key, what in SyncTiming(*(p[f.name] for f in fields(SyncTiming))).problems():
+        for key, what in [*SyncTiming(*(p[f.name] for f in fields(SyncTiming))).problems(),
+                          *Simulation(p["schedule"], p["duration_s"]).problems()]:
             raise ClockError(f"{key}={p[key]}: {what}")
-        for key in ("duration_s", "ack_timeout_s", "start_timeout_s", "checkpoint_timeout_s"):
+        for key in ("ack_timeout_s", "start_timeout_s", "checkpoint_timeout_s"):
             if p[key] <= 0:
                 raise ClockError(f"{key}={p[key]}: must be positive")
         if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
@@ -84,17 +86,17 @@ class SimClock(Node):
         self.num_uavs = p["num_uavs"] or p["NumInitUavs"]
         self.schedule = Schedule(steps(p["syncPeriod"], self.step_s),
                                  steps(p["syncDuration"], self.step_s),
-                                 steps(p["duration_s"], self.step_s), p["schedule"] == "warp",
+                                 steps(p["duration_s"], self.step_s), p["schedule"] == WARP_SCHEDULE,
                                  p["max_window"])
         self.ack_timeout = p["ack_timeout_s"]
         self.start_timeout = p["start_timeout_s"]
         self.min_tick_readers = p["min_tick_readers"]
         self.status = StatusWriter(self)
-        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
-        self.tick_pub = self.create_publisher(Tick, topics.TICK, TICK_QOS)
-        self.rollback_pub = self.create_publisher(Rollback, topics.ROLLBACK, EVENT_QOS)
-        self.lost_pub = self.create_publisher(UavLost, topics.LOST, EVENT_QOS)
-        self.create_subscription(TickAck, topics.ACK, self.on_ack, ack_qos(self.num_uavs))
+        self.clock_pub = self.create_publisher(Clock, names.CLOCK, CLOCK_QOS)
+        self.tick_pub = self.create_publisher(Tick, names.TICK, TICK_QOS)
+        self.rollback_pub = self.create_publisher(Rollback, names.ROLLBACK, EVENT_QOS)
+        self.lost_pub = self.create_publisher(UavLost, names.LOST, EVENT_QOS)
+        self.create_subscription(TickAck, names.ACK, self.on_ack, ack_qos(self.num_uavs))
         # checkpoints (adaptive missions): the grant of a checkpoint tick waits for the router
         self.checkpoints = p["checkpoints"]
         self.checkpoint_timeout = p["checkpoint_timeout_s"]
@@ -102,8 +104,8 @@ class SimClock(Node):
         self.awaiting = None                # (tick, wall time asked) while a verdict is due
         self.plan_revision = 0
         if self.checkpoints:
-            self.request_pub = self.create_publisher(CheckpointRequest, topics.CHECKPOINT_REQUEST, EVENT_QOS)
-            self.create_subscription(Checkpoint, topics.CHECKPOINT, self.on_checkpoint, EVENT_QOS)
+            self.request_pub = self.create_publisher(CheckpointRequest, names.CHECKPOINT_REQUEST, EVENT_QOS)
+            self.create_subscription(Checkpoint, names.CHECKPOINT, self.on_checkpoint, EVENT_QOS)
         self.ready = {}
         self.acks = {}
         self.grant = None
@@ -119,6 +121,8 @@ class SimClock(Node):
         self.create_timer(0.25, self.on_timer)
         self.get_logger().info(f"waiting for {self.num_uavs} agents ({p['schedule']}, "
                                f"{p['duration_s']:.0f} s of sim time at {self.step_s} s/step)")
+        self.status.send(READY, num_uavs=self.num_uavs, schedule=p["schedule"], duration_s=p["duration_s"],
+                         step_s=self.step_s)
 
     # --- acks -------------------------------------------------------------------------------
     def on_ack(self, msg: TickAck):
@@ -261,7 +265,7 @@ class SimClock(Node):
                        live_at_end=len(s.live),
                        started_unix=round(self.started_unix, 3))
         self.get_logger().info("simulation ended: " + json.dumps(summary))
-        self.status.send(ProcessStatus.EVENT_SIMULATION_ENDED, deliver_s=STATUS_DELIVERY_S, **summary)
+        self.status.send_last(SIMULATION_ENDED, **summary)
 
     def _progress(self):
         s = self.schedule
@@ -285,7 +289,7 @@ def main(args=None):
         while rclpy.ok() and time.monotonic() < end:
             executor.spin_once(timeout_sec=0.1)
     spin_until_shutdown(node, spin, executor.shutdown)
-    sys.exit(0 if node.schedule.tick > 0 else 1)
+    sys.exit(EXIT_OK if node.schedule.tick > 0 else EXIT_FAILED)
 
 
 if __name__ == "__main__":

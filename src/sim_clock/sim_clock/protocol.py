@@ -6,6 +6,9 @@ number against the message definitions."""
 
 from dataclasses import dataclass
 
+from swarm_contracts.schedules import LOCKSTEP, SCHEDULES
+from swarm_contracts.schedules import WARP as WARP_SCHEDULE
+
 WARP, SYNC, TURN_SYNC = 0, 1, 2
 MODE_NAMES = {WARP: "warp", SYNC: "sync", TURN_SYNC: "turn_sync"}
 
@@ -50,6 +53,30 @@ class SyncTiming:
                 out.append(("syncPeriod", "must be at least one step"))
             if self.syncDuration < self.simTimeInterval:
                 out.append(("syncDuration", "must be at least one step"))
+        return out
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """What of a mission the clock runs (its `simulation:` section, router.mission parses it
+    into this): the one home of the defaults of its schedule and duration, for the mission, the
+    launcher, the batch engine and the clock node's parameters."""
+    schedule: str = WARP_SCHEDULE   # optimistic windows with rollback; lockstep: one step a grant
+    duration_s: float = 3600.0      # simulated seconds at most (the run ends sooner when every UAV is done)
+
+    TEXT = {"schedule": f"{' or '.join(SCHEDULES)}: {LOCKSTEP} grants one step at a time, {WARP_SCHEDULE} "
+                        "optimistic windows with rollback",
+            "duration_s": "simulated seconds at most (the run also ends when every UAV is done)"}
+    LONGEST_S = 1e7
+
+    def problems(self) -> list:
+        """(field, what is wrong) of every check that fails; empty when it is good."""
+        out = []
+        if self.schedule not in SCHEDULES:
+            out.append(("schedule", f"expected {' or '.join(SCHEDULES)}, got {self.schedule!r}"))
+        d = self.duration_s
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not 0 < d < self.LONGEST_S:
+            out.append(("duration_s", f"expected seconds > 0, got {d!r}"))
         return out
 
 

@@ -89,7 +89,7 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     overrides = dict(formation_overrides or {})
     overrides["NumInitUavs"] = int(sum(mission.subswarm_uavs))
     formation = load_formation(formation_file, overrides)
-    return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file))
+    return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file, formation))
 
 
 def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False, risk=True) -> Flight:
@@ -298,8 +298,8 @@ def replay(recording, terrain, optimistic=False):
     agree."""
     from uav_agent.ros_io import revision_from_plan, routes_from_plan
 
-    from .report import _formation
-    formation = _formation(recording)
+    from .report import recorded_formation
+    formation = recorded_formation(recording)
     routes, sizes, fly_over, timing = routes_from_plan(recording.plan)
     setup = build_swarm(formation, routes, terrain, sizes, fly_over, timing)
     verdicts = {int(c.tick): [int(u) for u in c.lost_uavs] for c in recording.checkpoints}

@@ -14,6 +14,8 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.rosbag2.storage_mcap import McapReader
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
+
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 OP_CHUNK, OP_DATA_END, OP_FOOTER = 0x06, 0x0F, 0x02
 
@@ -198,13 +200,13 @@ def main(argv=None):
     try:
         if not needs_reindex(args.bag):
             print(f"reindex: {args.bag} is complete; nothing to do")
-            return 0
+            return EXIT_OK
         counts = reindex(args.bag)
     except BagError as exc:
         print(f"reindex: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     print(f"reindex: {args.bag}: recovered {sum(counts.values())} messages on {len(counts)} topics")
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

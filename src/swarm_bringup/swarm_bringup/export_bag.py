@@ -11,6 +11,8 @@ import sys
 
 import numpy as np
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK
+
 from .exports import FORMATS, ExportMission, ExportRoute, write_exports
 
 TRACK_PERIOD_S = 10.0
@@ -76,7 +78,7 @@ def export_bag(bag_path, formats=FORMATS, out_dir=None, recording=None) -> list:
     the caller has read it already."""
     from terrain_server.geo import MapFrame
 
-    from .report import Recording, _formation
+    from .report import Recording, recorded_formation
     recording = recording or Recording(bag_path)
     if recording.plan is None:
         raise ExportError(f"{bag_path}: no /mission/plan in the bag")
@@ -84,7 +86,7 @@ def export_bag(bag_path, formats=FORMATS, out_dir=None, recording=None) -> list:
     if frame is None:
         raise ExportError(f"{bag_path}: the mission flew on synthetic terrain (CRS 'local'): it has no place on the "
                           "Earth to export; fly it on a DEM (make mission TERRAIN=...)")
-    mission = export_mission(recording, _formation(recording).simTimeInterval)
+    mission = export_mission(recording, recorded_formation(recording).simTimeInterval)
     return write_exports(mission, frame, out_dir or os.path.join(bag_path, "export"), formats)
 
 
@@ -99,16 +101,16 @@ def main(argv=None):
     unknown = [f for f in formats if f not in FORMATS]
     if unknown or not formats:
         print(f"export: error: --format {args.format}: expected some of {', '.join(FORMATS)}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     from .bag import BagError
     try:
         written = export_bag(args.bag, formats, args.output)
     except (ExportError, BagError) as exc:
         print(f"export: error: {exc}", file=sys.stderr)
-        return 1
+        return EXIT_FAILED
     for path in written:
         print(f"export: {path}")
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

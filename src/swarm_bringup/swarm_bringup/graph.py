@@ -8,6 +8,7 @@ import math
 import os
 import time
 
+from swarm_contracts import names
 from swarm_processes import NodeProcess, enclave_args
 
 
@@ -113,8 +114,8 @@ def plan_host_slices(mission_uavs, plan_uavs, hosts):
 def agent_host_args(common, k, first, count, extra=()):
     """Agent host k's arguments: UAVs first .. first + count - 1 (host_slices)."""
     # a remap of the host node alone: a bare __node:= would rename its agent nodes too
-    return common + ["-r", f"agent_host:__node:=agent_host_{k}", "-p", f"first_uav:={first}", "-p", f"num_agents:={count}",
-                     *extra]
+    return common + ["-r", f"{names.AGENT_HOST}:__node:={names.agent_host_name(k)}", "-p", f"first_uav:={first}",
+                     "-p", f"num_agents:={count}", *extra]
 
 
 def clock_args(common, num_uavs, duration_s, schedule, extra=()):

@@ -24,6 +24,8 @@ import sys
 import tempfile
 from xml.sax.saxutils import escape
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
+
 from .security import GraphShape, graph_grants
 
 DOMAINS = (0, 230)                      # every domain Cyclone DDS takes (the launcher leases one at start)
@@ -282,8 +284,8 @@ def main(argv=None):
         print(f"keystore: {args.keystore}: every enclave checked (CAs, certificates, signatures)")
     except KeystoreError as exc:
         print(f"keystore: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+        return EXIT_BAD_INPUT
+    return EXIT_OK
 
 
 if __name__ == "__main__":

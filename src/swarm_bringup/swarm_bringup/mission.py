@@ -19,8 +19,10 @@ from dataclasses import dataclass
 
 import yaml
 
-from sim_clock import topics
-from sim_clock.status import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
+from swarm_contracts.schedules import SCHEDULES
+from swarm_contracts.status import BAG_CLOSED, READY, SIMULATION_ENDED
 from swarm_processes import (
     CRASH_SAFE_PROFILE,
     MIDDLEWARES,
@@ -40,7 +42,6 @@ from .outcome import result_line, succeeded
 
 TERRAIN_WAIT_S = 600.0       # the terrain server's start (layers computed unless cached)
 POOL_WAIT_S = 300.0          # then the planners' (terrain fetched, kernels loaded)
-SIMULATION_KEYS = {"duration_s", "schedule", "formation"}
 STATUS_WAIT_S = 15.0         # a process that exited: its last status still on its way to this launcher
 
 
@@ -61,7 +62,7 @@ def parse_args(argv):
                         help="Fast DDS timing for every process (unless FASTRTPS_DEFAULT_PROFILES_FILE is set; '' for none)")
     parser.add_argument("--bags", default="bags", help="directory for the mission's bag")
     parser.add_argument("--log-dir", default="", help="node logs (default log/mission/<bag name>)")
-    parser.add_argument("--schedule", choices=["warp", "lockstep"], help="sim clock schedule (default: the mission's, else warp)")
+    parser.add_argument("--schedule", choices=SCHEDULES, help="sim clock schedule (default: the mission's, else warp)")
     parser.add_argument("--duration", type=float, help="simulated seconds at most (default: the mission's)")
     parser.add_argument("--no-report", action="store_true")
     parser.add_argument("--no-export", action="store_true", help="no GeoJSON/KML/QGC/MAVLink exports beside the bag")
@@ -99,37 +100,18 @@ def planning_terrain(args):
 
 
 def read_mission(path, grid=None):
-    """The mission file (validated by the router's own loader, on the planning grid) and
-    its simulation section."""
-    from router.mission import MissionError, load_mission, load_mission_doc
+    """The mission file, read once and checked section by section by the router's own loader,
+    on the planning grid."""
+    from router.mission import MissionError, load_mission
     try:
-        mission = load_mission(path, grid)
-        doc = load_mission_doc(path)
+        return load_mission(path, grid)
     except MissionError as exc:
         raise MissionFailed(str(exc)) from None
-    sim = doc.get("simulation") or {}
-    where = f"mission {path}: simulation"
-    if not isinstance(sim, dict) or set(sim) - SIMULATION_KEYS:
-        raise MissionFailed(f"{where}: expected a mapping with keys {sorted(SIMULATION_KEYS)}, got {sim!r}")
-    if sim.get("schedule", "warp") not in ("warp", "lockstep"):
-        raise MissionFailed(f"{where}.schedule: expected warp or lockstep, got {sim['schedule']!r}")
-    duration = sim.get("duration_s", 7200.0)
-    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0 < duration < 1e7:
-        raise MissionFailed(f"{where}.duration_s: expected seconds > 0, got {duration!r}")
-    formation = sim.get("formation") or {}
-    if not isinstance(formation, dict):
-        raise MissionFailed(f"{where}.formation: expected a mapping of formation parameters")
-    from uav_agent.formation import SwarmInputError, formation_from_dict
-    try:
-        formation_from_dict(formation, where="values")
-    except SwarmInputError as exc:
-        raise MissionFailed(f"{where}.formation: {exc}") from None
-    return mission, doc, sim
 
 
 def _recording_states(node, num_uavs) -> bool:
     """Whether the recorder has subscribed to the state topic of every UAV."""
-    return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(topics.state_topic(u)))
+    return all(any(i.node_name == names.RECORDER for i in node.get_subscriptions_info_by_topic(names.state_topic(u)))
                for u in range(num_uavs))
 
 
@@ -195,7 +177,7 @@ def mission_threats_file(mission, terrain, terrain_threats, base_file, path):
 
 def run_mission(args):
     terrain, terrain_threats, threats_file = planning_terrain(args)
-    mission, doc, sim = read_mission(args.mission_file, terrain.grid)
+    mission = read_mission(args.mission_file, terrain.grid)
     chaos = None
     if args.chaos is not None:
         try:
@@ -204,8 +186,8 @@ def run_mission(args):
         except ChaosError as exc:
             raise MissionFailed(str(exc)) from None
     num_uavs = sum(mission.subswarm_uavs)
-    schedule = args.schedule or sim.get("schedule", "warp")
-    duration = args.duration or float(sim.get("duration_s", 7200.0))
+    schedule = args.schedule or mission.simulation.schedule
+    duration = args.duration or mission.simulation.duration_s
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
@@ -215,15 +197,20 @@ def run_mission(args):
     print(f"mission: '{mission.name}', {len(mission.targets)} targets, {num_uavs} UAVs; "
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
     graph = Graph(env, log_dir, args.timeout, error=MissionFailed, say=lambda text: print(f"mission: {text}", flush=True))
-    stages = {}
+    stages = {"ros_domain_id": int(env["ROS_DOMAIN_ID"])}
     t0 = time.monotonic()
     import rclpy
-    rclpy.init(args=["--ros-args", *enclave_args(env, "mission_launcher")])
+    rclpy.init(args=["--ros-args", *enclave_args(env, names.LAUNCHER)])
+    run, stopped = None, None
     try:
-        graph.node = rclpy.create_node("mission_launcher")
-        setup = MissionSetup(args, mission, doc, sim, chaos, bag_name, schedule, duration, threats_file)
+        graph.node = rclpy.create_node(names.LAUNCHER)
+        setup = MissionSetup(args, mission, chaos, bag_name, schedule, duration, threats_file)
         run = MissionRun(graph, setup, stages, t0)
-        bag_path = run.run()
+        try:
+            bag_path = run.run()
+        except (MissionFailed, KeyboardInterrupt) as exc:
+            stopped = exc
+            run.abort(str(exc).splitlines()[0] if isinstance(exc, MissionFailed) else "interrupted (Ctrl-C or SIGTERM)")
         # the report's predicted against flown, on the planner's layers
         fidelity = (run.surface, mission.weights) if run.surface is not None else None
     finally:
@@ -232,6 +219,9 @@ def run_mission(args):
         rclpy.try_shutdown()
         graph.stop_all()
         release_domain(env)           # every process stopped: the domain is free for the next graph
+    if stopped is not None:
+        _tell_stopped_bag(run.bag_said())
+        raise stopped
     stages["total_s"] = round(time.monotonic() - t0, 1)
     if chaos is not None:
         stages["chaos"] = dict(seed=args.chaos, injected=chaos.injected)
@@ -263,11 +253,9 @@ def run_mission(args):
 
 @dataclass
 class MissionSetup:
-    """What a mission run is given: the options, the mission and its simulation section."""
+    """What a mission run is given: the options and the mission."""
     args: argparse.Namespace
     mission: object                  # router.mission.Mission
-    doc: dict                        # the mission file's mapping
-    sim: dict                        # its simulation section
     chaos: object                    # chaos.Chaos or None
     bag_name: str
     schedule: str
@@ -281,25 +269,36 @@ class MissionRun:
     services and the processes' status messages (sim_clock/status.py)."""
 
     def __init__(self, graph, setup: MissionSetup, stages: dict, t0: float):
-        from sim_clock.qos import ANNOUNCE_QOS, LATCHED_QOS
-        from sim_clock.status import StatusBoard
+        from swarm_contracts.qos import ANNOUNCE_QOS, LATCHED_QOS
+        from swarm_contracts.status import StatusBoard
         from swarm_msgs.msg import MissionPlan, PlannerAnnounce
         self.graph, self.setup, self.stages, self.t0 = graph, setup, stages, t0
         self.announced = {}
         self.plans = []
         self.surface = None                           # the planner's layers (path_planner Surface)
         self.board = StatusBoard(graph.node)          # what the processes say they did
-        graph.node.create_subscription(PlannerAnnounce, topics.ANNOUNCE,
+        graph.node.create_subscription(PlannerAnnounce, names.ANNOUNCE,
                                        lambda m: self.announced.__setitem__(m.name, m), ANNOUNCE_QOS)
-        graph.node.create_subscription(MissionPlan, topics.PLAN, self.plans.append, LATCHED_QOS)
+        graph.node.create_subscription(MissionPlan, names.PLAN, self.plans.append, LATCHED_QOS)
         # One formation file for every node and the bag: config/formation.yaml with the
         # mission's simulation.formation overrides (the report rebuilds the slots from it).
-        self.formation_file = merged_formation_file(setup.args.formation, setup.sim.get("formation") or {},
+        self.formation_file = merged_formation_file(setup.args.formation, setup.mission.formation,
                                                     os.path.join(graph.log_dir, "formation.yaml"))
         # in flight, the router re-tasks the swarm at the clock's checkpoints: for a mission with
         # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
-        self.in_flight = (bool(setup.mission.in_flight_features()) or "adaptive" in setup.doc
+        self.in_flight = (bool(setup.mission.in_flight_features()) or setup.mission.has_adaptive_section
                           or setup.chaos is not None)
+
+    def abort(self, reason):
+        """Tell the graph (the recorder: the result it writes says so) that the mission stops
+        before its end, and why; then the launcher stops every process."""
+        from swarm_contracts.status import ABORTING, StatusWriter
+        StatusWriter(self.graph.node).send(ABORTING, deliver_s=2.0, reason=reason)
+
+    def bag_said(self):
+        """The recorder's bag as it said at start (None before it said so)."""
+        ready = self.board.get(names.RECORDER, READY)
+        return ready["bag"] if ready else None
 
     def run(self) -> str:
         """The whole mission; returns the bag's path."""
@@ -316,10 +315,9 @@ class MissionRun:
         """The recorder, the terrain server and the planners at once (each planner waits for
         the terrain server itself); the router once the recorder records, so that the bag has
         the pool's announcements from the first."""
-        from swarm_msgs.msg import ProcessStatus
         graph, s = self.graph, self.setup
         args, mission = s.args, s.mission
-        self.recorder = graph.start("swarm_bringup", "recorder", [
+        self.recorder = graph.start("swarm_bringup", names.RECORDER, [
             "--ros-args", "-p", f"output_dir:={os.path.abspath(args.bags)}", "-p", f"bag_name:={s.bag_name}",
             "-p", f"mission_name:={mission.name}", "-p", f"formation_file:={self.formation_file}"])
         self.terrain_args = ["--ros-args", "--params-file", args.terrain_config]
@@ -327,12 +325,15 @@ class MissionRun:
             self.terrain_args += ["-p", f"terrain_source:={os.path.abspath(args.terrain)}"]
         if mission.threats:
             self.terrain_args += ["-p", f"threats_file:={s.threats_file}"]
-        graph.start("terrain_server", "terrain_server", self.terrain_args)
+        graph.start(names.TERRAIN_SERVER, names.TERRAIN_SERVER, self.terrain_args)
         terrain_wait = ["-p", f"terrain_timeout:={TERRAIN_WAIT_S}"]      # a real DEM's layers can take minutes
         for i in range(args.planners):
-            graph.start("path_planner", "planner", ["--ros-args", "--params-file", args.planner_config,
-                                                    "-r", f"__node:=planner_{i}"] + terrain_wait, name=f"planner_{i}")
-        graph.spin_until(lambda: self.board.get("recorder", ProcessStatus.EVENT_RECORDING), "recorder", 120.0,
+            # the planner's vehicle is the formation's (its speed and bank): the mission's merged file
+            graph.start("path_planner", names.PLANNER, ["--ros-args", "--params-file", args.planner_config,
+                                                        "--params-file", self.formation_file,
+                                                    "-r", f"__node:={names.planner_name(i)}"] + terrain_wait,
+                        name=names.planner_name(i))
+        graph.spin_until(lambda: self.board.get(names.RECORDER, READY), names.RECORDER, 120.0,
                          proc=self.recorder)
         router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
                        "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
@@ -340,23 +341,23 @@ class MissionRun:
         if self.in_flight:
             router_args += ["-p", "in_flight:=true"]
         if s.chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
-            router_args += ["-p", f"cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
-        graph.start("router", "router", router_args)
+            router_args += ["-p", f"triplet_cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
+        graph.start(names.ROUTER, names.ROUTER, router_args)
 
     def wait_for_plan(self):
         """The terrain server's service, the pool's announcements, then the router's plan
         (the planning faults injected meanwhile, on progress)."""
         from swarm_msgs.srv import GetTerrain
         graph, s = self.graph, self.setup
-        client = graph.node.create_client(GetTerrain, topics.GET_TERRAIN)
-        graph.spin_until(client.service_is_ready, "terrain_server", TERRAIN_WAIT_S)
+        client = graph.node.create_client(GetTerrain, names.GET_TERRAIN)
+        graph.spin_until(client.service_is_ready, names.TERRAIN_SERVER, TERRAIN_WAIT_S)
         self._waited("terrain_s", "terrain ready")
         from path_planner.problem import PlanningError
         from path_planner.ros_convert import surface_from_response
         from terrain_server.client import fetch_terrain
         from terrain_server.errors import TerrainInputError
         try:        # the planner's layers, on which the report measures the flown tracks against the plan
-            self.surface = surface_from_response(fetch_terrain(graph.node, topics.GET_TERRAIN,
+            self.surface = surface_from_response(fetch_terrain(graph.node, names.GET_TERRAIN,
                                                                TERRAIN_WAIT_S))
         except (TerrainInputError, PlanningError) as exc:
             raise MissionFailed(f"terrain_server: {exc}") from None
@@ -371,6 +372,9 @@ class MissionRun:
         graph.spin_until(planned, "router (mission plan)", s.args.timeout)
         plan = self.plans[-1]
         self.stages["planning_s"] = round(time.monotonic() - t_plan, 1)
+        # the router's figures (its pool's dispatch counts), as it says once its plan is out
+        graph.spin_until(lambda: self.board.get(names.ROUTER, READY) is not None, "router (ready)", 30.0)
+        self.stages["router"] = self.board.get(names.ROUTER, READY)
         print(f"mission: plan ready after {self.stages['planning_s']} s: {len(plan.routes)} routes, cost "
               f"{plan.total_cost:.0f}, risk {plan.total_risk:.1f}, cache hit rate {plan.cache_hit_rate:.2f}",
               flush=True)
@@ -379,7 +383,6 @@ class MissionRun:
     def fly(self, plan):
         """The agent hosts, then the clock once the recorder takes every UAV's states; until
         the clock ends (the host fault injected meanwhile, on its tick)."""
-        from swarm_msgs.msg import ProcessStatus
 
         graph, s = self.graph, self.setup
         chaos = s.chaos
@@ -392,7 +395,7 @@ class MissionRun:
         history = ["-p", f"history_depth:={record_history_depth(s.duration, step_s)}"]   # the recorder misses none
         for k, first, count in plan_host_slices(sum(s.mission.subswarm_uavs), num_uavs, s.args.hosts):
             hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count, history),
-                                     name=f"agent_host_{k}"))
+                                     name=names.agent_host_name(k)))
         # The clock starts only once the recorder takes every UAV's states: a run of a few
         # seconds would otherwise be over, and its early states beyond the writers' history,
         # before the recorder's discovery had subscribed (the agents' ready acks are latched).
@@ -401,13 +404,13 @@ class MissionRun:
         ticks = []
         host_fault = chaos is not None and chaos.host is not None
         if host_fault:
-            from sim_clock.qos import TICK_QOS
+            from swarm_contracts.qos import TICK_QOS
             from swarm_msgs.msg import Tick
-            graph.node.create_subscription(Tick, topics.TICK, lambda m: ticks.append(m.tick), TICK_QOS)
+            graph.node.create_subscription(Tick, names.TICK, lambda m: ticks.append(m.tick), TICK_QOS)
         # every tick reader matched before the first tick: each agent host, the recorder (a short
         # run could otherwise end before the recorder heard of the clock), this launcher's own
         readers = len(hosts) + 1 + (1 if host_fault else 0)
-        clock = graph.start("sim_clock", "sim_clock", clock_args(common, num_uavs, s.duration, s.schedule, [
+        clock = graph.start(names.SIM_CLOCK, names.SIM_CLOCK, clock_args(common, num_uavs, s.duration, s.schedule, [
             "-p", f"min_tick_readers:={readers}", "-p", f"checkpoints:={'true' if self.in_flight else 'false'}"]))
         self.finished = [clock] + hosts + [self.recorder]
 
@@ -420,40 +423,61 @@ class MissionRun:
         if clock.proc.returncode != 0:
             raise MissionFailed(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-4000:]}")
         self.stages["simulation_s"] = round(time.monotonic() - t_sim, 1)
-        graph.spin_until(lambda: self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED) is not None,
+        graph.spin_until(lambda: self.board.get(names.SIM_CLOCK, SIMULATION_ENDED) is not None,
                          "sim_clock (its run summary)", STATUS_WAIT_S, allowed_exits=self.finished, proc=clock)
-        self.stages["clock"] = self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
+        self.stages["clock"] = self.board.get(names.SIM_CLOCK, SIMULATION_ENDED)
         print(f"mission: simulation ended after {self.stages['simulation_s']} s", flush=True)
 
     def close_bag(self) -> str:
         """Wait for the recorder to close its bag; its path."""
-        from swarm_msgs.msg import ProcessStatus
         graph = self.graph
         graph.spin_until(lambda: not self.recorder.alive(), "recorder (closing the bag)", 120.0,
                          allowed_exits=self.finished)
-        graph.spin_until(lambda: self.board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED) is not None,
+        graph.spin_until(lambda: self.board.get(names.RECORDER, BAG_CLOSED) is not None,
                          "recorder (closing its bag)", STATUS_WAIT_S, allowed_exits=self.finished, proc=self.recorder)
-        closed = self.board.get("recorder", ProcessStatus.EVENT_BAG_CLOSED)
+        closed = self.board.get(names.RECORDER, BAG_CLOSED)
         # counted by the recorder: a state its first reader missed and no refetch found
         self.stages["states_never_recorded"] = closed["states_never_recorded"]
         return closed["bag"]
+
+
+def _tell_stopped_bag(bag_path):
+    """After a mission stopped early: its bag made readable if its recorder could not close it
+    (killed), and its result (INCOMPLETE, with the reason) printed."""
+    if not bag_path or not os.path.isdir(bag_path):
+        print("mission: no bag (the recorder had not started)", flush=True)
+        return
+    from .bag import BagError, needs_reindex, reindex
+    from .report import read_result
+    try:
+        if needs_reindex(bag_path):
+            counts = reindex(bag_path)
+            print(f"mission: bag {bag_path}: its recorder did not close it; reindexed "
+                  f"({sum(counts.values())} messages)", flush=True)
+        result = read_result(bag_path)
+    except BagError as exc:
+        print(f"mission: bag {bag_path}: unreadable ({exc})", flush=True)
+        return
+    print(f"mission: bag {bag_path}", flush=True)
+    print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),
+          flush=True)
 
 
 def _chaos_while_planning(graph, chaos, terrain_args, announced):
     """The planning faults, each on progress: the planner once it announces enough solved
     jobs, then (or at once without a planner fault) the terrain server restarted."""
     if chaos.planner is not None and not chaos.done("planner"):
-        planner = next(p for p in graph.procs if p.name == f"planner_{chaos.planner}")
+        planner = next(p for p in graph.procs if p.name == names.planner_name(chaos.planner))
         jobs = announced[planner.name].jobs_done if planner.name in announced else 0
         if jobs < chaos.planner_after_jobs:
             return
         graph.kill(planner, f"after {jobs} finished jobs, while the router plans")
         chaos.injected.append(dict(fault="planner", planner=planner.name, after_jobs=jobs))
     if chaos.restart_terrain and not chaos.done("terrain"):
-        old = next(p for p in graph.procs if p.name == "terrain_server")
+        old = next(p for p in graph.procs if p.name == names.TERRAIN_SERVER)
         graph.kill(old, "while the router plans; starting it again")
-        graph.start("terrain_server", "terrain_server", terrain_args, name="terrain_server_restarted",
-                    enclave="terrain_server")
+        graph.start(names.TERRAIN_SERVER, names.TERRAIN_SERVER, terrain_args,
+                    name=f"{names.TERRAIN_SERVER}_restarted", enclave=names.TERRAIN_SERVER)
         chaos.injected.append(dict(fault="terrain", restarted=True))
 
 

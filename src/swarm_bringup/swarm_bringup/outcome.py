@@ -99,9 +99,10 @@ class Accounting:
                                      len(firsts), closest, "" if firsts else self.dropped.get(target, "")))
         return out
 
-    def result(self, step_s, tot_targets=(), tot_time_s=math.nan):
+    def result(self, step_s, tot_targets=(), tot_time_s=math.nan, aborted=""):
         """The outcome as a plain dict (the fields of MissionResult); step_s: s per tick;
-        tot_*: the plan's time on target, whose spread and error the result gives."""
+        tot_*: the plan's time on target, whose spread and error the result gives; aborted:
+        why the mission stopped before the clock's end ("" when it did not)."""
         targets = self.targets(step_s)
         firsts = [t.first_s for t in targets if t.target_id in set(tot_targets)]
         spread = max(firsts) - min(firsts) if firsts else math.nan
@@ -113,7 +114,21 @@ class Accounting:
                     targets_total=len(targets), targets_reached=reached, uavs_total=len(self.last),
                     uavs_home=home, uavs_lost=len(self.lost), lost_uav_ids=sorted(self.lost),
                     **{f"uavs_lost_{cause}": sum(c == cause for c in self.lost.values()) for cause in LOSS_CAUSES},
-                    targets=[asdict(t) for t in targets])
+                    targets=[asdict(t) for t in targets], aborted=str(aborted))
+
+
+def result_of_states(plan, revisions, states, losses, step_s) -> dict:
+    """The outcome of a flight from its plan (a MissionPlan), its revisions, its states
+    (records with uav, subswarm, tick, epoch, x, y, mode: one per UAV and tick, the latest
+    epoch's) and its losses (UavLost): the recorder's rule, for a bag recorded without a result."""
+    accounting = Accounting(plan_routes(plan), plan.target_radius_m)
+    for revision in revisions:
+        accounting.revise(*revision_of_plan(revision))
+    for rec in sorted(states, key=lambda r: (r.uav, r.tick)):
+        accounting.observe(rec.uav, rec.subswarm, rec.tick, rec.epoch, rec.x, rec.y, rec.mode)
+    for lost in losses:
+        accounting.declare_lost(lost.uav_id, lost.cause)
+    return accounting.result(step_s, tuple(plan.tot_targets), plan.tot_time_s)
 
 
 def plan_routes(plan):
@@ -148,13 +163,14 @@ def _causes(result) -> str:
 
 
 def succeeded(result) -> bool:
-    """The mission did its job: every target reached and no UAV lost."""
-    return bool(result["all_targets_reached"] and not result["uavs_lost"])
+    """The mission did its job: flown to its end, every target reached and no UAV lost."""
+    return bool(result["all_targets_reached"] and not result["uavs_lost"] and not result.get("aborted"))
 
 
 def result_line(result) -> str:
     """One line a planner reads first: did the mission do its job."""
-    verdict = "SUCCESS" if succeeded(result) else "INCOMPLETE"
+    verdict = "SUCCESS" if succeeded(result) else "INCOMPLETE" + (
+        f" (stopped early: {result['aborted']})" if result.get("aborted") else "")
     missed = [t["target_id"] for t in result["targets"] if not t["reached"] and not t.get("dropped")]
     dropped = {}
     for t in result["targets"]:

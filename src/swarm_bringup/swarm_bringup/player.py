@@ -20,6 +20,8 @@ from rclpy.duration import Duration
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
+
 from .bag import BagError, message_class, open_reader
 
 
@@ -127,15 +129,15 @@ def main(argv=None):
     for name in ("rate", "ack_timeout"):
         if getattr(args, name) <= 0:
             print(f"play: error: --{name.replace('_', '-')} must be positive", file=sys.stderr)
-            return 2
+            return EXIT_BAD_INPUT
     try:
         play(args.bag, args.rate, args.loop, args.delay, args.ack_timeout)
     except (BagError, ReaderStalled) as exc:
         print(f"play: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         pass
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

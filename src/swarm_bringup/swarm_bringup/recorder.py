@@ -21,13 +21,13 @@ import datetime
 import fnmatch
 import math
 import os
+import signal
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -36,13 +36,13 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Float64
 from visualization_msgs.msg import Marker, MarkerArray
 
-from sim_clock import topics
-from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
-from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit, spin_until_shutdown
+from swarm_contracts import names
+from swarm_contracts.parameters import declare, setting, table
+from swarm_contracts.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS
+from swarm_contracts.status import ABORTING, BAG_CLOSED, READY, StatusBoard, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import (
     MissionPlan,
     MissionResult,
-    ProcessStatus,
     Rollback,
     TargetOutcome,
     Tick,
@@ -55,25 +55,31 @@ from uav_agent import state_codec
 from uav_agent.ros_io import state_record, state_topic
 
 from .bag import BagError, bag_qos, flush_chunk, message_class, open_writer, swarm_typestore, write_fast
+from .colours import subswarm_rgb
 from .map_view import MapView
 from .outcome import Accounting, plan_routes, result_line, revision_of_plan
 from .state_gaps import StateGaps
 
-TOPICS = list(topics.RECORDED)
+TOPICS = tuple(names.RECORDED)
 # the sim clock's topics, subscribed from the start instead of when discovery shows them: a
 # short run's clock can come and go between two polls, and with it its last tick (the end)
-PROTOCOL_TOPICS = [(topics.TICK, Tick, TICK_QOS), (topics.LOST, UavLost, EVENT_QOS),
-                   (topics.ROLLBACK, Rollback, EVENT_QOS)]
-PARAMETERS = {
-    "output_dir": ("bags", "directory the bag folder is created in"),
-    "bag_name": ("", "bag folder name (default: <UTC timestamp>_<mission_name>)"),
-    "mission_name": ("mission", "mission name, part of the bag name and its metadata"),
-    "topics": (TOPICS, "topic name patterns to record (fnmatch)"),
-    "flush_period_s": (1.0, "close an MCAP chunk at least this often, seconds"),
-    "marker_period_s": (2.0, "write UAV markers and sub-swarm fixes into the bag every this many seconds of sim time"),
-    "formation_file": ("", "formation parameter file to embed in the bag's metadata"),
-    "stop_after_end": (True, "close the bag and exit after the sim clock's last tick"),
-}
+PROTOCOL_TOPICS = [(names.TICK, Tick, TICK_QOS), (names.LOST, UavLost, EVENT_QOS),
+                   (names.ROLLBACK, Rollback, EVENT_QOS)]
+@dataclass(frozen=True)
+class RecorderSettings:
+    """The recorder's parameters, the one home of their defaults."""
+    output_dir: str = setting("bags", "directory the bag folder is created in")
+    bag_name: str = setting("", "bag folder name (default: <UTC timestamp>_<mission_name>)")
+    mission_name: str = setting("mission", "mission name, part of the bag name and its metadata")
+    topics: tuple = setting(TOPICS, "topic name patterns to record (fnmatch)")
+    flush_period_s: float = setting(1.0, "close an MCAP chunk at least this often, seconds")
+    marker_period_s: float = setting(2.0, "write UAV markers and sub-swarm fixes into the bag every this many "
+                                          "seconds of sim time")
+    formation_file: str = setting("", "formation parameter file to embed in the bag's metadata (empty: none)")
+    stop_after_end: bool = setting(True, "close the bag and exit after the sim clock's last tick")
+
+
+PARAMETERS = table(RecorderSettings)
 # a state the recorder never got is fetched again from its writer's latched history (a new
 # reader gets all of it); a reader that brought none of the wanted ones is replaced, thrice
 REPAIR_WAIT_S = 3.0
@@ -90,7 +96,7 @@ QUIET_S = 2.0
 # gets the depth of many (a replay at rate 400 of the nevada bag lost up to a third of its
 # 15,498 acks in a queue of 5000)
 QUEUE_DEPTH = 5000
-SHARED_QUEUE_DEPTH = {topics.ACK: 100_000}
+SHARED_QUEUE_DEPTH = {names.ACK: 100_000}
 REPAIR_QOS = QoSProfile(depth=QUEUE_DEPTH, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 
 
@@ -106,21 +112,16 @@ class Repair:
     highest: int = -1
 
 
-PALETTE = [(0.12, 0.47, 0.71), (1.0, 0.5, 0.05), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16),
-           (0.58, 0.4, 0.74), (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.5, 0.5, 0.5)]
-
-
-def colour(index, alpha=1.0):
-    r, g, b = PALETTE[index % len(PALETTE)]
+def colour(subswarm, alpha=1.0):
+    """Sub-swarm `subswarm`'s colour (colours.py, as the report and the Foxglove layout draw it)."""
+    r, g, b = subswarm_rgb(subswarm)
     return ColorRGBA(r=r, g=g, b=b, a=alpha)
 
 
 class Recorder(Node):
     def __init__(self):
-        super().__init__("recorder")
-        for key, (default, text) in PARAMETERS.items():
-            self.declare_parameter(key, default, ParameterDescriptor(description=text))
-        p = {key: self.get_parameter(key).value for key in PARAMETERS}
+        super().__init__(names.RECORDER)
+        p = asdict(declare(self, RecorderSettings))
         name = p["bag_name"] or (datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
                                  + f"_{p['mission_name']}")
         self.path = os.path.abspath(os.path.join(p["output_dir"], name))
@@ -160,15 +161,16 @@ class Recorder(Node):
         self.gaps = StateGaps()         # states that never arrived, and those fetched again
         self.repairs = {}               # uav -> Repair (its second reader, while states are wanted)
         # /mission/result is this node's own: written into the bag directly, not recorded back
-        self.result_pub = self.create_publisher(MissionResult, topics.RESULT, LATCHED_QOS)
-        self.subscriptions_by_topic[topics.RESULT] = None
+        self.result_pub = self.create_publisher(MissionResult, names.RESULT, LATCHED_QOS)
+        self.subscriptions_by_topic[names.RESULT] = None
         for topic, msg_class, offered in PROTOCOL_TOPICS:
             self._record(topic, msg_class, offered)
         self.create_timer(0.5, self.discover)
         self.create_timer(self.flush_period, self.flush)
         self.discover()
         self.status = StatusWriter(self)
-        self.status.send(ProcessStatus.EVENT_RECORDING, bag=self.path)
+        self.board = StatusBoard(self)      # the launcher's reason, when it stops the mission early
+        self.status.send(READY, bag=self.path)
         self.get_logger().info(f"recording to {self.path}")
 
     # --- topics -------------------------------------------------------------------------------
@@ -214,7 +216,7 @@ class Recorder(Node):
             return
         self.last_message = time.monotonic()
         self.taken += 1
-        if topics.is_state_topic(topic):
+        if names.is_state_topic(topic):
             uav, tick, epoch, mode = self._account(data)
             self._write(topic, data, self._sim_ns(tick))
             self._keep_for_markers(uav, tick, epoch, data)
@@ -222,7 +224,7 @@ class Recorder(Node):
             if self.gaps.missing(uav) and uav not in self.repairs:
                 self._repair(uav, topic)
             return
-        if topic == topics.TICK:
+        if topic == names.TICK:
             tick = deserialize_message(data, Tick)
             self.step_s, self.last_tick = tick.step_s, max(self.last_tick, tick.tick)
             self.sim_now_ns = max(self.sim_now_ns, self._sim_ns(tick.tick))
@@ -234,28 +236,28 @@ class Recorder(Node):
             if tick.window == 0:
                 self.ended_at = time.monotonic()
             return
-        if topic == topics.ACK:
+        if topic == names.ACK:
             self._write(topic, data, self._sim_ns(deserialize_message(data, TickAck).tick))
             return
-        if topic == topics.CLOCK:
+        if topic == names.CLOCK:
             clock = deserialize_message(data, Clock).clock
             self._write(topic, data, clock.sec * 10 ** 9 + clock.nanosec)
             return
         self._write(topic, data, self.sim_now_ns)
-        if topic == topics.PLAN:
+        if topic == names.PLAN:
             plan = deserialize_message(data, MissionPlan)
             # scored by the plan's own target radius, the mission's (MissionPlan.target_radius_m)
             self.accounting = Accounting(plan_routes(plan), plan.target_radius_m)
             self.tot = (tuple(plan.tot_targets), plan.tot_time_s)
-            self._write_synthetic("/mission/markers", route_markers(plan), latched=True)
+            self._write_synthetic(names.ROUTE_MARKERS, route_markers(plan), latched=True)
             self.map_view = MapView.of_plan(plan)
             self._write_geojson(plan)
-        elif topic == topics.REVISIONS and self.accounting is not None:
+        elif topic == names.REVISIONS and self.accounting is not None:
             revision = deserialize_message(data, MissionPlan)
             self.accounting.revise(*revision_of_plan(revision))
-            self._write_synthetic("/mission/markers", route_markers(revision), latched=True)   # the routes in force
+            self._write_synthetic(names.ROUTE_MARKERS, route_markers(revision), latched=True)   # the routes in force
             self._write_geojson(revision)
-        elif topic == topics.LOST:
+        elif topic == names.LOST:
             lost = deserialize_message(data, UavLost)
             self.lost_uavs.add(lost.uav_id)
             if self.accounting is not None:
@@ -306,21 +308,22 @@ class Recorder(Node):
                 self.get_logger().warning(f"UAV {uav}: {len(ticks)} states never recorded (ticks {ticks[0]}-{ticks[-1]}): "
                                           f"not in its writer's history any more (its replay brought {brought})")
 
-    def publish_result(self):
-        """Latch the mission's outcome on /mission/result and write it into the bag."""
+    def write_result(self, aborted=""):
+        """The mission's outcome (INCOMPLETE with the reason when `aborted`) written into the
+        bag; the message, to latch on /mission/result, or None before a plan came."""
         if self.accounting is None or self.step_s is None:
-            return
-        result = self.accounting.result(self.step_s, *self.tot)
+            return None
+        result = self.accounting.result(self.step_s, *self.tot, aborted=aborted)
         fields = {k: v for k, v in result.items() if k != "targets"}
         msg = MissionResult(mission_name=self.mission_name, targets=[TargetOutcome(**t) for t in result["targets"]],
                             **fields)
-        msg.header.frame_id = "map"
+        msg.header.frame_id = names.MAP_FRAME
         stamp = state_codec.stamp_ns(self.last_tick, self.step_s)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 10 ** 9)
-        self.result_pub.publish(msg)
-        self._write_synthetic(topics.RESULT, msg, latched=True, msgtype="swarm_msgs/msg/MissionResult",
+        self._write_synthetic(names.RESULT, msg, latched=True, msgtype="swarm_msgs/msg/MissionResult",
                               stamp=stamp)
         self.get_logger().info(f"mission result: {result_line(result)}")
+        return msg
 
     def _write(self, topic, data, stamp):
         write_fast(self.writer, self.connections[topic], int(stamp), data)
@@ -337,7 +340,7 @@ class Recorder(Node):
 
     def _write_geojson(self, plan):
         if self.map_view is not None:
-            self._write_synthetic("/mission/geojson", self.map_view.geojson(plan), latched=True,
+            self._write_synthetic(names.MISSION_GEOJSON, self.map_view.geojson(plan), latched=True,
                                   msgtype="foxglove_msgs/msg/GeoJSON")
 
     def _keep_for_markers(self, uav, tick, epoch, data):
@@ -366,13 +369,13 @@ class Recorder(Node):
                 continue
             stamp_ns = self._sim_ns(tick)
             stamp = Time(sec=stamp_ns // 10 ** 9, nanosec=stamp_ns % 10 ** 9)
-            self._write_synthetic("/swarm/markers", uav_markers(flying, stamp), stamp=stamp_ns)
+            self._write_synthetic(names.UAV_MARKERS, uav_markers(flying, stamp), stamp=stamp_ns)
             if flying:
                 size = Float64(data=sum(len(s.neighbours) for s in flying) / len(flying))
-                self._write_synthetic("/swarm/neighbourhood_size", size, msgtype="std_msgs/msg/Float64", stamp=stamp_ns)
+                self._write_synthetic(names.NEIGHBOURHOOD_SIZE, size, msgtype="std_msgs/msg/Float64", stamp=stamp_ns)
             if self.map_view is not None:
                 for sub, fix in self.map_view.fixes(flying, stamp):
-                    self._write_synthetic(f"/swarm/subswarm_{sub}/fix", fix, msgtype="sensor_msgs/msg/NavSatFix",
+                    self._write_synthetic(names.subswarm_fix_topic(sub), fix, msgtype="sensor_msgs/msg/NavSatFix",
                                           stamp=stamp_ns)
         self.marker_states = {}
 
@@ -398,21 +401,43 @@ class Recorder(Node):
                 f"{[self.gaps.last[u][1] for u in waiting]}, the clock's last {self.last_tick})")
         self.close()
 
-    def close(self):
+    def abort_reason(self, stopped_by="") -> str:
+        """Why the bag closes before the sim clock's end ("" when it ended): the launcher's
+        reason if it said one (/process_status), else what stopped this recorder."""
+        if self.ended_at is not None:
+            return ""
+        said = self.board.get(names.LAUNCHER, ABORTING)
+        why = said["reason"] if said else (stopped_by or "stopped")
+        return f"{why}, at sim {self.sim_now_ns / 1e9:.0f} s (tick {self.last_tick})"
+
+    def close(self, stopped_by=""):
+        """Close the bag, whatever stopped the mission: its markers, its result (INCOMPLETE with
+        the reason when the clock had not ended) and its footer and metadata written first;
+        then, while the node's context lives, the result latched and the closed bag told."""
         if self.closed:
             return
-        self.write_uav_markers()
-        self.publish_result()
         self.closed = True
-        self.writer.close()
+        aborted = self.abort_reason(stopped_by)
+        msg = None
+        try:
+            self.write_uav_markers()
+            msg = self.write_result(aborted)
+        finally:
+            self.writer.close()
         total = sum(self.counts.values())
         g = self.gaps
         self.get_logger().info(f"bag closed: {self.path} ({total} messages on {len(self.counts)} topics; "
                                f"states never recorded: {g.missing() + g.abandoned}, "
-                               f"of {g.found} missed at first, {g.filled} fetched again)")
-        self.status.send(ProcessStatus.EVENT_BAG_CLOSED, deliver_s=STATUS_DELIVERY_S, bag=self.path, messages=total,
-                         topics=len(self.counts), states_never_recorded=g.missing() + g.abandoned,
-                         missed_at_first=g.found, fetched_again=g.filled)
+                               f"of {g.found} missed at first, {g.filled} fetched again)"
+                               + (f"; the mission stopped early: {aborted}" if aborted else ""))
+        if not self.context.ok():
+            return
+        if msg is not None:
+            self.result_pub.publish(msg)
+        # a bag closed after the launcher left (a mission stopped early) has no reader to wait for
+        self.status.send_last(BAG_CLOSED, readers_matched_only=aborted != "", bag=self.path, messages=total,
+                              topics=len(self.counts), states_never_recorded=g.missing() + g.abandoned,
+                              missed_at_first=g.found, fetched_again=g.filled, aborted=aborted)
 
 
 def route_markers(plan: MissionPlan) -> MarkerArray:
@@ -475,16 +500,25 @@ def uav_markers(states, stamp) -> MarkerArray:
 
 
 def main(args=None):
-    node = node_or_exit("recorder", Recorder, (BagError, OSError), args)
+    # SIGINT and SIGTERM (the launcher stopping the mission, or killed: its children get
+    # SIGTERM) are taken between callbacks, never inside a bag write, and the bag closed
+    node = node_or_exit(names.RECORDER, Recorder, (BagError, OSError), args, own_signals=True)
+    stopped = []
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, lambda number, frame: stopped.append(signal.Signals(number).name))
     # a mission's state topics deliver thousands of messages per warp window: spin_once's
     # per-call wait set falls behind where the events executor keeps up
     executor = EventsExecutor()
     executor.add_node(node)
 
     def spin():
-        while rclpy.ok() and not node.closed:
+        while rclpy.ok() and not node.closed and not stopped:
             executor.spin_once(timeout_sec=0.2)
-    spin_until_shutdown(node, spin, node.close)
+
+    def close():
+        node.close(f"the recorder was sent {stopped[0]}" if stopped else "")
+        executor.shutdown()
+    spin_until_shutdown(node, spin, close)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """DDS Security for the mission graph: each process's enclave and its least-privilege grants.
 
-ROS-free. The grants are written from sim_clock.topics, the module the nodes take their
+ROS-free. The grants are written from swarm_contracts.names, the module the nodes take their
 names from: agent host k publishes only its own UAVs' states and its acks; only the router
 publishes the plan; only the clock publishes ticks, /clock and /swarm/lost; planners serve
 only their actions; the recorder reads (and writes the mission's result); the terrain server
@@ -11,9 +11,9 @@ the request topic "rq/sRequest" and the reply "rr/sReply"; an action /a is the s
 /a/_action/{send_goal,cancel_goal,get_result} and the topics /a/_action/{feedback,status}."""
 from dataclasses import dataclass, field
 
-from sim_clock import topics
+from swarm_contracts import names
 
-EVERY_STATE = topics.state_topic(0).replace("uav_0", "uav_*")      # a DDS permission pattern
+EVERY_STATE = names.state_topic(0).replace("uav_0", "uav_*")      # a DDS permission pattern
 ACTION_SERVICES = ("send_goal", "cancel_goal", "get_result")
 ACTION_TOPICS = ("feedback", "status")
 
@@ -24,11 +24,11 @@ class Grants:
     publish: set = field(default_factory=set)
     subscribe: set = field(default_factory=set)
 
-    def publishes(self, *names):
-        self.publish.update("rt" + n for n in names)
+    def publishes(self, *topics):
+        self.publish.update("rt" + n for n in topics)
 
-    def subscribes(self, *names):
-        self.subscribe.update("rt" + n for n in names)
+    def subscribes(self, *topics):
+        self.subscribe.update("rt" + n for n in topics)
 
     def serves(self, *services):
         for s in services:
@@ -51,7 +51,7 @@ class Grants:
     def is_node(self, fqn, parameter_services=True):
         """What every rclpy node of this enclave needs: its log and parameter events, its own
         parameter and type-description services, the graph's discovery topic."""
-        self.publishes("/rosout", "/parameter_events")
+        self.publishes(names.ROSOUT, names.PARAMETER_EVENTS)
         self.publish.add("ros_discovery_info")
         self.subscribe.add("ros_discovery_info")
         if parameter_services:
@@ -74,7 +74,7 @@ def host_uavs(shape: GraphShape):
 
 
 def planner_names(shape: GraphShape):
-    return [f"planner_{i}" for i in range(shape.planners)]
+    return [names.planner_name(i) for i in range(shape.planners)]
 
 
 def graph_grants(shape: GraphShape) -> dict:
@@ -84,45 +84,45 @@ def graph_grants(shape: GraphShape) -> dict:
     def enclave(name, node=None):
         g = grants[name] = Grants()
         g.is_node(node or f"/{name}")
+        g.publishes(names.PROCESS_STATUS)        # every process says when it is ready (swarm_contracts.status)
         return g
 
-    g = enclave("terrain_server", topics.TERRAIN_NODE)
-    g.serves(topics.GET_TERRAIN, topics.QUERY_VISIBILITY)
-    g.publishes(topics.TERRAIN_MARKERS, topics.TF_STATIC)
+    g = enclave(names.TERRAIN_SERVER, names.TERRAIN_NODE)
+    g.serves(names.GET_TERRAIN, names.QUERY_VISIBILITY)
+    g.publishes(names.TERRAIN_MARKERS, names.TF_STATIC)
 
     for name in planner_names(shape):
-        g = enclave(name, f"{topics.POOL_NAMESPACE}/{name}")
-        g.calls(topics.GET_TERRAIN)
-        g.publishes(topics.ANNOUNCE)
-        for action in (topics.PLAN_TRIPLET, topics.PLAN_TRIPLETS):
-            g.serves_action(topics.planner_action(name, action))
+        g = enclave(name, f"{names.POOL_NAMESPACE}/{name}")
+        g.calls(names.GET_TERRAIN)
+        g.publishes(names.ANNOUNCE)
+        for action in (names.PLAN_TRIPLET, names.PLAN_TRIPLETS):
+            g.serves_action(names.planner_action(name, action))
 
-    g = enclave("router")
-    g.calls(topics.GET_TERRAIN, topics.QUERY_VISIBILITY)
-    g.subscribes(topics.ANNOUNCE, topics.CHECKPOINT_REQUEST, topics.LOST)
-    g.publishes(topics.PLAN, topics.REVISIONS, topics.CHECKPOINT)
+    g = enclave(names.ROUTER)
+    g.calls(names.GET_TERRAIN, names.QUERY_VISIBILITY)
+    g.subscribes(names.ANNOUNCE, names.CHECKPOINT_REQUEST, names.LOST)
+    g.publishes(names.PLAN, names.REVISIONS, names.CHECKPOINT)
     for name in planner_names(shape):
-        g.calls_action(topics.planner_action(name, topics.PLAN_TRIPLETS))
+        g.calls_action(names.planner_action(name, names.PLAN_TRIPLETS))
 
-    g = enclave("sim_clock")
-    g.publishes(topics.CLOCK, topics.TICK, topics.ROLLBACK, topics.LOST, topics.CHECKPOINT_REQUEST,
-                topics.PROCESS_STATUS)
-    g.subscribes(topics.ACK, topics.CHECKPOINT)
+    g = enclave(names.SIM_CLOCK)
+    g.publishes(names.CLOCK, names.TICK, names.ROLLBACK, names.LOST, names.CHECKPOINT_REQUEST)
+    g.subscribes(names.ACK, names.CHECKPOINT)
 
     for k, uavs in enumerate(host_uavs(shape)):
-        g = enclave(f"agent_host_{k}")
-        g.publishes(*(topics.state_topic(u) for u in uavs), topics.ACK, topics.PROCESS_STATUS)
-        g.subscribes(EVERY_STATE, topics.TICK, topics.PLAN, topics.REVISIONS)
-        g.calls(topics.GET_TERRAIN)
+        g = enclave(names.agent_host_name(k))
+        g.publishes(*(names.state_topic(u) for u in uavs), names.ACK)
+        g.subscribes(EVERY_STATE, names.TICK, names.PLAN, names.REVISIONS)
+        g.calls(names.GET_TERRAIN)
 
-    g = enclave("recorder")
-    g.subscribes(*topics.RECORDED)
-    g.publishes(topics.RESULT, topics.PROCESS_STATUS)
+    g = enclave(names.RECORDER)
+    g.subscribes(*names.RECORDED, names.PROCESS_STATUS)     # the launcher's reason when it stops the mission early
+    g.publishes(names.RESULT)
 
     # the launcher's own node: it watches the graph come up and the mission fly
-    g = enclave("mission_launcher")
-    g.subscribes(topics.ANNOUNCE, topics.PLAN, topics.PROCESS_STATUS, topics.TICK)
-    g.calls(topics.GET_TERRAIN)
+    g = enclave(names.LAUNCHER)
+    g.subscribes(names.ANNOUNCE, names.PLAN, names.PROCESS_STATUS, names.TICK)
+    g.calls(names.GET_TERRAIN)
     return grants
 
 
@@ -132,5 +132,5 @@ def harness_grants(shape: GraphShape, observer="swarm_observer") -> dict:
     grants = graph_grants(shape)
     g = grants[observer] = Grants()
     g.is_node(f"/{observer}")
-    g.subscribes(EVERY_STATE, topics.ROLLBACK, topics.PROCESS_STATUS)
+    g.subscribes(EVERY_STATE, names.ROLLBACK, names.PROCESS_STATUS)
     return grants

@@ -4,21 +4,20 @@ run so that it does not compete with the agents) and watches the live graph for 
 of state subscriptions each agent holds. Used by the equivalence test and the scalability
 benchmark."""
 import os
-import re
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim_clock import topics
 from sim_clock.protocol import voided_after
+from swarm_contracts import names
+from swarm_contracts.status import HOST_DONE, SIMULATION_ENDED
 from swarm_processes import enclave_args, in_ros_env, isolated_ros_env, release_domain
 
 from .graph import Graph, agent_host_args, clock_args, host_slices, record_history_depth
 
 ROOT = os.environ.get("SWARM_ROOT", os.getcwd())
 OBSERVER = "swarm_observer"     # the harness's own node (and its enclave: security.harness_grants)
-STATE_TOPIC = re.compile(r"^/swarm/uav_(\d+)/state$")
 
 
 @dataclass
@@ -30,6 +29,7 @@ class GraphRun:
     max_state_subscriptions: int        # most state subscriptions any agent held (graph API)
     positions: dict = field(default_factory=dict)   # (uav, tick) -> (x, y, z), latest epoch
     logs: dict = field(default_factory=dict)
+    host_done: dict = field(default_factory=dict)   # agent host -> what it said at its end (HOST_DONE)
 
 
 DRAIN_IDLE_S = 1.0          # after the run, the observer stops once this long passes with no state
@@ -118,14 +118,15 @@ class HarnessRun:
         """The terrain server (when the run has one) and the agent hosts."""
         s = self.spec
         if s.terrain_params_file:
-            self._start("terrain_server", "terrain_server", "terrain_server",
+            self._start(names.TERRAIN_SERVER, names.TERRAIN_SERVER, names.TERRAIN_SERVER,
                         ["--ros-args", "--params-file", s.terrain_params_file], cwd=ROOT)
-        terrain_arg = "terrain_service:=/terrain_server/get_terrain" if s.terrain_params_file else "terrain_service:=''"
+        service = names.GET_TERRAIN if s.terrain_params_file else "''"      # empty: flat ground
+        terrain_arg = f"terrain_service:={service}"
         # A recorded run keeps every state of the run in each writer's history: a reliable
         # KEEP_LAST writer overwrites what a lagging reader (this observer) has not taken yet.
         depth = ["-p", f"history_depth:={self._history()}"] if s.record else []
         for k, (first, count) in enumerate(host_slices(s.num_uavs, s.hosts)):
-            self.hosts.append(self._start(f"agent_host_{k}", "uav_agent", "agent_host", agent_host_args(
+            self.hosts.append(self._start(names.agent_host_name(k), "uav_agent", names.AGENT_HOST, agent_host_args(
                 self.common + depth, k, first, count, ["-p", f"routes_file:={s.routes_file}", "-p", terrain_arg])))
 
     def _history(self):
@@ -142,8 +143,8 @@ class HarnessRun:
         from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-        from sim_clock.qos import EVENT_QOS
-        from sim_clock.status import StatusBoard
+        from swarm_contracts.qos import EVENT_QOS
+        from swarm_contracts.status import StatusBoard
         from swarm_msgs.msg import Rollback, UavState
         s, graph = self.spec, self.graph
         node = graph.node = Node(OBSERVER)
@@ -155,16 +156,16 @@ class HarnessRun:
         self.board = StatusBoard(node)     # the clock's summary, the hosts' subscription counts
         qos = QoSProfile(depth=max(4096, self._history()), reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        subs = [node.create_subscription(UavState, topics.state_topic(uav), lambda data, u=uav: self._take(data, u),
+        subs = [node.create_subscription(UavState, names.state_topic(uav), lambda data, u=uav: self._take(data, u),
                                          qos, raw=True) for uav in range(s.num_uavs)] if s.record else []
-        node.create_subscription(Rollback, topics.ROLLBACK,
+        node.create_subscription(Rollback, names.ROLLBACK,
                                  lambda r: self.rollbacks.append((int(r.to_tick), int(r.epoch))), EVENT_QOS)
         attached_ready = (s.attach(node) if s.attach else None) or (lambda: True)
         # the clock starts only once the observer hears every agent: a state published
         # before its reader matched could be overwritten in the writer's history
         graph.spin_until(lambda: all(sub.get_publisher_count() > 0 for sub in subs) and attached_ready(),
                          "the agents on their state topics", s.timeout_s)
-        self.clock = self._start("sim_clock", "sim_clock", "sim_clock",
+        self.clock = self._start(names.SIM_CLOCK, names.SIM_CLOCK, names.SIM_CLOCK,
                                  clock_args(self.common, s.num_uavs, s.duration_s, s.schedule))
         last_poll = [0.0]
 
@@ -186,20 +187,20 @@ class HarnessRun:
 
     def figures(self) -> GraphRun:
         """The run's figures from the clock's and the hosts' status messages, and the states."""
-        from swarm_msgs.msg import ProcessStatus
         s, clock = self.spec, self.clock
         logs = {p.name + str(i): p.log_text() for i, p in enumerate(self.graph.procs)}
         if clock.proc.returncode != 0:
             raise RuntimeError(f"sim_clock exited with {clock.proc.returncode}:\n{clock.log_text()[-3000:]}")
-        summary = self.board.get("sim_clock", ProcessStatus.EVENT_SIMULATION_ENDED)
+        summary = self.board.get(names.SIM_CLOCK, SIMULATION_ENDED)
         if summary is None:
             raise RuntimeError("sim_clock did not report the end of the simulation:\n" + clock.log_text()[-3000:])
         max_subs = self.max_subs
-        for done in self.board.of_event(ProcessStatus.EVENT_HOST_DONE).values():
-            max_subs = max(max_subs, int(done["most_state_subscriptions"]))
+        done = self.board.of_event(HOST_DONE)
+        for said in done.values():
+            max_subs = max(max_subs, int(said["most_state_subscriptions"]))
         started = summary.get("started_unix")
         run = GraphRun(summary["wall_s"], summary, started - self.launched if started else float("nan"),
-                       time.time() - self.launched, max_subs, logs=logs)
+                       time.time() - self.launched, max_subs, logs=logs, host_done=done)
         if s.record:
             run.positions = _decode(self.raw, s.num_uavs, summary["sim_time_s"] / summary["step_s"], summary["epoch"],
                                     voided_after(self.rollbacks))
@@ -223,13 +224,13 @@ def deviation_from_batch(positions, track, num_uavs):
 def _most_state_subscriptions(node) -> int:
     most = 0
     for name, namespace in node.get_node_names_and_namespaces():
-        if namespace != topics.SWARM_NAMESPACE or not name.startswith("uav_"):
+        if namespace != names.SWARM_NAMESPACE or not name.startswith(names.uav_node_name("")):
             continue
         try:
             subscribed = node.get_subscriber_names_and_types_by_node(name, namespace)
         except Exception:          # the node left the graph between the two calls
             continue
-        most = max(most, sum(1 for topic, _ in subscribed if STATE_TOPIC.match(topic)))
+        most = max(most, sum(1 for topic, _ in subscribed if names.is_state_topic(topic)))
     return most
 
 

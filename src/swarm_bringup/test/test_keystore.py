@@ -9,7 +9,6 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from sim_clock import topics
 from swarm_bringup.graph import host_slices
 from swarm_bringup.keystore import (
     ENCLAVE_FILES,
@@ -21,6 +20,7 @@ from swarm_bringup.keystore import (
     main,
 )
 from swarm_bringup.security import EVERY_STATE, GraphShape, graph_grants
+from swarm_contracts import names
 
 SHAPE = GraphShape(num_uavs=10, hosts=2, planners=2)
 
@@ -31,32 +31,32 @@ def publishers_of(grants, dds_name):
 
 def test_each_topic_has_the_one_publisher_the_graph_says():
     grants = graph_grants(SHAPE)
-    assert publishers_of(grants, "rt" + topics.PLAN) == ["router"]
-    assert publishers_of(grants, "rt" + topics.REVISIONS) == ["router"]
-    for name in (topics.TICK, topics.CLOCK, topics.LOST, topics.ROLLBACK):
+    assert publishers_of(grants, "rt" + names.PLAN) == ["router"]
+    assert publishers_of(grants, "rt" + names.REVISIONS) == ["router"]
+    for name in (names.TICK, names.CLOCK, names.LOST, names.ROLLBACK):
         assert publishers_of(grants, "rt" + name) == ["sim_clock"], name
-    assert publishers_of(grants, "rt" + topics.RESULT) == ["recorder"]
-    assert publishers_of(grants, "rt" + topics.TERRAIN_MARKERS) == ["terrain_server"]
-    assert publishers_of(grants, f"rr{topics.GET_TERRAIN}Reply") == ["terrain_server"]
+    assert publishers_of(grants, "rt" + names.RESULT) == ["recorder"]
+    assert publishers_of(grants, "rt" + names.TERRAIN_MARKERS) == ["terrain_server"]
+    assert publishers_of(grants, f"rr{names.GET_TERRAIN}Reply") == ["terrain_server"]
     for k, (first, count) in enumerate(host_slices(SHAPE.num_uavs, SHAPE.hosts)):
         for uav in range(SHAPE.num_uavs):
             expected = [f"agent_host_{k}"] if first <= uav < first + count else []
             if expected:
-                assert publishers_of(grants, "rt" + topics.state_topic(uav)) == expected, uav
+                assert publishers_of(grants, "rt" + names.state_topic(uav)) == expected, uav
     assert not any("*" in p for g in grants.values() for p in g.publish if p.startswith("rt/"))   # no wildcard writer
 
 
 def test_planners_serve_only_their_own_actions_and_the_recorder_only_reads():
     grants = graph_grants(SHAPE)
-    goal = f"rq{topics.planner_action('planner_1', topics.PLAN_TRIPLETS)}/_action/send_goalRequest"
+    goal = f"rq{names.planner_action('planner_1', names.PLAN_TRIPLETS)}/_action/send_goalRequest"
     assert "planner_1" in [n for n, g in grants.items() if goal in g.subscribe]
     assert goal not in grants["planner_0"].subscribe and goal in grants["router"].publish
     recorder = grants["recorder"]
     assert {p for p in recorder.publish if p.startswith("rt/")} == {
-        "rt" + topics.RESULT, "rt" + topics.PROCESS_STATUS, "rt/rosout", "rt/parameter_events"}
+        "rt" + names.RESULT, "rt" + names.PROCESS_STATUS, "rt/rosout", "rt/parameter_events"}
     for k in range(SHAPE.hosts):
         host = grants[f"agent_host_{k}"]
-        assert "rt" + EVERY_STATE in host.subscribe and "rt" + topics.PLAN not in host.publish
+        assert "rt" + EVERY_STATE in host.subscribe and "rt" + names.PLAN not in host.publish
 
 
 @pytest.fixture(scope="module")

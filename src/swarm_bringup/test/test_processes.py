@@ -5,6 +5,7 @@ import sys
 
 import pytest
 
+from swarm_contracts import names
 from swarm_processes import (
     CRASH_SAFE_PROFILE,
     DOMAINS,
@@ -18,6 +19,7 @@ from swarm_processes import (
     lease_domain,
     release_domain,
     shared_memory_mapped,
+    wait_ready,
 )
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -97,25 +99,27 @@ def test_a_crash_safe_node_maps_no_shared_memory_and_is_found_on_loopback(tmp_pa
     probe_env = isolated_ros_env()
     proc = NodeProcess("terrain_server", "terrain_server",
                        ["--ros-args", "-p", "synthetic_rows:=16", "-p", "synthetic_cols:=16",
-                        "-p", f"cache_dir:={tmp_path}", "-p", "hideability_radius:=1500.0"],
+                        "-p", f"layer_cache_dir:={tmp_path}", "-p", "hideability_radius:=1500.0"],
                        env=crash_safe_env(probe_env, ROOT) if crash_safe else probe_env,
                        log_path=str(tmp_path / "node.log"))
     try:
-        assert proc.wait_for_log("ready", timeout=60), proc.log_text()
+        wait_ready(probe_env, {names.TERRAIN_SERVER: proc}, 60.0)
         mapped = sorted(name for name in shared_memory_mapped(proc.pid) if name.startswith("fastrtps_"))
         found = subprocess.run([sys.executable, "-c", FIND_SERVICE], env=probe_env, timeout=60).returncode == 0
     finally:
         proc.stop()
     assert (mapped == []) == crash_safe, mapped
-    assert found, "the probe did not find /terrain_server/get_terrain"
+    assert found, f"the probe did not find {names.GET_TERRAIN}"
 
 
 FIND_SERVICE = """
 import rclpy, sys
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_FAILED, EXIT_OK
 from swarm_msgs.srv import GetTerrain
 rclpy.init()
 node = rclpy.create_node("probe")
-sys.exit(0 if node.create_client(GetTerrain, "/terrain_server/get_terrain").wait_for_service(timeout_sec=20) else 1)
+sys.exit(EXIT_OK if node.create_client(GetTerrain, names.GET_TERRAIN).wait_for_service(timeout_sec=20) else EXIT_FAILED)
 """
 
 
@@ -128,8 +132,8 @@ def test_a_started_node_is_stopped_by_its_pid(tmp_path):
     env = isolated_ros_env()
     proc = NodeProcess("terrain_server", "terrain_server",
                        ["--ros-args", "-p", "synthetic_rows:=16", "-p", "synthetic_cols:=16",
-                        "-p", f"cache_dir:={tmp_path}", "-p", "hideability_radius:=1500.0"],
+                        "-p", f"layer_cache_dir:={tmp_path}", "-p", "hideability_radius:=1500.0"],
                        env=env, log_path=str(tmp_path / "node.log"))
-    assert proc.wait_for_log("ready", timeout=60), proc.log_text()
+    wait_ready(env, {names.TERRAIN_SERVER: proc}, 60.0)
     assert proc.stop() == 0
     assert not proc.alive()

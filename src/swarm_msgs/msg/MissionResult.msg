@@ -17,3 +17,4 @@ uint32 uavs_lost_timeout            # alive but stuck: waited for a state until 
 TargetOutcome[] targets             # one per target of the plan, by target id
 float64 tot_arrival_spread_s        # time on target: latest minus earliest first arrival at the timed targets (NaN: none)
 float64 tot_arrival_error_s         # largest |first arrival - set time| at the timed targets (NaN: simultaneous or none)
+string aborted                      # why the mission stopped before the sim clock's end ("": it flew to its end)

@@ -89,6 +89,25 @@ def isolated_ros_env(domain_id=None, base=None):
     return env
 
 
+def processes_with(key: str, value: str) -> dict:
+    """pid -> command line of every live process (not this one, nor a zombie) whose environment
+    holds key=value: the processes a test session started, which inherit its marker."""
+    tag = f"{key}={value}".encode()
+    out = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry}/environ", "rb") as handle:
+                if tag not in handle.read().split(b"\0"):
+                    continue
+            with open(f"/proc/{entry}/cmdline", "rb") as handle:
+                out[int(entry)] = handle.read().replace(b"\0", b" ").decode(errors="replace").strip()
+        except OSError:         # gone meanwhile, or not ours to read
+            continue
+    return {pid: cmd for pid, cmd in out.items() if cmd}      # a zombie has no command line
+
+
 def shared_memory_mapped(pid) -> set:
     """The /dev/shm files (Fast DDS segments among them) process `pid` maps; empty if it is gone."""
     try:
@@ -243,17 +262,6 @@ class NodeProcess:
         with open(self.log_path, "rb") as handle:
             return handle.read().decode(errors="replace")
 
-    def wait_for_log(self, text, timeout):
-        """Wait until `text` appears in the log; False on timeout or if the process died."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if text in self.log_text():
-                return True
-            if not self.alive():
-                return text in self.log_text()
-            time.sleep(0.05)
-        return False
-
     def stop(self, timeout=5.0):
         """SIGINT, then SIGTERM, then SIGKILL, each to the process group of this PID."""
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
@@ -276,3 +284,30 @@ class NodeProcess:
         if self.alive():
             os.killpg(self.proc.pid, signal.SIGKILL)
         self.proc.wait()
+
+
+def wait_ready(env, processes: dict, timeout: float) -> dict:
+    """Wait until every process of `processes` (node name -> NodeProcess) has said it is ready
+    (swarm_contracts.status READY on /process_status), from a node of this process on env's
+    ROS domain, in a context of its own; node name -> its ready detail. TimeoutError naming
+    the one that did not, with the end of its log (at once if it exited)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from swarm_contracts.status import READY, StatusBoard
+    with in_ros_env(env):
+        context = rclpy.Context()
+        rclpy.init(context=context)
+        try:
+            node = rclpy.create_node("ready_watch", context=context)
+            executor = SingleThreadedExecutor(context=context)
+            executor.add_node(node)
+            board = StatusBoard(node)
+            deadline = time.monotonic() + timeout
+            said = {name: board.wait_for(name, READY, max(0.0, deadline - time.monotonic()), proc=proc,
+                                         spin=executor.spin_once) for name, proc in processes.items()}
+            executor.shutdown()
+            node.destroy_node()
+            return said
+        finally:
+            rclpy.try_shutdown(context=context)

@@ -160,8 +160,22 @@ def write_geotiff(path: str, terrain: Terrain) -> None:
         dst.write(terrain.elevation.astype(np.float32), 1)
 
 
-def synthetic_fractal(rows=120, cols=120, cell_size=750.0, relief=1200.0, base=300.0,
-                      roughness=2.2, seed=1) -> Terrain:
+@dataclass(frozen=True)
+class FractalRecipe:
+    """The synthetic default terrain's recipe: the one home of its defaults (the terrain
+    server's synthetic_* parameters take theirs from here)."""
+    rows: int = 120
+    cols: int = 120
+    cell_size: float = 750.0        # metres
+    relief: float = 1200.0          # metres from the lowest to the highest cell
+    base: float = 300.0             # metres MSL of the lowest cell
+    roughness: float = 2.2          # spectral exponent: power ~ 1 / f^roughness
+    seed: int = 1
+
+
+def synthetic_fractal(rows=FractalRecipe.rows, cols=FractalRecipe.cols, cell_size=FractalRecipe.cell_size,
+                      relief=FractalRecipe.relief, base=FractalRecipe.base, roughness=FractalRecipe.roughness,
+                      seed=FractalRecipe.seed) -> Terrain:
     """Seeded fractal relief: spectral synthesis with power ~ 1/f^roughness, scaled to
     [base, base + relief] metres."""
     for name, value in (("rows", rows), ("cols", cols)):
@@ -196,7 +210,7 @@ PLATEAU_BLOCKS = ((0.40, 0.60, 0.25, 0.35), (0.35, 0.55, 0.65, 0.75))
 PLATEAU_POINTS = ((0.05, 0.55), (0.50, 0.45), (0.95, 0.55))  # (x, y) fractions: start, mid, end
 
 
-def synthetic_plateaus(rows=60, cols=60, cell_size=750.0) -> Terrain:
+def synthetic_plateaus(rows, cols, cell_size) -> Terrain:
     elevation = np.full((rows, cols), 100.0 * FEET, dtype=np.float32)
     for r0, r1, c0, c1 in PLATEAU_BLOCKS:
         elevation[int(r0 * rows):int(r1 * rows), int(c0 * cols):int(c1 * cols)] = 1100.0 * FEET

@@ -58,6 +58,7 @@ class Layers:
     terrain: np.ndarray
     masked_agl: np.ndarray
     threat_masked_agl: np.ndarray      # (n_threats, rows, cols) float32
+    from_cache: bool = False           # loaded from the layer cache, not computed
 
     def summary(self) -> str:
         g = self.grid
@@ -218,7 +219,8 @@ def load_or_compute(terrain: Terrain, threats, params: LayerParams, cache_dir: s
             with np.load(path) as data:
                 layers = Layers(terrain.grid, list(threats), params, key,
                                 **{name: data[name] for name in
-                                   ("elevation", "detect", "kill", "terrain", "masked_agl", "threat_masked_agl")})
+                                   ("elevation", "detect", "kill", "terrain", "masked_agl", "threat_masked_agl")},
+                                from_cache=True)
             say(f"layers loaded from cache {path}")
             return layers
         except (OSError, ValueError, KeyError) as exc:

@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 import yaml
 
-from .dem import Terrain, load_dem, synthetic_fractal, synthetic_plateaus
+from .dem import FractalRecipe, Terrain, load_dem, synthetic_fractal, synthetic_plateaus
 from .errors import TerrainInputError
 from .layers import LayerParams
 from .threats import parse_threats
@@ -27,23 +27,27 @@ FIELD_TEXT = {
     "hideability_radius": "hideability radius R, metres",
     "observer_height": "eye height of hideability observers, metres AGL",
     "curvature_coeff": "earth curvature/refraction coefficient (0.75 = radio horizon)",
+    "layer_cache_dir": "directory of the layer cache; empty disables it",
 }
 
 
 @dataclass
 class TerrainSettings:
+    """The terrain server's settings; the synthetic terrain's defaults are its recipe's
+    (dem.FractalRecipe), the layers' are LayerParams': one home each."""
     source: str = "synthetic"       # "synthetic" / "fractal", "plateaus", or a DEM file path
-    cell_size: float = 750.0        # metres
-    synthetic_rows: int = 120
-    synthetic_cols: int = 120
-    synthetic_relief: float = 1200.0
-    synthetic_base: float = 300.0
-    synthetic_seed: int = 1
+    cell_size: float = FractalRecipe.cell_size
+    synthetic_rows: int = FractalRecipe.rows
+    synthetic_cols: int = FractalRecipe.cols
+    synthetic_relief: float = FractalRecipe.relief
+    synthetic_base: float = FractalRecipe.base
+    synthetic_seed: int = FractalRecipe.seed
     threats_file: str = ""          # YAML file with a `threats:` list; "" = no threats
-    clearance: float = 60.0
-    hideability_radius: float = 7500.0
-    observer_height: float = 2.0
-    curvature_coeff: float = 0.75
+    clearance: float = LayerParams.clearance
+    hideability_radius: float = LayerParams.hideability_radius
+    observer_height: float = LayerParams.observer_height
+    curvature_coeff: float = LayerParams.curvature_coeff
+    layer_cache_dir: str = "cache/terrain"
 
     @staticmethod
     def parameters() -> dict:
@@ -54,7 +58,7 @@ class TerrainSettings:
     @staticmethod
     def from_parameters(values: dict) -> "TerrainSettings":
         """Settings from parameter values (a params file's section, the node's parameters),
-        each cast to its field's type; other keys (cache_dir, frame_id) are left out."""
+        each cast to its field's type; other keys (frame_id) are left out."""
         kwargs = {}
         for f in fields(TerrainSettings):
             name = PARAMETER_OF_FIELD.get(f.name, f.name)

@@ -11,9 +11,9 @@ from rclpy.node import Node
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from sim_clock import topics
-from sim_clock.qos import LATCHED_QOS
-from sim_clock.status import node_or_exit, spin_until_shutdown
+from swarm_contracts import names
+from swarm_contracts.qos import LATCHED_QOS
+from swarm_contracts.status import READY, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import GridInfo
 from swarm_msgs.msg import Threat as ThreatMsg
 from swarm_msgs.srv import GetTerrain, QueryVisibility
@@ -25,8 +25,7 @@ from .scenario import TerrainSettings, build_terrain, load_threats
 
 PARAMETERS = {       # name: (default, description); the terrain's own from TerrainSettings
     **TerrainSettings.parameters(),
-    "cache_dir": ("cache/terrain", "directory of the layer cache; empty disables it"),
-    "frame_id": ("map", "frame of every published position"),
+    "frame_id": (names.MAP_FRAME, "frame of every published position"),
 }
 
 
@@ -45,7 +44,7 @@ def threat_msgs(threats):
 
 class TerrainServer(Node):
     def __init__(self):
-        super().__init__("terrain_server")
+        super().__init__(names.TERRAIN_SERVER)
         for name, (default, text) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text))
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
@@ -56,7 +55,7 @@ class TerrainServer(Node):
         for note in terrain.notes:
             log.info(note)
         threats = load_threats(settings.threats_file, terrain)
-        self.layers = load_or_compute(terrain, threats, settings.layer_params(), p["cache_dir"], log.info)
+        self.layers = load_or_compute(terrain, threats, settings.layer_params(), settings.layer_cache_dir, log.info)
         log.info(self.layers.summary())
         # what planners plan on at take-off: the layers of the threats known then (a pop-up
         # threat's are derived from its mask, sent too, once it reveals itself)
@@ -66,16 +65,18 @@ class TerrainServer(Node):
             log.info(f"{len(threats) - len(self.served.threats)} hidden (pop-up) threats: served layers of "
                      f"the other {len(self.served.threats)}, hash {self.served.content_hash[:12]}")
 
-        self.create_service(GetTerrain, "~/get_terrain", self.on_get_terrain)
-        self.create_service(QueryVisibility, "~/query_visibility", self.on_query_visibility)
+        self.create_service(GetTerrain, names.GET_TERRAIN_SERVICE, self.on_get_terrain)
+        self.create_service(QueryVisibility, names.QUERY_VISIBILITY_SERVICE, self.on_query_visibility)
         # latched map data, valid from the mission's start: sim time 0, the one time base of
         # a mission's bag (the sim clock's /clock), not this host's wall clock
         stamp = Time()
-        self.markers_pub = self.create_publisher(MarkerArray, topics.TERRAIN_MARKERS, LATCHED_QOS)
-        self.tf_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
-        self.tf_pub.publish(TFMessage(transforms=[static_transform("world", self.frame_id, stamp)]))
+        self.markers_pub = self.create_publisher(MarkerArray, names.TERRAIN_MARKERS, LATCHED_QOS)
+        self.tf_pub = self.create_publisher(TFMessage, names.TF_STATIC, LATCHED_QOS)
+        self.tf_pub.publish(TFMessage(transforms=[static_transform(names.WORLD_FRAME, self.frame_id, stamp)]))
         self.markers_pub.publish(terrain_marker_array(self.layers, self.frame_id, stamp))
-        log.info("ready: serving ~/get_terrain and ~/query_visibility")
+        log.info(f"ready: serving {names.GET_TERRAIN_SERVICE} and {names.QUERY_VISIBILITY_SERVICE}")
+        StatusWriter(self).send(READY, content_hash=self.served.content_hash, threats=len(threats),
+                                layers_from_cache=self.layers.from_cache)
 
     def on_get_terrain(self, request, response):
         L = self.served
@@ -121,7 +122,7 @@ class TerrainServer(Node):
 
 
 def main(args=None):
-    node = node_or_exit("terrain_server", TerrainServer, (TerrainInputError,), args)
+    node = node_or_exit(names.TERRAIN_SERVER, TerrainServer, (TerrainInputError,), args)
     spin_until_shutdown(node, lambda: rclpy.spin(node))
 
 

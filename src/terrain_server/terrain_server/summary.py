@@ -8,6 +8,8 @@ import time
 
 import yaml
 
+from swarm_contracts.exits import EXIT_BAD_INPUT, EXIT_OK
+
 from .errors import TerrainInputError
 from .layers import load_or_compute
 from .params_file import ParamsFileError, read_parameters
@@ -15,12 +17,14 @@ from .scenario import TerrainSettings, build_terrain, load_threats
 
 
 def settings_from_yaml(path, node_name="terrain_server"):
-    """Read the terrain_server section of a ROS 2 parameter file into TerrainSettings."""
+    """(TerrainSettings, its layer cache directory) of the terrain_server section of a ROS 2
+    parameter file."""
     try:
         params = read_parameters(path, node_name)
     except ParamsFileError as exc:
         raise TerrainInputError(str(exc)) from None
-    return TerrainSettings.from_parameters(params), params.get("cache_dir", "cache/terrain")
+    settings = TerrainSettings.from_parameters(params)
+    return settings, settings.layer_cache_dir
 
 
 def main(argv=None):
@@ -41,13 +45,13 @@ def main(argv=None):
         layers = load_or_compute(terrain, threats, settings.layer_params(), cache_dir, print)
     except (TerrainInputError, OSError, yaml.YAMLError) as exc:
         print(f"terrain_summary: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     print(layers.summary())
     if args.json:
         print(json.dumps(dict(grid=[layers.grid.rows, layers.grid.cols], cell_size=layers.grid.cell_size,
                               threats=len(layers.threats), hash=layers.content_hash,
                               seconds=round(time.perf_counter() - t0, 3))))
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

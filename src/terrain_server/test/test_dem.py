@@ -67,5 +67,5 @@ def test_synthetic_terrains_are_seeded():
     c = synthetic_fractal(rows=32, cols=32, seed=6)
     assert np.array_equal(a.elevation, b.elevation) and a.source_hash == b.source_hash
     assert not np.array_equal(a.elevation, c.elevation)
-    p = synthetic_plateaus(60, 60)
+    p = synthetic_plateaus(60, 60, 750.0)
     assert set(np.unique(p.elevation)) == {np.float32(100 * FEET), np.float32(1100 * FEET)}

@@ -9,6 +9,9 @@ from geometry_msgs.msg import Point
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from visualization_msgs.msg import MarkerArray
 
+from swarm_contracts import names
+from swarm_contracts.exits import EXIT_BAD_INPUT
+from swarm_contracts.status import READY, StatusBoard
 from swarm_msgs.srv import GetTerrain, QueryVisibility
 from swarm_processes import NodeProcess, in_ros_env, isolated_ros_env
 from terrain_server.client import layers_of
@@ -24,7 +27,7 @@ terrain_server:
     threats_file: {threats}
     clearance: 50.0
     hideability_radius: 2500.0
-    cache_dir: {cache}
+    layer_cache_dir: {cache}
 """
 THREATS = """
 threats:
@@ -67,9 +70,8 @@ def serving(tmp_path, ros_env, threats=THREATS):
                          env=ros_env, log_path=str(tmp_path / "server.log"))
     node = rclpy.create_node("terrain_test_client")
     try:
-        assert server.wait_for_log("ready", timeout=60), server.log_text()
-        terrain = call(node, node.create_client(GetTerrain, "/terrain_server/get_terrain"),
-                       GetTerrain.Request(include_layers=True))
+        StatusBoard(node).wait_for(names.TERRAIN_SERVER, READY, 60.0, proc=server)
+        terrain = call(node, node.create_client(GetTerrain, names.GET_TERRAIN), GetTerrain.Request(include_layers=True))
         yield node, server, terrain
     finally:
         node.destroy_node()
@@ -82,7 +84,7 @@ def test_services_and_latched_markers(tmp_path, ros_env):
         assert (terrain.grid.rows, terrain.grid.cols) == (40, 40)
         assert len(terrain.elevation) == len(terrain.terrain) == 1600
         assert [t.name for t in terrain.threats] == ["radar"]
-        query = node.create_client(QueryVisibility, "/terrain_server/query_visibility")
+        query = node.create_client(QueryVisibility, names.QUERY_VISIBILITY)
         ok = call(node, query, QueryVisibility.Request(
             mode=QueryVisibility.Request.MODE_SEGMENTS, clearance=-1.0,
             points=[Point(x=4000.0, y=10000.0), Point(x=16000.0, y=10000.0)]))
@@ -96,7 +98,7 @@ def test_services_and_latched_markers(tmp_path, ros_env):
         received = []
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        node.create_subscription(MarkerArray, "/terrain/markers", received.append, latched)
+        node.create_subscription(MarkerArray, names.TERRAIN_MARKERS, received.append, latched)
         for _ in range(100):
             rclpy.spin_once(node, timeout_sec=0.1)
             if received:
@@ -135,5 +137,5 @@ def test_bad_startup_input_exits_2_with_one_clear_message(tmp_path, ros_env, thr
     finally:
         code = server.stop()
     log = server.log_text()
-    assert code == 2, log
+    assert code == EXIT_BAD_INPUT, log
     assert message in log and "Traceback" not in log

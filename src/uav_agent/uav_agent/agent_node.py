@@ -16,6 +16,7 @@ the same with one agent, chosen by the `uav_id` parameter:
 import json
 import sys
 import time
+from dataclasses import asdict, dataclass
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -26,12 +27,13 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 
-from sim_clock import topics
 from sim_clock.protocol import DEFAULT_MAX_WINDOW, FLAG_WAITING, MAX_WINDOW_STEPS, neighbour_depth
-from sim_clock.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
 from sim_clock.schedule import Grant
-from sim_clock.status import STATUS_DELIVERY_S, StatusWriter, node_or_exit
-from swarm_msgs.msg import MissionPlan, ProcessStatus, Tick, TickAck, UavState
+from swarm_contracts import names, timeouts
+from swarm_contracts.parameters import declare, setting, table
+from swarm_contracts.qos import EVENT_QOS, LATCHED_QOS, TICK_QOS, ack_qos, state_qos
+from swarm_contracts.status import HOST_DONE, READY, StatusWriter, node_or_exit
+from swarm_msgs.msg import MissionPlan, Tick, TickAck, UavState
 from terrain_server.client import fetch_terrain
 from terrain_server.errors import TerrainInputError
 
@@ -53,22 +55,27 @@ from .ros_io import (
 from .scenarios import load_routes
 from .swarm import build_swarm
 
-HOST_PARAMETERS = {
-    "routes_file": ("", "YAML file with the sub-swarm routes; empty: take the MissionPlan"),
-    "plan_topic": (topics.PLAN, "latched MissionPlan to take the routes from"),
-    "plan_timeout": (600.0, "seconds to wait for the MissionPlan"),
-    "terrain_service": (topics.GET_TERRAIN, "GetTerrain service for terrain following; empty: flat ground"),
-    "terrain_timeout": (120.0, "seconds to wait for the terrain server"),
-    "first_uav": (0, "id of the first UAV this host flies"),
-    "num_agents": (0, "UAVs this host flies (0: all from first_uav on)"),
-    "uav_id": (-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)"),
-    "revisions_topic": (topics.REVISIONS, "plan revisions in flight (every revision kept)"),
-    "history_depth": (128, "states each agent's writer keeps (the recorder fetches a missed one from there): "
-                           "at least two windows"),
-    "max_window": (DEFAULT_MAX_WINDOW, "the sim clock's max_window: a neighbour's state reader keeps the states "
-                                       "of two windows"),
-    "exit_at_end": (True, "exit when the clock ends the simulation"),
-}
+
+@dataclass(frozen=True)
+class HostSettings:
+    """An agent host's own parameters (its formation's are Formation's)."""
+    routes_file: str = setting("", "YAML file with the sub-swarm routes; empty: take the MissionPlan")
+    plan_topic: str = setting(names.PLAN, "latched MissionPlan to take the routes from")
+    plan_timeout: float = setting(600.0, "seconds to wait for the MissionPlan")
+    terrain_service: str = setting(names.GET_TERRAIN, "GetTerrain service for terrain following; empty: flat ground")
+    terrain_timeout: float = setting(timeouts.TERRAIN_S, "seconds to wait for the terrain server")
+    first_uav: int = setting(0, "id of the first UAV this host flies")
+    num_agents: int = setting(0, "UAVs this host flies (0: all from first_uav on)")
+    uav_id: int = setting(-1, "uav_agent only: the one UAV this process flies (its formation slot is its id)")
+    revisions_topic: str = setting(names.REVISIONS, "plan revisions in flight (every revision kept)")
+    history_depth: int = setting(128, "states each agent's writer keeps (the recorder fetches a missed one from "
+                                      "there): at least two windows")
+    max_window: int = setting(DEFAULT_MAX_WINDOW, "the sim clock's max_window: a neighbour's state reader keeps "
+                                                  "the states of two windows")
+    exit_at_end: bool = setting(True, "exit when the clock ends the simulation")
+
+
+HOST_PARAMETERS = table(HostSettings)
 
 
 DELIVERY_WAIT_S = 10.0   # at the end, at most this long for readers to acknowledge every state
@@ -83,14 +90,14 @@ class AgentNode(Node):
         """depth: the states this agent's writer keeps; max_window: the clock's longest window,
         which bounds what its neighbour readers keep (protocol.neighbour_depth)."""
         # no parameter, type description or log endpoints: 160 agents' would crowd discovery
-        super().__init__(topics.uav_node_name(core.uav), namespace=topics.SWARM_NAMESPACE, start_parameter_services=False,
+        super().__init__(names.uav_node_name(core.uav), namespace=names.SWARM_NAMESPACE, start_parameter_services=False,
                          enable_rosout=False, context=context,
                          parameter_overrides=[Parameter("start_type_description_service", value=False)])
         self.core = core
         self.neighbour_depth = neighbour_depth(max_window)
         self.step_s = core.setup.formation.simTimeInterval
         self.state_pub = self.create_publisher(UavState, state_topic(core.uav), state_qos(depth))
-        self.ack_pub = self.create_publisher(TickAck, topics.ACK, ack_qos(num_uavs))
+        self.ack_pub = self.create_publisher(TickAck, names.ACK, ack_qos(num_uavs))
         self.neighbour_subs = {}             # uav -> subscription, oldest first
         self.max_subscriptions = 0
         self.subscriptions_made = 0
@@ -221,14 +228,12 @@ class AgentHost(Node):
     """Loads the swarm set-up once and creates the agent nodes of this process."""
 
     def __init__(self, single=False):
-        super().__init__("uav_agent" if single else "agent_host")
+        super().__init__(names.UAV_AGENT if single else names.AGENT_HOST)
         for name, f in FORMATION_FIELDS.items():
             default = list(f.default) if isinstance(f.default, tuple) else f.default
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=f"formation parameter {name} (config/formation.yaml)"))
-        for key, (default, text) in HOST_PARAMETERS.items():
-            self.declare_parameter(key, default, ParameterDescriptor(description=text))
-        p = {key: self.get_parameter(key).value for key in HOST_PARAMETERS}
+        p = asdict(declare(self, HostSettings))
         if not 1 <= p["max_window"] <= MAX_WINDOW_STEPS:
             raise SwarmInputError(f"max_window={p['max_window']}: must be 1 to {MAX_WINDOW_STEPS} steps")
         formation = formation_from_dict(
@@ -256,7 +261,7 @@ class AgentHost(Node):
         self.exit_at_end = p["exit_at_end"]
         # one /swarm/tick subscription per process, handed to each of its agents: 160 agents
         # each taking every tick from DDS cost 160 deliveries per step
-        self.create_subscription(Tick, topics.TICK, self._on_tick, TICK_QOS)
+        self.create_subscription(Tick, names.TICK, self._on_tick, TICK_QOS)
         # plan revisions: each taken at its own tick; a tick whose revision has not come yet waits
         self.revisions = {}                  # number -> MissionPlan
         self.applied = 0                     # latest revision in the set-up
@@ -333,9 +338,10 @@ class AgentHost(Node):
 
 
 def run(single: bool, args=None):
-    name = "uav_agent" if single else "agent_host"
+    name = names.UAV_AGENT if single else names.AGENT_HOST
     host = node_or_exit(name, lambda: AgentHost(single), (SwarmInputError,), args)
     status = StatusWriter(host)         # matched with the launcher's reader long before the end
+    status.send(READY, first_uav=host.uavs[0], uavs=len(host.uavs), num_uavs=host.setup.num_uavs)
     executor = EventsExecutor()
     executor.add_node(host)
     for agent in host.agents:
@@ -359,9 +365,8 @@ def run(single: bool, args=None):
         host.get_logger().info(f"simulation ended; most state subscriptions of one agent: {most}; "
                                f"{made} neighbour subscriptions made ({again} anew after a stall); "
                                f"bogus neighbour states dropped: {json.dumps(rejected, sort_keys=True)}")
-        status.send(ProcessStatus.EVENT_HOST_DONE, deliver_s=STATUS_DELIVERY_S,
-                    most_state_subscriptions=most, subscriptions_made=made, resubscriptions=again,
-                    rejected=rejected)
+        status.send_last(HOST_DONE, most_state_subscriptions=most, subscriptions_made=made, resubscriptions=again,
+                         rejected=rejected)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -10,6 +10,7 @@ from sim_clock.protocol import SyncTiming
 from terrain_server.params_file import ParamsFileError, read_parameters
 
 from . import model as m
+from .airframe import turn_rate
 from .reference import gust_modes
 
 
@@ -159,7 +160,7 @@ class Formation:
         p[m.P_MIN_SPEED] = self.minSpeed
         p[m.P_MAX_SPEED] = self.maxSpeed
         p[m.P_MAX_SPEED_CHANGE] = self.maxSpeedChange
-        p[m.P_MAX_TURN_RATE] = m.GRAVITY * math.tan(math.radians(self.maxBank)) / self.uavSpeed
+        p[m.P_MAX_TURN_RATE] = turn_rate(self.uavSpeed, math.radians(self.maxBank))
         p[m.P_MAX_CLIMB_RATE] = self.maxClimbRate
         p[m.P_ALTITUDE] = self.swarmAltitude
         p[m.P_B] = self.b
@@ -232,9 +233,10 @@ def formation_from_dict(values: dict, where: str = "formation") -> Formation:
 
 def load_formation(path: str, overrides: dict = None) -> Formation:
     """The `/**` ros__parameters section of config/formation.yaml (a ROS parameter file, so
-    the agent and clock nodes take it with --params-file), with optional overrides."""
+    the agent and clock nodes take it with --params-file), with optional overrides; an empty
+    path: the Formation's defaults (which config/formation.yaml spells out) with them."""
     try:
-        values = read_parameters(path)
+        values = read_parameters(path) if path else {}
     except ParamsFileError as exc:
         raise SwarmInputError(f"formation file: {exc}") from None
     values.update(overrides or {})

@@ -15,6 +15,7 @@ import numpy as np
 from sim_clock import protocol
 
 from . import state_codec
+from .airframe import GRAVITY  # m/s^2: a compile-time constant of the kernels
 
 # --- state vector of one UAV -------------------------------------------------------------
 X, Y, Z = 0, 1, 2
@@ -102,7 +103,6 @@ R_FLOOR = 5           # m: the formation's terrain floor (reference.formation_fl
 R_WAYPOINT = 6        # index (in the sub-swarm's route) of the waypoint the reference flies to
 REF_SIZE = 7
 
-GRAVITY = 9.80665     # m/s^2
 # Waypoint passage: where the unit vectors of the legs before and after a waypoint sum to
 # less than this (a near reversal), the passage plane is normal to the incoming leg instead
 # of the bisector.

@@ -25,6 +25,7 @@ import numba as nb
 import numpy as np
 
 from . import model as m
+from .airframe import GRAVITY
 from .grid_index import cell_index
 
 CONFLICT_B = 0.65     # slots of two sub-swarms nearer than this (in b) at one tick conflict
@@ -41,7 +42,7 @@ def turn_limits(fore, lane, cruise, v_low, v_high, max_bank, max_accel):
 
     def fits(kappa):
         speed = cruise * np.hypot(1.0 - lane * kappa, fore * kappa)
-        bank = np.arctan(cruise * kappa * speed / m.GRAVITY)
+        bank = np.arctan(cruise * kappa * speed / GRAVITY)
         return (speed.max() <= v_high and speed.min() >= v_low
                 and bank.max() <= 0.7 * max_bank)
 

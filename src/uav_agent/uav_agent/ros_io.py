@@ -1,7 +1,9 @@
-"""Messages <-> model arrays (the QoS of the swarm topics lives in sim_clock.qos)."""
+"""Messages <-> model arrays (the QoS of the swarm topics lives in swarm_contracts.qos)."""
+from typing import NamedTuple
+
 import numpy as np
 
-from sim_clock.topics import state_topic  # noqa: F401  (the agents' and the recorder's name for it)
+from swarm_contracts.names import state_topic  # noqa: F401  (the agents' and the recorder's name for it)
 from swarm_msgs.msg import UavState, Waypoint
 
 from . import model as m
@@ -56,16 +58,30 @@ def message_defect(msg: UavState, uav: int, num_uavs: int):
     return None
 
 
-def state_record(data: bytes):
-    """(uav_id, tick, epoch, x, y, z, heading, subswarm_id, waypoint_index, mode) of a
-    serialised UavState: our layout read directly (state_codec), any other through rclpy."""
+class StateRecord(NamedTuple):
+    """What the recorder, the report and the harness read of a UAV's state."""
+    uav: int
+    tick: int
+    epoch: int
+    x: float                # map metres (ENU)
+    y: float
+    z: float
+    heading: float          # rad
+    subswarm: int
+    waypoint: int           # index of the route waypoint it flies to
+    mode: int               # UavState.MODE_*
+
+
+def state_record(data: bytes) -> StateRecord:
+    """The StateRecord of a serialised UavState: our layout read directly (state_codec), any
+    other through rclpy."""
     rec = state_codec.read_record(data)
     if rec is not None:
-        return rec
+        return StateRecord(*rec)
     from rclpy.serialization import deserialize_message
     m = deserialize_message(data, UavState)
-    return (m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z, m.heading, m.subswarm_id,
-            m.waypoint_index, m.mode)
+    return StateRecord(m.uav_id, m.tick, m.epoch, m.position.x, m.position.y, m.position.z, m.heading, m.subswarm_id,
+                       m.waypoint_index, m.mode)
 
 
 def routes_from_plan(plan):

@@ -1,7 +1,7 @@
 """The contract by which a mission's processes tell the launcher (and test harnesses) what they
 have done: swarm_msgs/ProcessStatus on /process_status, one writer (StatusWriter) and one
-reader (StatusBoard), so that no process's log text is ever parsed for control; and the exit
-statuses every executable of the mission uses."""
+reader (StatusBoard), so that no process's log text is ever parsed for control; and how
+every node's main starts (node_or_exit) and ends (spin_until_shutdown)."""
 import json
 import sys
 import time
@@ -10,29 +10,33 @@ from rclpy.duration import Duration
 
 from swarm_msgs.msg import ProcessStatus
 
-from . import topics
+from . import names
+from .exits import EXIT_BAD_INPUT, EXIT_OK
 from .qos import EVENT_QOS
+from .timeouts import STATUS_DELIVERY_S
 
-# Exit statuses of every executable of the mission (the nodes, the launcher)
-EXIT_OK = 0
-EXIT_FAILED = 1                 # the launcher: a node failed (its log is printed)
-EXIT_BAD_INPUT = 2              # a node: bad parameters or input, refused with a message naming it
-EXIT_INCOMPLETE = 3             # the launcher: the mission flew, its result is INCOMPLETE
-EXIT_INTERRUPTED = 130          # the launcher: Ctrl-C or SIGTERM, every process stopped
+STATUS_TOPIC = names.PROCESS_STATUS
+EXITED_GRACE_S = 3.0        # a process gone: what it said last may still wait in this reader's queue
+# the events, as swarm_msgs/ProcessStatus names them (test_contracts checks every one)
+READY = ProcessStatus.EVENT_READY                       # every node, once it serves: its figures
+BAG_CLOSED = ProcessStatus.EVENT_BAG_CLOSED             # the recorder
+SIMULATION_ENDED = ProcessStatus.EVENT_SIMULATION_ENDED  # the sim clock: its run summary
+HOST_DONE = ProcessStatus.EVENT_HOST_DONE               # an agent host at the end of its flight
+ABORTING = ProcessStatus.EVENT_ABORTING                 # the launcher: it stops the mission before its end
 
-STATUS_TOPIC = topics.PROCESS_STATUS
-STATUS_DELIVERY_S = 5.0      # a process about to exit waits this long at most for its readers
 
-
-def node_or_exit(label, make, errors=(), args=None):
+def node_or_exit(label, make, errors=(), args=None, own_signals=False):
     """rclpy.init(args) and the node make() builds; on bad parameters or input (one of
     `errors`, or rclpy's parameter errors) one line `label: error: ...` on stderr and exit
     EXIT_BAD_INPUT, never a traceback; interrupted while starting, exit EXIT_OK quietly.
+    own_signals: rclpy installs no signal handlers (the node handles SIGINT and SIGTERM itself,
+    between its callbacks: the recorder, which must not be interrupted inside a bag write).
     Every node's main starts so."""
     import rclpy
     from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
     from rclpy.executors import ExternalShutdownException
-    rclpy.init(args=args)
+    from rclpy.signals import SignalHandlerOptions
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO if own_signals else SignalHandlerOptions.ALL)
     try:
         return make()
     except (*errors, InvalidParameterTypeException, InvalidParameterValueException) as exc:
@@ -78,11 +82,18 @@ class StatusWriter:
             time.sleep(0.01)
         self.publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
+    def send_last(self, event: str, readers_matched_only=False, **detail):
+        """send() for a process about to exit: delivered, or STATUS_DELIVERY_S given up;
+        readers_matched_only: to the readers matched now (none: sent, not waited for)."""
+        waits = not readers_matched_only or self.publisher.get_subscription_count() > 0
+        self.send(event, deliver_s=STATUS_DELIVERY_S if waits else 0.0, **detail)
+
 
 class StatusBoard:
     """What the processes said: the latest detail of every (node, event)."""
 
     def __init__(self, node):
+        self.node = node
         self.events = {}
         self.subscription = node.create_subscription(ProcessStatus, STATUS_TOPIC, self._on_status, EVENT_QOS)
 
@@ -96,3 +107,24 @@ class StatusBoard:
     def of_event(self, event: str) -> dict:
         """node -> detail of every node that sent `event`."""
         return {n: d for (n, e), d in self.events.items() if e == event}
+
+    def wait_for(self, node: str, event: str, timeout: float, proc=None, spin=None) -> dict:
+        """Spin (spin(timeout_sec), default rclpy.spin_once of the board's node) until `node`
+        has said `event`; its detail. TimeoutError after `timeout` s, or at once when `proc`
+        (a swarm_processes.NodeProcess) has exited without saying it, with the end of its log."""
+        if spin is None:
+            import rclpy
+            spin = lambda timeout_sec: rclpy.spin_once(self.node, timeout_sec=timeout_sec)  # noqa: E731
+        deadline = time.monotonic() + timeout
+        exited = None
+        while self.get(node, event) is None:
+            if proc is not None and exited is None and not proc.alive():
+                exited = time.monotonic()             # it may have said so just before it exited:
+            if exited is not None and time.monotonic() - exited > EXITED_GRACE_S:   # what it sent is still queued
+                raise TimeoutError(f"{node} exited ({proc.proc.returncode}) before '{event}': "
+                                   f"{proc.log_text()[-3000:]}")
+            if time.monotonic() > deadline:
+                log = f": {proc.log_text()[-3000:]}" if proc is not None else ""
+                raise TimeoutError(f"{node} did not say '{event}' within {timeout:.0f} s{log}")
+            spin(timeout_sec=0.1)
+        return self.get(node, event)
