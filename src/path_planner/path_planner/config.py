@@ -84,7 +84,7 @@ def planner_config(params: dict):
 
 # Bump when a change of the planner alters its result for the same settings, goal and seed:
 # routers key their persisted triplet costs by settings_hash.
-ALGORITHM_VERSION = 4
+ALGORITHM_VERSION = 5
 
 
 def settings_hash(settings, vehicle) -> str:

@@ -98,20 +98,36 @@ def turn_angle(h0, h1):
 @njit(cache=True)
 def first_violation(pts, n, turn_limit, min_leg_cells, rows, cols):
     """Index of the first waypoint that breaks a rule (off the map, a heading change above
-    the limit, a leg shorter than the minimum or of zero length), or -1 if feasible."""
+    the limit, a leg of zero length or shorter than the turn arcs at its two ends need), or
+    -1 if feasible. A coordinated turn of radius R through theta takes R tan(theta / 2) of
+    each leg it joins; min_leg_cells is what a leg between two turns at the limit needs
+    (VehicleModel.min_leg: 2 R tan(limit / 2)), so a leg between gentler turns, or straight
+    on, needs less (a leg of one cell between two 45 degree turns of a 30 m/s vehicle at a
+    90 m cell is too short; the same leg flown straight on is not)."""
     for i in range(n):
         if pts[i, 0] < 0 or pts[i, 0] >= rows or pts[i, 1] < 0 or pts[i, 1] >= cols:
             return i
+    half_tan = math.tan(0.5 * min(turn_limit, 3.0))     # 3 rad: a limit of pi would make R zero
+    radius = 0.5 * min_leg_cells / half_tan if half_tan > 0.0 else 0.0
     prev = 0.0
     for i in range(n - 1):
         dr = pts[i + 1, 0] - pts[i, 0]
         dc = pts[i + 1, 1] - pts[i, 1]
         leg = math.hypot(dr, dc)
-        if leg == 0.0 or leg < min_leg_cells - 1e-9:
+        if leg == 0.0:
             return i + 1
         h = math.atan2(-dr, dc)          # one heading per leg, compared with the last
-        if i > 0 and turn_angle(prev, h) > turn_limit + 1e-9:
+        turn_in = turn_angle(prev, h) if i > 0 else 0.0
+        if turn_in > turn_limit + 1e-9:
             return i
+        turn_out = 0.0                   # the turn at the leg's end (one beyond the limit is named there)
+        if i + 2 < n:
+            dr2 = pts[i + 2, 0] - pts[i + 1, 0]
+            dc2 = pts[i + 2, 1] - pts[i + 1, 1]
+            if dr2 != 0 or dc2 != 0:
+                turn_out = min(turn_angle(h, math.atan2(-dr2, dc2)), turn_limit)
+        if leg < radius * (math.tan(0.5 * turn_in) + math.tan(0.5 * turn_out)) - 1e-9:
+            return i + 1
         prev = h
     return -1
 

@@ -33,13 +33,15 @@ def turning_points(cells):
     return keep
 
 
-def coarse_guide(surface, s, m, e, weights, turn_limit, factor=3, margin=6, reach=2):
-    """(cells (n, 2) on the fine grid, index of the mid), or None if there is no guide."""
+def coarse_guide(surface, s, m, e, weights, turn_limit, factor=3, margin=6, reach=2, turn_radius_cells=0.0):
+    """(cells (n, 2) on the fine grid, index of the mid), or None if there is no guide;
+    turn_radius_cells: the vehicle's turn radius in fine cells (the lattice's leg rule)."""
     coarse = surface if factor == 1 else coarse_surface(surface, factor)
     cs = [np.minimum(np.asarray(p) // factor, [coarse.rows - 1, coarse.cols - 1]) for p in (s, m, e)]
     if len({tuple(c) for c in cs}) < 3:
         return None
-    cost, path = lattice.solve_triplet(coarse, *cs, weights, turn_limit, margin=margin, reach=reach)
+    cost, path = lattice.solve_triplet(coarse, *cs, weights, turn_limit, margin=margin, reach=reach,
+                                       turn_radius_cells=turn_radius_cells / factor)
     if len(path) == 0 or not np.isfinite(cost):
         return None
     mid_at = int(np.flatnonzero((path == cs[1]).all(axis=1))[0])

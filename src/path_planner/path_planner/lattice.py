@@ -36,10 +36,38 @@ MOVES = lattice_moves(2)
 # (d_row, d_col): row grows southward, so (-1, 2) heads east-north-east
 
 
-def allowed_turns(turn_limit, moves=MOVES):
+def _turns(moves):
+    """(K, K) the heading change, rad, from move k to move k2."""
     ang = np.arctan2(-moves[:, 0], moves[:, 1])
-    diff = np.abs((ang[:, None] - ang[None, :] + np.pi) % (2 * np.pi) - np.pi)
-    return diff <= turn_limit + 1e-9
+    return np.abs((ang[:, None] - ang[None, :] + np.pi) % (2 * np.pi) - np.pi)
+
+
+def allowed_turns(turn_limit, moves=MOVES):
+    return _turns(moves) <= turn_limit + 1e-9
+
+
+def leg_transitions(turn_limit, moves, radius_cells):
+    """(2K, 2K) bool: the allowed transitions between states (move k, turned b) of a vehicle
+    turning on `radius_cells` (its turn radius in cells): b = 1 when the move began with a
+    turn. A turn through theta takes R tan(theta / 2) of each leg it joins (the rule of
+    evaluate.first_violation), so a move holds the half-arc of the turn it began with (taken
+    at the limit, whatever it was: conservative) and of the turn it ends with; a move that
+    went straight on holds the latter only (its run's earlier moves hold the former)."""
+    K = len(moves)
+    turn = _turns(moves)
+    length = np.hypot(moves[:, 0], moves[:, 1])
+    out = np.zeros((2 * K, 2 * K), dtype=np.bool_)
+    began = radius_cells * math.tan(0.5 * min(turn_limit, 3.0))
+    for b in (0, 1):
+        for k in range(K):
+            for k2 in range(K):
+                theta = turn[k, k2]
+                if theta > turn_limit + 1e-9:
+                    continue
+                need = b * began + radius_cells * math.tan(0.5 * theta)
+                if length[k] >= need - 1e-9:
+                    out[k + K * b, k2 + K * int(theta > 1e-9)] = True
+    return out
 
 
 @njit(cache=True)
@@ -253,12 +281,14 @@ def _dijkstra(dist, pred, edge, allowed, moves, goal_r, goal_c, goal_states, heu
                 size = _push(keys, items, pos, size, s2, nd + heuristic[r2, c2])
 
 
-def solve_triplet(surface, s, m, e, weights, turn_limit, margin=12, reach=2):
+def solve_triplet(surface, s, m, e, weights, turn_limit, margin=12, reach=2, turn_radius_cells=0.0):
     """Optimal lattice path through start, mid and end cells (row, col) for the given
     weights: (weighted cost, cells (n, 2)), the cost including the start cell's layer
     values exactly as evaluate.path_measures counts them; (inf, no cells) if there is none.
     The search is confined to the bounding box of the three points grown by `margin`
-    cells; moves of up to `reach` cells (lattice_moves)."""
+    cells; moves of up to `reach` cells (lattice_moves). With turn_radius_cells (the
+    vehicle's turn radius over the cell size) every leg is long enough for the turn arcs at
+    its ends (leg_transitions: twice the states)."""
     rows, cols = surface.rows, surface.cols
     pts = np.array([s, m, e])
     r0 = max(0, pts[:, 0].min() - margin)
@@ -270,27 +300,33 @@ def solve_triplet(surface, s, m, e, weights, turn_limit, margin=12, reach=2):
     w = weights.as_array()
     layers = (surface.elevation, surface.detect, surface.kill, surface.terrain)
     edge = _edge_costs(*layers, surface.cell_size, w, r0, r1, c0, c1, moves)
-    allowed = allowed_turns(turn_limit, moves)
+    heuristics = (_cost_to_go(edge, moves, m[0] - r0, m[1] - c0), _cost_to_go(edge, moves, e[0] - r0, e[1] - c0))
+    if turn_radius_cells > 0:
+        # the states (move, turned): the moves and their costs twice, the transitions of the leg rule
+        allowed = leg_transitions(turn_limit, moves, turn_radius_cells)
+        moves, edge = np.vstack([moves, moves]), np.concatenate([edge, edge], axis=2)
+    else:
+        allowed = allowed_turns(turn_limit, moves)
+    first_moves = K                   # the start's moves: no turn before them
+    K = len(moves)
     H, W = r1 - r0, c1 - c0
     # phase 1: start -> mid. A virtual first step from the start cell: all headings free.
     dist1 = np.full((H, W, K), np.inf)
     pred1 = np.full((H, W, K), -1, np.int64)
     sr, sc = s[0] - r0, s[1] - c0
-    for k in range(K):
+    for k in range(first_moves):
         r2, c2 = sr + moves[k, 0], sc + moves[k, 1]
         if 0 <= r2 < H and 0 <= c2 < W and edge[sr, sc, k] < np.inf:
             dist1[r2, c2, k] = edge[sr, sc, k]
             pred1[r2, c2, k] = -2 - k                 # came straight from the start
-    _dijkstra(dist1, pred1, edge, allowed, moves, m[0] - r0, m[1] - c0, K,
-              _cost_to_go(edge, moves, m[0] - r0, m[1] - c0))
+    _dijkstra(dist1, pred1, edge, allowed, moves, m[0] - r0, m[1] - c0, K, heuristics[0])
     # phase 2: mid -> end, starting from every arrival state at the mid; the end heading
     # is free, so the first end state settled is the optimum
     dist2 = np.full((H, W, K), np.inf)
     pred2 = np.full((H, W, K), -1, np.int64)
     mr, mc = m[0] - r0, m[1] - c0
     dist2[mr, mc, :] = dist1[mr, mc, :]
-    _dijkstra(dist2, pred2, edge, allowed, moves, e[0] - r0, e[1] - c0, 1,
-              _cost_to_go(edge, moves, e[0] - r0, e[1] - c0))
+    _dijkstra(dist2, pred2, edge, allowed, moves, e[0] - r0, e[1] - c0, 1, heuristics[1])
     er, ec = e[0] - r0, e[1] - c0
     k_end = int(np.argmin(dist2[er, ec]))
     best = float(dist2[er, ec, k_end])

@@ -90,7 +90,7 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
     scratch = np.zeros((cap, 2), np.int64)
     work = new_work()
     guides, guide_n, guide_mid = _guides(Surface(*layers[:4], surface.cell_size, surface.clearance), s, m, e,
-                                         weights, limit, settings, cap)
+                                         weights, limit, settings, cap, vehicle.turn_radius / surface.cell_size)
     base = np.zeros((cap, 2), np.int64)
     bn, bm = moea.triplet_base(base, s, m, e, limit, min_leg, rows, cols, scale, scratch, work)
     if bn < 0:
@@ -133,17 +133,18 @@ def plan_triplet(surface: Surface, start, mid, end, weights=Weights(), vehicle=V
                          settings.generations, time.perf_counter() - t0, history, infeasible)
 
 
-def _guides(window, s, m, e, weights, limit, settings, cap):
+def _guides(window, s, m, e, weights, limit, settings, cap, turn_radius_cells=0.0):
     """The guide paths of the first population (guide.py), as (cells (g, cap, 2), lengths,
     mid indices): the lattice optimum for the goal's weights and, for each of `knee_guides`,
-    for its risk weights scaled by that factor, paths nearer the front's low-cost end."""
+    for its risk weights scaled by that factor, paths nearer the front's low-cost end; each
+    leg long enough for the vehicle's turns (turn_radius_cells)."""
     wanted = []
     if settings.guide_factor >= 1:
         wanted.append(weights)
         wanted += [Weights(weights.alpha, weights.beta, weights.delta * k, weights.lambda_kill * k, weights.omega * k)
                    for k in settings.knee_guides if k > 0]
     found = [coarse_guide(window, s, m, e, w, limit, settings.guide_factor, settings.guide_margin,
-                          settings.guide_reach) for w in wanted]
+                          settings.guide_reach, turn_radius_cells) for w in wanted]
     found = [f for f in found if f is not None and len(f[0]) <= cap]
     guides = np.zeros((max(1, len(found)), cap, 2), np.int64)
     for g, (cells, _) in enumerate(found):

@@ -57,7 +57,9 @@ class VehicleModel:
 
     @property
     def min_leg(self):
-        """Metres: two half-arcs of the sharpest legal turn, R tan(turn_limit / 2) each."""
+        """Metres: two half-arcs of the sharpest legal turn, R tan(turn_limit / 2) each: what
+        a leg between two turns at the limit needs (evaluate.first_violation: a leg between
+        gentler turns needs less)."""
         return 2.0 * self.turn_radius * math.tan(self.turn_limit / 2.0)
 
     def validate(self):

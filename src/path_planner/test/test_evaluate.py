@@ -52,7 +52,9 @@ def test_cost_and_risk_weigh_the_measures_as_eq_3_1_and_3_2():
     ([(5, 1), (5, 5), (1, 9)], -1),                  # a 45 degree turn: at the limit
     ([(5, 1), (5, 5), (1, 6)], 1),                   # about 76 degrees at waypoint 1
     ([(5, 1), (5, 5), (5, 5), (5, 9)], 2),           # a leg of zero length
-    ([(5, 1), (5, 2), (5, 9)], 1),                   # a leg shorter than the least (2 cells)
+    ([(5, 1), (5, 2), (5, 9)], -1),                  # a short leg flown straight on needs no turn arc
+    ([(5, 1), (5, 5), (4, 6), (0, 6)], 2),           # 1.4 cells between two 45 degree turns: 2 needed
+    ([(5, 1), (5, 5), (3, 7), (0, 7)], -1),          # 2.8 cells between them: enough
     ([(5, 1), (5, 5), (5, 10)], 2),                  # off the map
 ])
 def test_feasibility_names_the_first_waypoint_that_breaks_a_rule(cells, first_bad):

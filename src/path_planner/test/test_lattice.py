@@ -1,6 +1,8 @@
 """The exact lattice reference (lattice.py): its optimum is the evaluation of its own path,
 more headings never cost more, flat ground is the straight line."""
 
+import math
+
 import numpy as np
 import pytest
 from turns import LIMIT, turns
@@ -50,3 +52,19 @@ def test_lattice_on_flat_ground_is_the_straight_line():
     best, path = lattice.solve_triplet(flat, np.array([10, 2]), np.array([10, 10]), np.array([10, 18]),
                                        Weights(alpha=1.0, beta=0, delta=0, lambda_kill=0, omega=0), LIMIT)
     assert best == pytest.approx(1600.0)
+
+
+def test_with_a_turn_radius_every_leg_holds_its_turn_arcs(rough):
+    """A vehicle turning on 1.2 cells (30 m/s at 40 deg bank on a 90 m grid): a one-cell leg
+    between two 45 degree turns is too short for it. The lattice with that radius never flies
+    one, by the same rule as the MOEA's (evaluate.first_violation); it may cost more, never less."""
+    cells = [np.array(rough.cell_of(*p)) for p in ((3000.0, 4000.0), (25000.0, 40000.0), (42000.0, 8000.0))]
+    radius = 1.21
+    min_leg = 2 * radius * math.tan(0.5 * LIMIT)
+    free, free_path = lattice.solve_triplet(rough, *cells, Weights(), LIMIT, reach=1)
+    held, path = lattice.solve_triplet(rough, *cells, Weights(), LIMIT, reach=1, turn_radius_cells=radius)
+    assert first_violation(free_path, len(free_path), LIMIT, min_leg, rough.rows, rough.cols) >= 0   # the case matters
+    assert first_violation(path, len(path), LIMIT, min_leg, rough.rows, rough.cols) == -1
+    assert held >= free - 1e-9
+    assert lattice.solve_triplet(rough, *cells, Weights(), LIMIT, reach=1, turn_radius_cells=0.5)[0] == \
+        pytest.approx(free)      # a tight radius changes nothing: every leg of a cell is long enough

@@ -157,13 +157,17 @@ def reindex(bag_dir) -> dict:
         writer.open()
         conns = {}
         for conn in reader.connections:
-            conns[conn.id] = writer.add_connection(
+            conns[conn.topic] = writer.add_connection(
                 conn.topic, conn.msgtype, msgdef=conn.msgdef.data, rihs01=conn.digest or None,
                 typestore=store, offered_qos_profiles=conn.ext.offered_qos_profiles)
-        for conn, stamp, data in reader.messages(reader.connections):
-            writer.write(conns[conn.id], stamp, data)
-            recovered[conn.topic] = recovered.get(conn.topic, 0) + 1
         reader.close()
+        # the messages in the file's order: the recorder writes sim-time stamps, which a
+        # rollback or a marker tick sets back, and rosbags reads an unindexed file only in order
+        from mcap.reader import NonSeekingReader
+        with open(path, "rb") as handle:
+            for _, channel, message in NonSeekingReader(handle).iter_messages():
+                writer.write(conns[channel.topic], message.log_time, message.data)
+                recovered[channel.topic] = recovered.get(channel.topic, 0) + 1
         writer.close()
         written = mcap_files(tmp_dir)[0]
         os.replace(written, path)

@@ -22,7 +22,7 @@ import yaml
 from swarm_contracts import names
 from swarm_contracts.exits import EXIT_FAILED, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK
 from swarm_contracts.schedules import SCHEDULES
-from swarm_contracts.status import BAG_CLOSED, READY, SIMULATION_ENDED
+from swarm_contracts.status import BAG_CLOSED, HOST_DONE, READY, SIMULATION_ENDED
 from swarm_processes import (
     CRASH_SAFE_PROFILE,
     MIDDLEWARES,
@@ -438,6 +438,8 @@ class MissionRun:
         closed = self.board.get(names.RECORDER, BAG_CLOSED)
         # counted by the recorder: a state its first reader missed and no refetch found
         self.stages["states_never_recorded"] = closed["states_never_recorded"]
+        # what each agent host said at its end (subscriptions made, anew after a stall, bogus states)
+        self.stages["hosts"] = self.board.of_event(HOST_DONE)
         return closed["bag"]
 
 
@@ -447,6 +449,8 @@ def _tell_stopped_bag(bag_path):
     if not bag_path or not os.path.isdir(bag_path):
         print("mission: no bag (the recorder had not started)", flush=True)
         return
+    from rosbags.rosbag2 import ReaderError
+
     from .bag import BagError, needs_reindex, reindex
     from .report import read_result
     try:
@@ -455,8 +459,8 @@ def _tell_stopped_bag(bag_path):
             print(f"mission: bag {bag_path}: its recorder did not close it; reindexed "
                   f"({sum(counts.values())} messages)", flush=True)
         result = read_result(bag_path)
-    except BagError as exc:
-        print(f"mission: bag {bag_path}: unreadable ({exc})", flush=True)
+    except (BagError, ReaderError, OSError, ValueError) as exc:     # what the bag readers raise on a broken file
+        print(f"mission: bag {bag_path}: unreadable ({type(exc).__name__}: {exc})", flush=True)
         return
     print(f"mission: bag {bag_path}", flush=True)
     print("mission: result: " + (result_line(result) if result else "none recorded (no plan or no tick in the bag)"),

@@ -3,6 +3,7 @@ have done: swarm_msgs/ProcessStatus on /process_status, one writer (StatusWriter
 reader (StatusBoard), so that no process's log text is ever parsed for control; and how
 every node's main starts (node_or_exit) and ends (spin_until_shutdown)."""
 import json
+import os
 import sys
 import time
 
@@ -70,10 +71,12 @@ class StatusWriter:
         self.publisher = node.create_publisher(ProcessStatus, STATUS_TOPIC, EVENT_QOS)
 
     def send(self, event: str, deliver_s: float = 0.0, **detail):
-        """Publish `event` with its figures; deliver_s > 0 (a process about to exit: its writer
-        goes with it) waits that long at most until a reader has matched (a run of a second or
-        two can end before discovery has matched the launcher's reader, which then gets the
-        event from this writer's history) and every matched reader has acknowledged it."""
+        """Publish `event` with its figures (and the sender's pid); deliver_s > 0 (a process
+        about to exit: its writer goes with it) waits that long at most until a reader has
+        matched (a run of a second or two can end before discovery has matched the launcher's
+        reader, which then gets the event from this writer's history) and every matched reader
+        has acknowledged it."""
+        detail.setdefault("pid", os.getpid())
         self.publisher.publish(ProcessStatus(node=self.node.get_name(), event=event, detail=json.dumps(detail)))
         if deliver_s <= 0:
             return
