@@ -7,7 +7,7 @@ DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
 .PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security bench-replay bench-liveness keystore test-faults test-faults-repeat clean
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security bench-replay bench-liveness bench-consensus keystore test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
@@ -30,6 +30,7 @@ help:
 	@echo "make bench-plan-fidelity  24 seeded missions on 2 terrains: each route's predicted cost, measures and duration against the flown (JSON last line)"
 	@echo "make bench-security  default mission and 320 x 1200 swarm on Fast DDS, Cyclone DDS and Cyclone with DDS Security (JSON last line)"
 	@echo "make bench-replay BAG=bags/<bag>  the bag replayed at rate 400 and recorded again, 5 times: states and acks lost (JSON last line)"
+	@echo "make bench-consensus  100 seeded missions (2 terrains, 4-16 sub-swarms, 12-60 targets): consensus at link loss 0/10/30 % vs the central re-planner, 3 through the graph (JSON last line)"
 	@echo "make bench-liveness  10 long and 10 default missions per middleware, idle and under load: spurious losses (JSON last line)"
 	@echo "make keystore       a DDS Security keystore for the mission's graph in keystore/ [MISSION=... ARGS='--hosts 2 --planners 2']"
 	@echo "make bench-thesis-planner  the thesis' planner validation 6.1.1-6.1.3: plateau climb, front extremes and a TFO-like baseline on Nevada (JSON last line)"
@@ -91,6 +92,9 @@ bench-time-on-target: setup
 
 bench-fleet: setup
 	@$(RUN) python benchmarks/fleet
+
+bench-consensus: setup
+	@$(RUN) python benchmarks/consensus $(ARGS)
 
 bench-adaptive: setup
 	@$(RUN) python benchmarks/adaptive $(ARGS)

@@ -20,5 +20,6 @@ setup(
     entry_points={"console_scripts": [
         "solve = router.solve:main",
         "router = router.router_node:main",
+        "world = router.world_node:main",
     ]},
 )

@@ -1,4 +1,6 @@
-"""The router node in flight: the glue between the ROS graph and router.inflight.InFlight.
+"""In flight, the glue between the ROS graph and the decider of a checkpoint: the router
+node's router.inflight.InFlight (allocation central), or the world node's
+router.consensus_flight.Consensus (allocation consensus: the leads decide, planning on board).
 
 At every checkpoint tick the sim clock asks (/mission/checkpoint_request, with the UAVs still
 live); the router judges the interval with the mission monitor over the references every agent
@@ -17,15 +19,17 @@ import numpy as np
 from geometry_msgs.msg import Point
 
 from path_planner.problem import PlanningError
+from path_planner.ros_convert import surface_from_response
 from swarm_contracts import names
 from swarm_contracts.qos import EVENT_QOS
 from swarm_msgs.msg import Checkpoint, CheckpointRequest, MissionPlan, Route, UavLost, Waypoint
-from terrain_server.client import layers_of
+from terrain_server.client import fetch_terrain, layers_of
 from terrain_server.errors import TerrainInputError
 from uav_agent import model as m
 from uav_agent.batch import checkpoint_steps
 from uav_agent.revision import revise
 
+from .consensus_flight import Consensus
 from .goals import triplet_goal
 from .inflight import InFlight, KnownSurfaces, avoid_margin, mission_layout
 from .mission import MissionError
@@ -34,8 +38,12 @@ from .replan import TripletPaths
 
 
 class InFlightRouter:
-    def __init__(self, node, plan: MissionPlan):
+    """node: the router node (its pool buys the triplets) or the world node (`on_board`: the
+    planner core in process, as each lead plans its route: (weights, vehicle, settings))."""
+
+    def __init__(self, node, plan: MissionPlan, on_board=None):
         self.node = node
+        self.on_board = on_board
         self.plan = plan
         mission = node.full_mission
         # the router node's terrain (every threat's mask, pop-up threats too: the monitor's
@@ -61,9 +69,13 @@ class InFlightRouter:
         serving = {int(r.subswarm_id): list(r.target_ids) for r in plan.routes}
         self.cell_of = lambda x, y: _cell(grid, x, y)
         self.paths = {}                # revealed threats -> TripletPaths bought from the pool
-        self.inflight = InFlight(mission, monitor, serving, self._paths_for, grid.cell_size,
-                                 replanning=mission.adaptive.replan, progress=node.get_logger().info,
-                                 exposure_for=self.surfaces.exposure, avoid_margin_m=self.surfaces.margin_m)
+        common = dict(replanning=mission.adaptive.replan, progress=node.get_logger().info,
+                      exposure_for=self.surfaces.exposure, avoid_margin_m=self.surfaces.margin_m)
+        if mission.adaptive.allocation == "consensus":
+            self.inflight = Consensus(mission, monitor, serving, self._paths_for, grid.cell_size, mission.comms,
+                                      layers.elevation, grid, **common)
+        else:
+            self.inflight = InFlight(mission, monitor, serving, self._paths_for, grid.cell_size, **common)
         self.revision_pub = node.create_publisher(MissionPlan, names.REVISIONS, EVENT_QOS)
         self.verdict_pub = node.create_publisher(Checkpoint, names.CHECKPOINT, EVENT_QOS)
         self.requests = []
@@ -147,7 +159,11 @@ class InFlightRouter:
         told which pop-up threats have revealed themselves."""
         revealed = self.surfaces.revealed(known)
         if revealed not in self.paths:
-            self.paths[revealed] = TripletPaths(lambda jobs: self._solve(jobs, revealed), self.cell_of, self.node.seed)
+            if self.on_board is not None:       # the planner core in this process, as the batch engine's
+                self.paths[revealed] = TripletPaths.in_process(self.surfaces(known), *self.on_board, self.node.seed)
+            else:
+                self.paths[revealed] = TripletPaths(lambda jobs: self._solve(jobs, revealed), self.cell_of,
+                                                    self.node.seed)
         return self.paths[revealed].paths
 
     def _solve(self, jobs, revealed):
@@ -166,3 +182,14 @@ def _cell(grid, x, y):
         raise PlanningError(f"point ({x:.1f}, {y:.1f}) m is off the map")
     row, col = grid.cell_of(x, y)
     return int(row), int(col)
+
+
+def fetch_layers(node, service, timeout):
+    """(GetTerrain response with every threat's layers, the planner's Surface of it) from the
+    terrain server; a MissionError that says what is wrong."""
+    try:
+        response = fetch_terrain(node, service, timeout, include_layers=True)
+        return response, surface_from_response(response)
+    except (TerrainInputError, PlanningError) as exc:
+        raise MissionError(str(exc)) from None
+

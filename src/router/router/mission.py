@@ -9,6 +9,7 @@ import yaml
 from path_planner.problem import PlanningError, Weights
 from sim_clock.protocol import Simulation
 from terrain_server.geo import POSITION_KEYS, GeoError, MapFrame, position_of
+from uav_agent.channel import Comms
 from uav_agent.targets import TARGET_RADIUS_M
 
 from .mission_geojson import SOURCE_KEY, GeoJsonMissionError, mission_from_geojson
@@ -42,6 +43,7 @@ class Mission:
     simulation: Simulation = Simulation()         # the simulation: section (schedule, duration)
     formation: dict = field(default_factory=dict)  # simulation.formation: formation parameters it overrides
     has_adaptive_section: bool = False            # the file has an adaptive: section (even an empty one)
+    comms: Comms = Comms()                        # the comms: section: the leads' radio links
 
     def __post_init__(self):
         n = len(self.targets)
@@ -108,8 +110,10 @@ class Adaptive:
     attrition: bool = False          # threats shoot down the UAVs they see inside their kill radius
     sensor_range_m: float = 2000.0   # a hidden target is found when a sub-swarm passes this near
     seed: int = 1                    # the attrition draws
+    allocation: str = "central"      # who re-tasks in flight: one of ALLOCATIONS
 
 
+ALLOCATIONS = ("central", "consensus")   # the router with a perfect view; the leads over the comms: links
 EVENT_KINDS = {"lose_subswarm": "subswarm", "lose_uavs": "uavs"}
 
 
@@ -191,7 +195,7 @@ def check_mission(path) -> None:
 REQUIRED = ("name", "depot", "targets", "vehicles", "subswarm_uavs")
 TARGET_DEFAULTS = {"demand": 1, "value": 1.0, "hidden": False}     # a target's optional fields
 SECTIONS = (*REQUIRED, "target_radius_m", "weights", "router", "simulation", "time_on_target", "threats",
-            "adaptive", "events", "search_areas")
+            "adaptive", "events", "search_areas", "comms")
 
 
 @dataclass(frozen=True)
@@ -346,7 +350,7 @@ def mission_defaults() -> dict:
     from the sections' dataclasses, their one home."""
     out = {"target_radius_m": TARGET_RADIUS_M, **{f"targets[].{k}": v for k, v in TARGET_DEFAULTS.items()}}
     for section, cls in (("vehicles", Vehicles), ("router", RouterSettings), ("simulation", Simulation),
-                         ("adaptive", Adaptive), ("weights", Weights)):
+                         ("adaptive", Adaptive), ("weights", Weights), ("comms", Comms)):
         out.update({f"{section}.{f.name}": f.default for f in fields(cls) if f.default is not MISSING})
     return out
 
@@ -375,10 +379,13 @@ def load_mission(path, grid=None, unplaced=False) -> Mission:
     adaptive = _adaptive(r.doc.get("adaptive"), r.where)
     events = [_event(e, i, len(xy), uavs, simulation.duration_s, r.where) for i, e in enumerate(r.list_of("events"))]
     areas = _search_areas(r.doc.get("search_areas"), adaptive.sensor_range_m, r.position, r.where)
+    if adaptive.allocation == "consensus" and len(uavs) < 2:
+        r.fail(f"adaptive.allocation: consensus needs at least 2 sub-swarms to agree, subswarm_uavs has {len(uavs)}")
+    comms = _comms(r.doc.get("comms"), adaptive.seed, r.where)
     return Mission(name, depot, np.array(xy), np.array(demand, np.int64), vehicles.capacity, uavs,
                    _weights(r.doc.get("weights"), r.where), r.router(), r.target_radius(), tot_targets, tot_time,
                    np.array(values), np.array(hidden, dtype=bool), vehicles.endurance_s, threats, hidden_threats,
-                   adaptive, events, areas, simulation, formation, "adaptive" in r.doc)
+                   adaptive, events, areas, simulation, formation, "adaptive" in r.doc, comms)
 
 
 def mission_threats(mission: Mission, grid, terrain_threats) -> list:
@@ -481,7 +488,33 @@ def _adaptive(section, where):
     seed = section.get("seed", Adaptive.seed)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise MissionError(f"{where}: adaptive.seed: expected an integer >= 0, got {seed!r}")
-    return Adaptive(section.get("replan", True), section.get("attrition", False), sensor, seed)
+    allocation = section.get("allocation", Adaptive.allocation)
+    if allocation not in ALLOCATIONS:
+        raise MissionError(f"{where}: adaptive.allocation: expected one of {', '.join(ALLOCATIONS)}, got {allocation!r}")
+    return Adaptive(section.get("replan", True), section.get("attrition", False), sensor, seed, allocation)
+
+
+def _comms(section, seed, where) -> Comms:
+    """The comms: section (uav_agent.channel.Comms, its defaults and checks); its draws are
+    seeded by adaptive.seed unless it gives its own seed."""
+    if section is None:
+        return replace(Comms(), seed=seed)
+    if not isinstance(section, dict):
+        raise MissionError(f"{where}: comms: expected a mapping of {', '.join(Comms.__dataclass_fields__)}")
+    for k in section:
+        if k not in Comms.__dataclass_fields__:
+            raise MissionError(f"{where}: comms.{k}: unknown setting (known: {', '.join(Comms.__dataclass_fields__)})")
+    for k in ("relay", "line_of_sight", "ground_station"):
+        if k in section and not isinstance(section[k], bool):
+            raise MissionError(f"{where}: comms.{k}: expected true or false, got {section[k]!r}")
+    values = {k: v for k, v in section.items() if k not in ("relay", "line_of_sight", "ground_station", "seed")}
+    for k, v in values.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise MissionError(f"{where}: comms.{k}: expected a number, got {v!r}")
+    comms = replace(Comms(), seed=seed, **section)
+    for name, what in comms.problems():
+        raise MissionError(f"{where}: comms.{name}: {what}")
+    return comms
 
 
 def _event(entry, i, num_targets, subswarm_uavs, duration, where):

@@ -7,9 +7,12 @@ capacity and the endurance it has left, and flies home to the depot (or, for the
 reference, ends where it will be lost). The plan serves the most value, then the least
 cost, and is solved exactly: for each vehicle the best order of every subset of the open
 targets (Held-Karp), then the best split of the targets between the vehicles (a subset
-convolution, 3^n per vehicle). Exact up to MAX_EXACT open targets; beyond that the
-MAX_EXACT most valuable (the nearest to the fleet first among equals) are re-planned and the
-rest are named as dropped for the horizon.
+convolution, 3^n per vehicle). Exact up to MAX_EXACT open targets; beyond that a
+prize-collecting VRP (PyVRP's hybrid genetic search, seeded and stopped after a fixed number
+of iterations so that a run is reproducible: a target is an optional client whose prize is
+its value scaled above any route's metres, each vehicle a type of its own starting at its
+start, capacity and metres it has left; a vehicle that need not return ends at a depot
+every point reaches at no cost), so that no target is dropped for a horizon.
 
 Costs are an estimate the caller gives as a matrix over the nodes [depot, vehicle starts,
 targets] (for example straight-line metres); the planner then plans each chosen route's
@@ -22,13 +25,13 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
-MAX_EXACT = 13            # open targets solved exactly (3^13 subset pairs per vehicle)
+MAX_EXACT = 13            # open targets solved exactly (3^13 subset pairs per vehicle); beyond: PyVRP
+PYVRP_ITERATIONS = 4000   # the prize-collecting search's iterations (a fixed count: the same answer every run)
 INF = 1e300
 DROP_CAPACITY = "capacity"      # the fleet left has too little capacity for every open target
 DROP_ENDURANCE = "endurance"    # no sub-swarm can reach it and come home in the flight time it has left
 DROP_UNREACHABLE = "unreachable"  # no planner could plan a path to it
 DROP_RISK = "risk"              # its expected value under attrition is below what the detour risks for the targets after it
-DROP_HORIZON = "horizon"        # beyond the MAX_EXACT most valuable open targets
 DROP_NO_FLEET = "no sub-swarm left"
 
 
@@ -134,13 +137,11 @@ def assign(length, vehicles, demand, value) -> Assignment:
     first = 1 + len(vehicles)
     if length.shape != (first + n, first + n):
         raise ValueError(f"length matrix {length.shape} for {len(vehicles)} vehicles and {n} targets")
+    if n > MAX_EXACT and vehicles:
+        routes = prize_collecting(length, vehicles, demand, value)
+        return _assignment(routes, vehicles, demand, value, length, {})
     dropped = {}
     keep = np.arange(n)
-    if n > MAX_EXACT:
-        reach = np.array([min(length[s, first + t] for s in starts) for t in range(n)])
-        keep = np.array(sorted(range(n), key=lambda t: (-value[t], reach[t]))[:MAX_EXACT])
-        for t in sorted(set(range(n)) - set(keep.tolist())):
-            dropped[t] = DROP_HORIZON
     nodes = (first + keep).astype(np.int64)
     k = len(nodes)
     size = 1 << k
@@ -172,19 +173,81 @@ def assign(length, vehicles, demand, value) -> Assignment:
         if sub:
             routes[vehicles[index].subswarm] = [int(keep[j]) for j in _order(dp, last, length, nodes, sub)]
         mask ^= sub
+    return _assignment(routes, vehicles, demand, value, length, dropped)
+
+
+def _assignment(routes, vehicles, demand, value, length, dropped) -> Assignment:
+    """The Assignment of `routes` (sub-swarm -> target positions), each target not served
+    named with why: no fleet, too little capacity, else too little endurance."""
+    first = 1 + len(vehicles)
     served = {t for r in routes.values() for t in r}
     room = sum(v.capacity for v in vehicles)
-    for t in range(n):
+    for t in range(len(demand)):
         if t in served or t in dropped:
             continue
         if not vehicles:
             dropped[t] = DROP_NO_FLEET
-        elif room < int(demand[keep].sum()) or all(v.capacity < demand[t] for v in vehicles):
+        elif room < int(demand.sum()) or all(v.capacity < demand[t] for v in vehicles):
             dropped[t] = DROP_CAPACITY
         else:
             dropped[t] = DROP_ENDURANCE
-    return Assignment(routes, dropped, float(mask_value[best_mask]) if k else 0.0,
-                      float(total[best_mask]) if k else 0.0)
+    cost = 0.0
+    for i, v in enumerate(vehicles):
+        stops = [1 + i] + [first + t for t in routes.get(v.subswarm, [])] + ([0] if v.must_return else [])
+        if len(stops) > 2 or (len(stops) == 2 and not v.must_return):
+            cost += float(sum(length[a, b] for a, b in zip(stops, stops[1:])))
+    return Assignment(routes, dropped, float(sum(value[t] for t in served)), cost)
+
+
+def prize_collecting(length, vehicles, demand, value) -> dict:
+    """sub-swarm -> target positions in flying order: the prize-collecting VRP over the nodes
+    [depot, each vehicle's start, each open target] of `length` (metres) by PyVRP. Value
+    first: a target's prize is its value times more metres than any route can fly, so the
+    search serves the most value and, among equal values, flies the fewest metres. A unit of
+    value is worth a round trip over the longest edge (more than any target's detour can cost,
+    and no more: a larger scale drowns the search's penalties for overloaded routes)."""
+    from pyvrp import Model, PenaltyParams, Solution, SolveParams
+    from pyvrp.stop import MaxIterations
+    n, first = len(demand), 1 + len(vehicles)
+    finite = length[np.isfinite(length) & (length < INF / 2)]
+    scale = 2 * int(math.ceil(float(finite.max()) if len(finite) else 1.0)) + 1
+    model = Model()
+    points = [model.add_location(x=0, y=0) for _ in range(first + n + 1)]   # coordinates unused: the edges say
+    depot = model.add_depot(points[0])
+    starts = [model.add_depot(points[1 + i]) for i in range(len(vehicles))]
+    anywhere = model.add_depot(points[first + n])        # where a vehicle that need not return ends
+    for t in range(n):                                   # client t is open target t
+        model.add_client(points[first + t], delivery=[int(demand[t])], prize=int(round(float(value[t]) * scale)),
+                         required=False)
+    for i, v in enumerate(vehicles):
+        reach = int(v.endurance_m) if math.isfinite(v.endurance_m) else 2 ** 62
+        model.add_vehicle_type(num_available=1, capacity=[int(v.capacity)], start_depot=starts[i],
+                               end_depot=depot if v.must_return else anywhere, max_distance=reach, name=str(i))
+    index = list(range(first + n))
+    for a in index:
+        for b in index:
+            if a != b:
+                d = float(length[a, b])
+                model.add_edge(points[a], points[b], distance=int(round(d)) if d < INF / 2 else 2 ** 44)
+        model.add_edge(points[a], points[first + n], distance=0)        # any point reaches `anywhere` free
+        model.add_edge(points[first + n], points[a], distance=2 ** 44)
+    # the load and distance penalties must be able to outweigh the largest prize (PyVRP caps
+    # them at 1e5 by default, below a prize: the search would then overload routes for good);
+    # the empty solution starts the search, so that a feasible best always exists
+    largest = max((int(round(float(v) * scale)) for v in value), default=1)
+    params = SolveParams(penalty=PenaltyParams(max_penalty=float(10 * largest)))
+    result = model.solve(stop=MaxIterations(PYVRP_ITERATIONS), seed=1, display=False, collect_stats=False,
+                         params=params, initial_solution=Solution(model.data(), []))
+    if not result.best.is_feasible():
+        raise RuntimeError(f"the prize-collecting search found no feasible routes for {n} targets and "
+                           f"{len(vehicles)} sub-swarms (PyVRP: {result.summary()})")
+    routes = {}
+    for route in result.best.routes():
+        v = vehicles[int(route.vehicle_type())]
+        order = [a.idx for a in route if a.is_client()]
+        if order:
+            routes[v.subswarm] = [int(t) for t in order]
+    return routes
 
 
 def node_matrix(depot_xy, starts, targets_xy, turn_radius=0.0):

@@ -14,15 +14,12 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rclpy.node import Node
 
-from path_planner.problem import PlanningError
-from path_planner.ros_convert import surface_from_response
 from swarm_contracts import names, timeouts
 from swarm_contracts.parameters import declare, declare_overrides, setting, table
 from swarm_contracts.qos import LATCHED_QOS
 from swarm_contracts.status import READY, StatusWriter, node_or_exit, spin_until_shutdown
 from swarm_msgs.msg import MeasuresOfMerit, MissionPlan, ParetoPoint, Route, TripletFront, Waypoint
-from terrain_server.client import fetch_terrain, grid_of
-from terrain_server.errors import TerrainInputError
+from terrain_server.client import grid_of
 from uav_agent.formation import SwarmInputError, load_formation
 from uav_agent.ros_io import routes_from_plan
 from uav_agent.swarm import build_swarm
@@ -30,7 +27,7 @@ from uav_agent.swarm import build_swarm
 from .cvrplib import rounded_distances
 from .goals import triplet_goal
 from .gvr import Gvr, GvrSettings
-from .in_flight_node import InFlightRouter
+from .in_flight_node import InFlightRouter, fetch_layers
 from .joints import JointRule
 from .mission import MissionError, RouterSettings, check_mission, load_mission
 from .oracle_ga import evolve_with_triplets
@@ -77,13 +74,9 @@ class RouterNode(Node):
     def load(self):
         """The planning grid from the terrain server, then the mission placed on it (lat/lon
         positions converted, positions off the map refused)."""
-        try:
-            # the layers: a route's predicted figures are measured on them, the flight is judged on them
-            self.terrain = response = fetch_terrain(self, self.p["terrain_service"], self.p["terrain_timeout"],
-                                                    include_layers=True)
-            self.surface = surface_from_response(response)
-        except (TerrainInputError, PlanningError) as exc:
-            raise MissionError(str(exc)) from None
+        # the layers: a route's predicted figures are measured on them, the flight is judged on them
+        self.terrain, self.surface = fetch_layers(self, self.p["terrain_service"], self.p["terrain_timeout"])
+        response = self.terrain
         self.grid_msg = g = response.grid
         self.threats, self.clearance = list(response.threats), float(response.clearance)
         self.grid = grid_of(g)
@@ -99,6 +92,9 @@ class RouterNode(Node):
     def run(self):
         log = self.get_logger()
         self.load()
+        if self.p["in_flight"] and self.full_mission.adaptive.allocation == "consensus":
+            raise MissionError("in_flight: the mission's adaptive.allocation is consensus: the leads decide in "
+                               f"flight (the {names.WORLD} node), not the router")
         m = self.mission
         found = self.pool.wait_for_planners(self.p["min_planners"], self.p["planner_wait"])
         if found < self.p["min_planners"]:

@@ -7,35 +7,25 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from two_subswarms import DEPOT, GRID, TARGETS, flat_paths, two_subswarms
 
-from path_planner.problem import PlannerSettings, Surface, VehicleModel, Weights
 from router.inflight import InFlight, KnownSurfaces, avoid_margin, crosses, half_width, mission_layout
 from router.monitor import Monitor, World
-from router.replan import TripletPaths
 from terrain_server.dem import synthetic_fractal
-from terrain_server.grid import Grid
 from terrain_server.layers import POPUP_AVOID_WEIGHT, LayerParams, compute_layers
 from terrain_server.threats import Threat
 from uav_agent.batch import checkpoint_steps
 from uav_agent.formation import Formation
-from uav_agent.swarm import build_swarm
-
-GRID = Grid(160, 160, 100.0, -5000.0, -5000.0)
-DEPOT = (0.0, 0.0)
-TARGETS = np.array([[0.0, 3000.0], [3000.0, 3000.0], [-2500.0, 4000.0]])
-ROUTES = [np.array([DEPOT, (0.0, 3000.0), (0.0, 6000.0), DEPOT]), np.array([DEPOT, (3000.0, 3000.0), DEPOT])]
 
 
 @pytest.fixture(scope="module")
 def setup():
-    return build_swarm(Formation(NumInitUavs=10), ROUTES, sizes=[6, 4])
+    return two_subswarms()
 
 
 @pytest.fixture(scope="module")
 def paths():
-    flat = Surface(*(np.zeros((GRID.rows, GRID.cols)) for _ in range(4)), cell_size=GRID.cell_size,
-                   origin_x=GRID.origin_x, origin_y=GRID.origin_y)
-    return TripletPaths.in_process(flat, Weights(), VehicleModel(), PlannerSettings(population=12, generations=8), 3)
+    return flat_paths()
 
 
 NO_AREAS = np.zeros((0, 3))

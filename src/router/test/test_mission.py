@@ -58,6 +58,15 @@ def test_the_default_mission_loads():
      r"search_areas\[0\].size: unknown field"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: [{x: 1.0}]"), r"search_areas\[0\]"),
     (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nsearch_areas: {x: 1.0, y: 2.0}"), "search_areas: expected a list"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\ncomms: {range_m: -5}"), r"comms.range_m: expected metres > 0, got -5"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\ncomms: {loss: 1.0}"), r"comms.loss: expected a probability in \[0, 1\)"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\ncomms: {loss: lots}"), "comms.loss: expected a number, got 'lots'"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\ncomms: {relay: 1}"), "comms.relay: expected true or false"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\ncomms: {power_w: 5}"), "comms.power_w: unknown setting"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10]\nadaptive: {allocation: consensus}"),
+     "adaptive.allocation: consensus needs at least 2 sub-swarms to agree, subswarm_uavs has 1"),
+    (("subswarm_uavs: [10]", "subswarm_uavs: [10, 8]\nadaptive: {allocation: vote}"),
+     "adaptive.allocation: expected one of central, consensus, got 'vote'"),
 ])
 def test_bad_missions_name_the_field(tmp_path, change, message):
     path = tmp_path / "m.yaml"
@@ -116,6 +125,17 @@ def test_an_adaptive_mission_loads(tmp_path):
     assert [e.kind for e in m.events] == ["lose_subswarm", "lose_uavs"] and m.events[1].uavs == (1, 3)
     assert m.hidden_threats == ("popup",) and m.threats[0]["hidden"] is True
     assert m.search_areas.shape == (0, 3) and "search_areas" not in m.in_flight_features()
+
+
+def test_a_comms_section_loads_seeded_by_the_missions_seed_unless_it_gives_one(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text(GOOD.replace("[10]", "[10, 8]") + "adaptive: {allocation: consensus, seed: 7}\n"
+                    + "comms: {range_m: 12000, loss: 0.1, delay_s: 1.0, relay: false}\n")
+    m = load_mission(path)
+    assert m.adaptive.allocation == "consensus"
+    assert (m.comms.range_m, m.comms.loss, m.comms.delay_s, m.comms.relay, m.comms.seed) == (12000, 0.1, 1.0, False, 7)
+    assert m.comms.line_of_sight and m.comms.hop_rounds == 2
+    assert load_mission(DEFAULT).comms.seed == 1 and load_mission(DEFAULT).adaptive.allocation == "central"
 
 
 def test_search_areas_load_and_are_not_part_of_the_take_off_mission(tmp_path):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from router.retask import DROP_CAPACITY, DROP_ENDURANCE, DROP_HORIZON, MAX_EXACT, Vehicle, assign, node_matrix
+from router.retask import DROP_CAPACITY, DROP_ENDURANCE, MAX_EXACT, Vehicle, assign, node_matrix, prize_collecting
 
 
 def brute_force(length, vehicles, demand, value):
@@ -76,15 +76,47 @@ def test_dropped_for_endurance_when_capacity_would_do():
     assert got.dropped == {1: DROP_ENDURANCE}
 
 
-def test_beyond_the_exact_horizon_the_least_valuable_are_named():
-    n = MAX_EXACT + 2
+def test_beyond_the_exact_limit_every_target_is_planned_by_the_prize_collecting_search():
+    n = MAX_EXACT + 7
     targets = np.column_stack([np.arange(1, n + 1) * 500.0, np.zeros(n)])
     length = node_matrix((0.0, 0.0), [(0.0, 0.0, math.nan)], targets)
-    value = np.ones(n)
-    value[[0, 1]] = 0.5
-    got = assign(length, [Vehicle(0, n, math.inf)], np.ones(n, dtype=int), value)
-    assert got.dropped == {0: DROP_HORIZON, 1: DROP_HORIZON}
-    assert sorted(got.routes[0]) == list(range(2, n))
+    got = assign(length, [Vehicle(0, n, math.inf)], np.ones(n, dtype=int), np.ones(n))
+    assert got.dropped == {} and sorted(got.routes[0]) == list(range(n))
+    assert got.cost == pytest.approx(2 * n * 500.0)          # out along the line and home: the least there is
+
+
+def test_beyond_the_exact_limit_capacity_keeps_the_most_valuable_and_names_the_rest():
+    n = MAX_EXACT + 4
+    rng = np.random.default_rng(3)
+    targets = rng.uniform(-10000.0, 10000.0, size=(n, 2))
+    value = np.where(np.arange(n) < 8, 3.0, 1.0)
+    vehicles = [Vehicle(0, 5, math.inf), Vehicle(1, 5, math.inf)]
+    length = node_matrix((0.0, 0.0), [(0.0, 0.0, math.nan), (1000.0, 0.0, math.nan)], targets)
+    got = assign(length, vehicles, np.ones(n, dtype=int), value)
+    served = [t for r in got.routes.values() for t in r]
+    assert len(served) == len(set(served)) == 10 and set(range(8)) <= set(served)    # every 3 taken first
+    assert set(got.dropped.values()) == {DROP_CAPACITY} and len(got.dropped) == n - 10
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_prize_collecting_search_finds_the_exact_optimum_where_both_can_solve(seed):
+    rng = np.random.default_rng(seed)
+    n = 9
+    targets = rng.uniform(-15000.0, 15000.0, size=(n, 2))
+    value = rng.integers(1, 4, size=n).astype(float)
+    vehicles = [Vehicle(0, 3, 60000.0), Vehicle(1, 3, 60000.0, must_return=False)]
+    length = node_matrix((0.0, 0.0), [(2000.0, 0.0, math.nan), (-2000.0, 500.0, math.nan)], targets)
+    exact = assign(length, vehicles, np.ones(n, dtype=int), value)
+    routes = prize_collecting(length, vehicles, np.ones(n, dtype=int), value)
+    found = sum(value[t] for r in routes.values() for t in r)
+    assert found == exact.value
+    metres = 0.0
+    for i, v in enumerate(vehicles):
+        stops = [1 + i] + [3 + t for t in routes.get(v.subswarm, [])] + ([0] if v.must_return else [])
+        metres += sum(length[a, b] for a, b in zip(stops, stops[1:]))
+        assert len(routes.get(v.subswarm, [])) <= 3 and (len(stops) < 2 or
+                                                         sum(length[a, b] for a, b in zip(stops, stops[1:])) <= 60000.0)
+    assert metres <= 1.02 * exact.cost + 1.0
 
 
 def test_a_start_with_a_heading_prefers_what_lies_ahead():

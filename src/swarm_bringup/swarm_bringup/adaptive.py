@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from router.consensus_flight import Consensus
 from router.inflight import InFlight, KnownSurfaces, avoid_margin, in_kill_reach, mission_layout, turn_radius
 from router.mission import MissionError
 from router.monitor import Monitor, World, sees
@@ -32,7 +33,7 @@ from uav_agent import model as m
 from uav_agent.batch import Checkpoint, checkpoint_steps, run_batch
 from uav_agent.swarm import build_swarm
 
-POLICIES = ("adaptive", "frozen", "clairvoyant")
+POLICIES = ("adaptive", "frozen", "clairvoyant", "consensus")
 
 
 @dataclass
@@ -42,6 +43,7 @@ class Inputs:
     hidden_threats: np.ndarray  # (threats,) bool
     formation: object          # uav_agent Formation (NumInitUavs = the mission's UAVs)
     planner: tuple             # (PlannerSettings, VehicleModel, Weights)
+    take_off: tuple = None     # the take-off plan, once made (the same for every policy: seeded)
 
 
 @dataclass
@@ -61,6 +63,9 @@ class Flight:
     wall_s: float = 0.0
     events: list = field(default_factory=list)
     decisions: tuple = None    # with record_decisions: (take-off SwarmSetup, {tick: Checkpoint}, duration_s)
+    consensus: dict = None     # consensus: its auctions and the information check (Consensus.summary())
+    history: list = field(default_factory=list)   # (tick, {sub-swarm: targets}) of every allocation in force
+    reserves: int = 0          # sub-swarms of the mission the take-off plan left at the depot
 
 
 def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file="config/formation.yaml",
@@ -92,10 +97,13 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file, formation))
 
 
-def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False, risk=True) -> Flight:
+def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False, risk=True,
+        comms=None, full_broadcast=False) -> Flight:
     """Fly the mission with one of POLICIES. record_decisions keeps every checkpoint's
     decision, so that the same flight can be replayed (on agents over the bus, or the graph).
-    risk=False: the clairvoyant plans without trimming its routes for the attrition's risk."""
+    risk=False: the clairvoyant plans without trimming its routes for the attrition's risk.
+    comms (uav_agent.channel.Comms): the consensus's links instead of the mission's;
+    full_broadcast: its leads send every round (the plain CBBA it is measured against)."""
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {POLICIES}, not {policy!r}")
     t0 = time.perf_counter()
@@ -120,8 +128,10 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
 
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
-    serving, routes, sizes, fly_over = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)),
-                                                      grid, settings, vehicle, f)
+    if inputs.take_off is None:
+        inputs.take_off = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)), grid, settings,
+                                         vehicle, f)
+    serving, routes, sizes, fly_over = inputs.take_off
     flown_ids = list(range(len(routes)))
     dt = f.simTimeInterval
     period = checkpoint_steps(f)
@@ -148,9 +158,13 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
         monitor.known_targets = set(range(len(xy)))
         monitor.known_threats = set(range(len(layers.threats)))
     say = (lambda text: progress(f"{policy}: {text}")) if progress else None
-    inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
-                        replanning=policy != "frozen" and mission.adaptive.replan, progress=say,
-                        exposure_for=surface_of.exposure, avoid_margin_m=surface_of.margin_m)
+    common = dict(replanning=policy != "frozen" and mission.adaptive.replan, progress=say,
+                  exposure_for=surface_of.exposure, avoid_margin_m=surface_of.margin_m)
+    if policy == "consensus":
+        inflight = Consensus(mission, monitor, serving, lambda known: paths_of(known).paths, cell,
+                             comms or mission.comms, layers.elevation, grid, full_broadcast=full_broadcast, **common)
+    else:
+        inflight = InFlight(mission, monitor, serving, lambda known: paths_of(known).paths, cell, **common)
 
     def checkpoint(tick, states, flying, now_setup):
         decision = inflight.decide(tick, flying, now_setup)
@@ -167,7 +181,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     history, revisions, dropped, lost_by = inflight.history, inflight.revisions, inflight.dropped, inflight.lost_by
     targets = _served(history, ticks, position, alive, result.setup.layout.subswarm, xy, mission.target_radius_m)
     for t in range(len(xy)):
-        entry = targets.setdefault(t, dict(served=False, subswarm=-1, reason=""))
+        entry = targets.setdefault(t, dict(served=False, subswarm=-1, reason="", servers=[]))
         if not entry["served"]:
             entry["reason"] = dropped.get(t) or ("never found" if t not in monitor.known_targets else
                                                  "not reached" if any(t in sv.get(s, []) for _, sv in history
@@ -181,7 +195,28 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
     return Flight(policy, value, float(mission.value.sum()), targets, revisions, lost_by,
                   int(np.sum(statuses == m.STATUS_FINISHED)), setup.num_uavs, avoid, unavoidable, escaping,
                   sum(p.solved for p in paths.values()), time.perf_counter() - t0,
-                  [h.__dict__ for h in monitor.log], (setup, decisions, duration) if record_decisions else None)
+                  [h.__dict__ for h in monitor.log], (setup, decisions, duration) if record_decisions else None,
+                  inflight.summary() if policy == "consensus" else None, history,
+                  len(mission.subswarm_uavs) - len(setup.route_len))
+
+
+def conflicts_in_force(flight):
+    """(tick, target) pairs two live sub-swarms were to serve under an allocation in force
+    (the target still open then), counted on the flight's record: its allocations in force,
+    the reach log, the sub-swarms gone at each."""
+    reached = {e["target"]: e["tick"] for e in flight.events if e["kind"] == "reached"}
+    gone_at = (flight.consensus or {}).get("gone_at", {})
+    out = []
+    for tick, serving in flight.history:
+        owners = {}
+        for s, targets in serving.items():
+            if s in gone_at.get(tick, ()):
+                continue
+            for t in targets:
+                if reached.get(t, math.inf) > tick:
+                    owners.setdefault(t, set()).add(s)
+        out += [(tick, t) for t, who in sorted(owners.items()) if len(who) > 1]
+    return out
 
 
 def _flown_events(mission, flown_ids, setup):
@@ -239,7 +274,9 @@ def _clairvoyant_plan(mission, f, paths, cell, subswarms, layout_setup, survival
 
 
 def _served(history, ticks, position, alive, subswarm, xy, radius):
-    """target -> dict(served, subswarm, tick) on the flown track, by the plans in force."""
+    """target -> dict(served, subswarm, tick, servers) on the flown track, by the plans in
+    force: served by the first sub-swarm that passed it while a plan in force had it serve
+    it; servers: every sub-swarm that did (two: a target served twice)."""
     out = {}
     bounds = [t for t, _ in history] + [int(ticks[-1]) + 1]
     for (start, serving), end in zip(history, bounds[1:]):
@@ -247,12 +284,16 @@ def _served(history, ticks, position, alive, subswarm, xy, radius):
         for s, targets in serving.items():
             members = subswarm == s
             for t in targets:
-                if out.get(t, {}).get("served"):
-                    continue
                 d = np.hypot(position[rows][:, members, 0] - xy[t, 0], position[rows][:, members, 1] - xy[t, 1])
                 hit = np.where(alive[rows][:, members], d, np.inf).min(axis=1) <= radius
-                if hit.any():
-                    out[t] = dict(served=True, subswarm=int(s), tick=int(ticks[rows][np.argmax(hit)]), reason="")
+                if not hit.any():
+                    continue
+                tick = int(ticks[rows][np.argmax(hit)])
+                entry = out.setdefault(t, dict(served=True, subswarm=int(s), tick=tick, reason="", servers=[]))
+                if tick < entry["tick"]:
+                    entry.update(subswarm=int(s), tick=tick)
+                if int(s) not in entry["servers"]:
+                    entry["servers"].append(int(s))
     return out
 
 
@@ -329,3 +370,22 @@ def graph_deviation(recording, batch):
         compared += int(ok.sum())
         missing += int((~ok).sum())
     return worst, compared, missing
+
+
+def graph_against_batch(bag_path, dem=None, terrain_file="config/terrain.yaml"):
+    """A graph run's bag replayed by the batch engine with the bag's revisions and losses on
+    the terrain the agents had (terrain_file's, or the DEM `dem`): (Recording, the batch's
+    result, the largest graph-batch deviation (m), states compared, states missing)."""
+    from terrain_server.scenario import build_terrain
+    from terrain_server.summary import settings_from_yaml
+
+    from .report import Recording
+    recording = Recording(bag_path)
+    settings, _ = settings_from_yaml(terrain_file)
+    if dem:
+        settings.source = dem
+    ground = build_terrain(settings)
+    # the agents' elevation: the terrain server's (float32 on the wire)
+    batch = replay(recording, (ground.elevation.astype(np.float32).astype(np.float64), ground.grid), optimistic=True)
+    return (recording, batch, *graph_deviation(recording, batch))
+

@@ -32,6 +32,8 @@ class Graph:
         self.what = what
         self.procs = []
         self.killed = set()             # processes killed on purpose (chaos)
+        self.expendable = set()         # processes nothing needs any more: their end is told, not a failure
+        self.told_gone = set()
         self.node = None
         self.spin = None                # spin(timeout_sec); None: rclpy.spin_once of self.node
         self.spin_s = 0.1
@@ -55,6 +57,11 @@ class Graph:
         """Raise with the log of any process that died (except those allowed to finish with 0)."""
         for p in self.procs:
             code = p.proc.poll()
+            if code is not None and p in self.expendable:
+                if p not in self.told_gone:
+                    self.told_gone.add(p)
+                    self.say(f"{p.name} (pid {p.pid}) exited with status {code}; nothing needs it any more")
+                continue
             if code is not None and p not in self.killed and (p not in allowed_exits or code != 0):
                 raise self.error(f"{p.name} (pid {p.pid}) exited with status {p.proc.returncode}; {log_tail(p)}")
         if time.monotonic() > self.deadline:

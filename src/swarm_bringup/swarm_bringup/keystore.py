@@ -263,7 +263,7 @@ def mission_shape(mission_file, hosts, planners) -> GraphShape:
         mission = load_mission(mission_file, unplaced=True)
     except MissionError as exc:
         raise KeystoreError(str(exc)) from None
-    return GraphShape(sum(mission.subswarm_uavs), hosts, planners)
+    return GraphShape(sum(mission.subswarm_uavs), hosts, planners, mission.adaptive.allocation == "consensus")
 
 
 def main(argv=None):

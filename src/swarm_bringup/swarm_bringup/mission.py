@@ -36,7 +36,7 @@ from swarm_processes import (
     release_domain,
 )
 
-from .chaos import FAULTS, ChaosError, chaos_plan
+from .chaos import DEFAULT_FAULTS, FAULTS, ChaosError, chaos_plan
 from .graph import Graph, agent_host_args, clock_args, plan_host_slices, record_history_depth
 from .outcome import result_line, succeeded
 
@@ -79,7 +79,8 @@ def parse_args(argv):
     parser.add_argument("--domain-id", type=int, metavar="ID",
                         help="the ROS_DOMAIN_ID of the graph (default: one no other graph here holds)")
     parser.add_argument("--chaos", type=int, metavar="SEED", help="inject faults into the mission, chosen by SEED")
-    parser.add_argument("--chaos-faults", default=",".join(FAULTS), help=f"which (default: {','.join(FAULTS)})")
+    parser.add_argument("--chaos-faults", default=",".join(DEFAULT_FAULTS),
+                        help=f"which of {','.join(FAULTS)} (default: {','.join(DEFAULT_FAULTS)})")
     return parser.parse_args(argv)
 
 
@@ -181,8 +182,8 @@ def run_mission(args):
     chaos = None
     if args.chaos is not None:
         try:
-            chaos = chaos_plan(args.chaos, args.planners, args.hosts,
-                               [f for f in args.chaos_faults.split(",") if f])
+            chaos = chaos_plan(args.chaos, args.planners, args.hosts, [f for f in args.chaos_faults.split(",") if f],
+                               consensus=mission.adaptive.allocation == "consensus")
         except ChaosError as exc:
             raise MissionFailed(str(exc)) from None
     num_uavs = sum(mission.subswarm_uavs)
@@ -288,6 +289,9 @@ class MissionRun:
         # targets of opportunity or scripted events, an `adaptive:` section, or faults injected
         self.in_flight = (bool(setup.mission.in_flight_features()) or setup.mission.has_adaptive_section
                           or setup.chaos is not None)
+        # who judges the checkpoints: the router (central), or the world node with the leads'
+        # consensus, the router then needed only until take-off
+        self.consensus = setup.mission.adaptive.allocation == "consensus"
 
     def abort(self, reason):
         """Tell the graph (the recorder: the result it writes says so) that the mission stops
@@ -338,7 +342,7 @@ class MissionRun:
         router_args = ["--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
                        "-p", f"min_planners:={args.planners}", "-p", f"planner_wait:={TERRAIN_WAIT_S + POOL_WAIT_S}",
                        "-p", f"terrain_timeout:={TERRAIN_WAIT_S}", "-p", f"formation_file:={self.formation_file}"]
-        if self.in_flight:
+        if self.in_flight and not self.consensus:
             router_args += ["-p", "in_flight:=true"]
         if s.chaos is not None:       # a cold cache: the pool must plan, so that a planner dies mid-plan
             router_args += ["-p", f"triplet_cache_dir:={os.path.abspath(os.path.join(graph.log_dir, 'triplets'))}"]
@@ -396,6 +400,8 @@ class MissionRun:
         for k, first, count in plan_host_slices(sum(s.mission.subswarm_uavs), num_uavs, s.args.hosts):
             hosts.append(graph.start("uav_agent", "agent_host", agent_host_args(common, k, first, count, history),
                                      name=names.agent_host_name(k)))
+        if self.in_flight and self.consensus:
+            self.start_world(plan)
         # The clock starts only once the recorder takes every UAV's states: a run of a few
         # seconds would otherwise be over, and its early states beyond the writers' history,
         # before the recorder's discovery had subscribed (the agents' ready acks are latched).
@@ -403,21 +409,27 @@ class MissionRun:
                          120.0, allowed_exits=())
         ticks = []
         host_fault = chaos is not None and chaos.host is not None
-        if host_fault:
+        router_fault = chaos is not None and chaos.router_at_tick is not None
+        if host_fault or router_fault:
             from swarm_contracts.qos import TICK_QOS
             from swarm_msgs.msg import Tick
             graph.node.create_subscription(Tick, names.TICK, lambda m: ticks.append(m.tick), TICK_QOS)
         # every tick reader matched before the first tick: each agent host, the recorder (a short
         # run could otherwise end before the recorder heard of the clock), this launcher's own
-        readers = len(hosts) + 1 + (1 if host_fault else 0)
+        readers = len(hosts) + 1 + (1 if host_fault or router_fault else 0)
         clock = graph.start(names.SIM_CLOCK, names.SIM_CLOCK, clock_args(common, num_uavs, s.duration, s.schedule, [
             "-p", f"min_tick_readers:={readers}", "-p", f"checkpoints:={'true' if self.in_flight else 'false'}"]))
         self.finished = [clock] + hosts + [self.recorder]
 
         def flown():
-            if ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick and chaos.host < len(hosts):
+            if host_fault and ticks and not chaos.done("host") and ticks[-1] >= chaos.host_at_tick \
+                    and chaos.host < len(hosts):
                 graph.kill(hosts[chaos.host], f"at tick {ticks[-1]}")
                 chaos.injected.append(dict(fault="host", host=hosts[chaos.host].name, tick=ticks[-1]))
+            if router_fault and ticks and not chaos.done("router") and ticks[-1] >= chaos.router_at_tick:
+                router = next(p for p in graph.procs if p.name == names.ROUTER)
+                graph.kill(router, f"at tick {ticks[-1]}, after take-off")
+                chaos.injected.append(dict(fault="router", tick=ticks[-1]))
             return not clock.alive()
         graph.spin_until(flown, "simulation", s.args.timeout, allowed_exits=self.finished)
         if clock.proc.returncode != 0:
@@ -427,6 +439,19 @@ class MissionRun:
                          "sim_clock (its run summary)", STATUS_WAIT_S, allowed_exits=self.finished, proc=clock)
         self.stages["clock"] = self.board.get(names.SIM_CLOCK, SIMULATION_ENDED)
         print(f"mission: simulation ended after {self.stages['simulation_s']} s", flush=True)
+
+    def start_world(self, plan):
+        """The world node (the world's truth in flight and the leads' consensus), once the
+        plan is out: it judges the clock's checkpoints; the router may go from now on."""
+        graph, args = self.graph, self.setup.args
+        world = graph.start(names.ROUTER, names.WORLD, [
+            "--ros-args", "-p", f"mission_file:={os.path.abspath(args.mission_file)}",
+            "-p", f"formation_file:={self.formation_file}", "-p", f"planner_file:={os.path.abspath(args.planner_config)}",
+            "-p", f"terrain_timeout:={TERRAIN_WAIT_S}"])
+        graph.spin_until(lambda: self.board.get(names.WORLD, READY) is not None, "world (ready)", TERRAIN_WAIT_S,
+                         proc=world)
+        graph.expendable.add(next(p for p in graph.procs if p.name == names.ROUTER))
+        self._waited("world_s", f"world node ready ({len(plan.routes)} sub-swarms decide by consensus)")
 
     def close_bag(self) -> str:
         """Wait for the recorder to close its bag; its path."""

@@ -61,10 +61,12 @@ class Grants:
 @dataclass(frozen=True)
 class GraphShape:
     """The processes of one mission graph: UAVs split over agent hosts (graph.host_slices)
-    and a planner pool."""
+    and a planner pool; consensus: the world node decides in flight (adaptive.allocation
+    consensus), not the router."""
     num_uavs: int
     hosts: int
     planners: int
+    consensus: bool = False
 
 
 def host_uavs(shape: GraphShape):
@@ -100,8 +102,15 @@ def graph_grants(shape: GraphShape) -> dict:
 
     g = enclave(names.ROUTER)
     g.calls(names.GET_TERRAIN, names.QUERY_VISIBILITY)
-    g.subscribes(names.ANNOUNCE, names.CHECKPOINT_REQUEST, names.LOST)
-    g.publishes(names.PLAN, names.REVISIONS, names.CHECKPOINT)
+    g.subscribes(names.ANNOUNCE)
+    g.publishes(names.PLAN)
+    # whoever decides in flight judges the clock's checkpoints and publishes the revisions
+    g = enclave(names.WORLD) if shape.consensus else g
+    if shape.consensus:
+        g.calls(names.GET_TERRAIN)
+        g.subscribes(names.PLAN)
+    g.subscribes(names.CHECKPOINT_REQUEST, names.LOST)
+    g.publishes(names.REVISIONS, names.CHECKPOINT)
     for name in planner_names(shape):
         g.calls_action(names.planner_action(name, names.PLAN_TRIPLETS))
 

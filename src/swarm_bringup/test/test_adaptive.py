@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from router.mission import MissionError
-from swarm_bringup.adaptive import fly, killzone_steps, load_inputs
+from swarm_bringup.adaptive import conflicts_in_force, fly, killzone_steps, load_inputs
 from terrain_server.grid import Grid
 from terrain_server.layers import LayerParams, Layers
 from terrain_server.threats import Threat
@@ -35,7 +35,7 @@ def flights(tmp_path_factory):
     os.chdir(ROOT)
     path, formation = mission_file(tmp_path_factory.mktemp("adaptive"))
     inputs = load_inputs(path, formation_overrides=formation)
-    return {p: fly(inputs, p) for p in ("adaptive", "frozen")}
+    return {p: fly(inputs, p) for p in ("adaptive", "frozen", "consensus")}
 
 
 def test_the_survivors_take_over_what_their_capacity_allows(flights):
@@ -52,6 +52,20 @@ def test_the_survivors_take_over_what_their_capacity_allows(flights):
     for t, e in adaptive.targets.items():
         if not e["served"]:
             assert e["reason"] == "capacity", (t, e)
+
+
+def test_the_leads_take_over_the_lost_subswarms_targets_by_consensus_from_what_they_know(flights):
+    consensus, frozen = flights["consensus"], flights["frozen"]
+    assert consensus.lost == {"scripted": 20}
+    assert consensus.value_served > frozen.value_served           # the lost sub-swarm's targets taken over
+    first = consensus.revisions[0]
+    assert first["cause"] == "subswarm_gone" and first["tick"] > 480   # told by its silence, not by the world
+    record = consensus.consensus
+    assert record["information_violations"] == 0 and record["auction_conflicts"] == 0 and all(record["settled"])
+    assert conflicts_in_force(consensus) == []
+    def by_survivors(flight):
+        return sum(1 for e in flight.targets.values() if e["served"] and e["subswarm"] in (0, 2))
+    assert by_survivors(consensus) > by_survivors(frozen)
 
 
 @pytest.mark.parametrize("changes, message", [

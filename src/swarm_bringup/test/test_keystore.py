@@ -6,6 +6,7 @@ import os
 import shutil
 import stat
 import xml.etree.ElementTree as ET
+from dataclasses import replace
 
 import pytest
 
@@ -44,6 +45,10 @@ def test_each_topic_has_the_one_publisher_the_graph_says():
             if expected:
                 assert publishers_of(grants, "rt" + names.state_topic(uav)) == expected, uav
     assert not any("*" in p for g in grants.values() for p in g.publish if p.startswith("rt/"))   # no wildcard writer
+    consensus = graph_grants(replace(SHAPE, consensus=True))       # the leads decide in flight: the world node
+    assert publishers_of(consensus, "rt" + names.REVISIONS) == publishers_of(consensus, "rt" + names.CHECKPOINT) \
+        == ["world"] and publishers_of(consensus, "rt" + names.PLAN) == ["router"]
+    assert publishers_of(grants, "rt" + names.CHECKPOINT) == ["router"] and "world" not in grants
 
 
 def test_planners_serve_only_their_own_actions_and_the_recorder_only_reads():

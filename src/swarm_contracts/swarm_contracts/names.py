@@ -9,6 +9,7 @@ changed here changes both; a name spelled anywhere else is one no permission fil
 TERRAIN_SERVER = "terrain_server"
 ROUTER = "router"
 SIM_CLOCK = "sim_clock"
+WORLD = "world"                          # the simulator's truth in flight and the leads' consensus
 RECORDER = "recorder"
 LAUNCHER = "mission_launcher"
 AGENT_HOST = "agent_host"                # one agent host process; agent_host_name(k) in a mission
