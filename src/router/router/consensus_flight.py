@@ -53,31 +53,32 @@ PERCEIVED = ("reached", "target_found", "area_searched", "threat_revealed")
 class Knowledge:
     """What one lead knows, and where it learned each piece (for the information check)."""
     subswarm: int
-    # target id -> provenance: "takeoff", ("perceived", tick) or ("told", peer, round)
+    # target id -> provenance: "takeoff", ("perceived", tick) or ("told", peer, channel key, round)
     known: dict = field(default_factory=dict)
     reached: dict = field(default_factory=dict)    # target id -> sub-swarm that reached it
     threats: dict = field(default_factory=dict)    # threat index -> provenance
     searched: set = field(default_factory=set)     # search areas searched
     heard: dict = field(default_factory=dict)      # peer -> tick it was last heard of
     routes: dict = field(default_factory=dict)     # peer -> its route (target ids) as last told
-    told: list = field(default_factory=list)       # (tick, round, peer) of every message it took in
+    told: list = field(default_factory=list)       # (channel key, round, peer) of every message it took in
 
     def digest(self) -> dict:
         return dict(known=sorted(self.known), reached=dict(self.reached), threats=sorted(self.threats),
                     searched=sorted(self.searched), routes={k: list(v) for k, v in self.routes.items()})
 
-    def merge(self, peer, digest, tick, round_):
-        """Take in what `peer` told (returns whether anything new came)."""
-        self.told.append((tick, round_, peer))
-        self.heard[peer] = tick
+    def merge(self, peer, digest, key, round_):
+        """Take in what `peer` told in the exchange `key` ((stream, tick): the channel's key of
+        a beacon or an auction), arriving in round `round_` (returns whether anything new came)."""
+        self.told.append((key, round_, peer))
+        self.heard[peer] = key[1]
         new = False
         for t in digest["known"]:
             if t not in self.known:
-                self.known[t] = ("told", peer, round_)
+                self.known[t] = ("told", peer, key, round_)
                 new = True
         for k in digest["threats"]:
             if k not in self.threats:
-                self.threats[k] = ("told", peer, round_)
+                self.threats[k] = ("told", peer, key, round_)
                 new = True
         for t, s in digest["reached"].items():
             self.reached.setdefault(int(t), int(s))
@@ -111,7 +112,7 @@ class Gossip:
         return self.c.knowledge[agent].digest()
 
     def merge(self, receiver, sender, round_, payload):
-        self.c.knowledge[receiver].merge(sender, payload, self.tick, round_)
+        self.c.knowledge[receiver].merge(sender, payload, (AUCTION_DRAWS, self.tick), round_)
         return self.c.eligible(receiver)
 
 
@@ -214,9 +215,9 @@ class Consensus:
         for s in sorted(live):
             digest = self.knowledge[s].digest()
             digest["routes"][s] = list(self.nodes.get(s, []))
-            for receiver in self.channel.deliver(0, s, positions, key=(BEACON_DRAWS, tick)):
+            for receiver, at in self.channel.deliver(0, s, positions, key=(BEACON_DRAWS, tick)).items():
                 if receiver in live:
-                    self.knowledge[receiver].merge(s, digest, tick, 0)
+                    self.knowledge[receiver].merge(s, digest, (BEACON_DRAWS, tick), at)
         period = self.monitor.period
         for s in sorted(live):
             k = self.knowledge[s]
@@ -420,22 +421,23 @@ class Consensus:
 
     # --- the check ------------------------------------------------------------------------------
     def information_violations(self) -> list:
-        """Every lead decision's targets that its lead did not know by a valid way: known at
-        take-off, perceived by its own sub-swarm (an event of the world's log for it, at or
-        before the decision), or told in a message the channel delivered to it."""
-        perceived = {(h.subswarm, h.target) for h in self.monitor.log if h.kind == "target_found"}
+        """Every lead decision's targets and threats that its lead did not know by a valid
+        way: known at take-off, perceived by its own sub-swarm (an event of the world's log
+        for it, at or before the decision), or told in a message it took in that the channel
+        delivered to it (its delivery log: exchange, sender, receiver, round)."""
+        found = {(h.subswarm, h.target, h.tick) for h in self.monitor.log if h.kind == "target_found"}
+        revealed = {(h.subswarm, h.threat, h.tick) for h in self.monitor.log if h.kind == "threat_revealed"}
+        delivered = self.channel.deliveries
         out = []
         for d in self.decisions:
-            heard = {(peer, r) for _, r, peer in d["told"]}
+            s, tick = d["subswarm"], d["tick"]
+            took_in = {(key, r, peer) for key, r, peer in d["told"] if (key, peer, s, r) in delivered}
             for t in d["route"]:
-                if t >= self.n_targets:
-                    continue                       # a search area: known to every lead from the mission
-                source = d["known"].get(t)
-                ok = (source == "takeoff" or (isinstance(source, tuple) and source[0] == "perceived"
-                                              and (d["subswarm"], t) in perceived)
-                      or (isinstance(source, tuple) and source[0] == "told" and (source[1], source[2]) in heard))
-                if not ok:
-                    out.append(dict(tick=d["tick"], subswarm=d["subswarm"], target=t, source=source))
+                if t < self.n_targets and not _valid(d["known"].get(t), (s, t), tick, found, took_in):   # areas: in the mission
+                    out.append(dict(tick=tick, subswarm=s, target=t, source=d["known"].get(t)))
+            for k, source in d["threats"].items():
+                if not _valid(source, (s, k), tick, revealed, took_in):
+                    out.append(dict(tick=tick, subswarm=s, threat=k, source=source))
         return out
 
     def summary(self) -> dict:
@@ -448,3 +450,17 @@ class Consensus:
                     gone_at={t: sorted(g) for t, g in self.gone_at.items()},
                     diameters=[r["diameter"] for r in a],
                     decisions=len(self.decisions), hops=self.channel.hops, hops_lost=self.channel.lost)
+
+
+def _valid(source, what, tick, perceived, took_in) -> bool:
+    """Whether a lead knew `what` ((sub-swarm, target or threat)) by a valid way at `tick`:
+    at take-off; perceived (in the world's log `perceived`: (sub-swarm, item, tick)) no later;
+    or told in a message it took in that the channel delivered (`took_in`)."""
+    if source == "takeoff":
+        return True
+    if isinstance(source, tuple) and source[0] == "perceived":
+        return source[1] <= tick and (*what, source[1]) in perceived
+    if isinstance(source, tuple) and source[0] == "told":
+        return (source[2], source[3], source[1]) in took_in
+    return False
+

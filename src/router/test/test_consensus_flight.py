@@ -79,7 +79,7 @@ def test_an_event_is_known_to_its_perceiver_and_to_the_others_only_when_told(set
     assert 2 not in heard.eligible(1) and 2 in heard.eligible(0)
     period = checkpoint_steps(setup.formation)
     heard._beacons({0, 1}, heard.positions(setup, {0, 1}, period), period, setup)
-    assert heard.knowledge[1].known[2] == ("told", 0, 0)
+    assert heard.knowledge[1].known[2] == ("told", 0, (1, period), 1)     # the beacon's exchange, a hop
     cut_off = decider(setup, paths, Comms(range_m=1.0, line_of_sight=False, ground_station=False))
     cut_off._perceive([found], {0, 1}, 10)
     cut_off._beacons({0, 1}, cut_off.positions(setup, {0, 1}, period), period, setup)
@@ -88,12 +88,16 @@ def test_an_event_is_known_to_its_perceiver_and_to_the_others_only_when_told(set
 
 def test_the_information_check_catches_a_decision_on_what_its_lead_never_received(setup, paths):
     c = decider(setup, paths)
-    c.decisions.append(dict(tick=60, subswarm=1, route=[1, 2], known={1: "takeoff", 2: ("told", 0, 3)}, threats={},
-                            told=[]))
-    c.decisions.append(dict(tick=60, subswarm=0, route=[2], known={2: ("perceived", 60)}, threats={}, told=[]))
-    assert [(v["subswarm"], v["target"]) for v in c.information_violations()] == [(1, 2), (0, 2)]
-    c.decisions[0]["told"] = [(60, 3, 0)]                      # the message did come
-    c.monitor.log.append(Happened(60, "target_found", 0, target=2))
+    auction = (2, 60)                                          # the channel's key of the auction at tick 60
+    c.decisions.append(dict(tick=60, subswarm=1, route=[1, 2], known={1: "takeoff", 2: ("told", 0, auction, 3)},
+                            threats={}, told=[(auction, 3, 0)]))
+    c.decisions.append(dict(tick=60, subswarm=0, route=[2], known={2: ("perceived", 60)},
+                            threats={7: ("perceived", 60)}, told=[]))
+    # a message the channel never delivered; a find and a threat the world never showed it
+    assert [(v["subswarm"], v.get("target", v.get("threat"))) for v in c.information_violations()] == \
+        [(1, 2), (0, 2), (0, 7)]
+    c.channel.deliveries.add((auction, 0, 1, 3))               # the channel did deliver it
+    c.monitor.log += [Happened(60, "target_found", 0, target=2), Happened(60, "threat_revealed", 0, threat=7)]
     assert c.information_violations() == []
 
 

@@ -81,6 +81,7 @@ class Channel:
         self.sent = 0                  # messages handed to it
         self.hops = 0                  # link transmissions, lost ones included
         self.lost = 0
+        self.deliveries = set()        # (key, sender, receiver, round) of every delivery made
 
     def links(self, positions: dict) -> dict:
         """node -> the nodes it has a link to (in range, and in sight where that counts)."""
@@ -145,6 +146,7 @@ class Channel:
                     nxt.append(b)
             frontier = nxt if self.comms.relay else []
         del arrival[sender]
+        self.deliveries |= {(tuple(key), sender, receiver, at) for receiver, at in arrival.items()}
         return arrival
 
 
