@@ -38,14 +38,14 @@ from uav_agent.revision import reference_pose
 
 from .cbba import Bidder, Lead, Tasks
 from .consensus import run_auction, settle_bound
-from .inflight import SEARCH_PRIZE, Decision, crosses, route_ahead, turn_radius
+from .decider import Decider, Decision
+from .inflight import crosses, route_ahead, turn_radius
 from .replan import ROUTE_STRETCH, Fleet, Replanned, replan, revision_of
 from .retask import DROP_UNREACHABLE
 
 AUCTION_MAX_ROUNDS = 400     # an auction not settled by then is taken as it stands
 BEACON_DRAWS, AUCTION_DRAWS = 1, 2   # the channel's draw keys of the beacons and the auctions
 GROUND_MAST_M = 10.0          # the ground station's antenna above the depot
-LOSS_CAUSE = {"shot_down": "threat", "lost": "scripted"}
 PERCEIVED = ("reached", "target_found", "area_searched", "threat_revealed")
 
 
@@ -116,7 +116,7 @@ class Gossip:
         return self.c.eligible(receiver)
 
 
-class Consensus:
+class Consensus(Decider):
     """The consensus decider: decide(tick, flying, setup) as router.inflight.InFlight's, so the
     batch engine and the graph fly it alike. monitor: the world (router.monitor.Monitor);
     serving: sub-swarm -> target ids of the take-off plan; paths_for(known threats) -> the
@@ -126,9 +126,7 @@ class Consensus:
     def __init__(self, mission, monitor, serving, paths_for, cell_size, comms, elevation, grid, replanning=True,
                  progress=None, exposure_for=None, avoid_margin_m=0.0, full_broadcast=False, silence_checkpoints=2,
                  forget_checkpoints=None):
-        self.mission, self.monitor = mission, monitor
-        self.nodes = {s: list(t) for s, t in serving.items()}
-        self.history = [(0, {s: list(t) for s, t in serving.items()})]
+        super().__init__(mission, monitor, serving)
         self.paths_for, self.cell_size = paths_for, cell_size
         self.comms = comms
         los = (lambda a, b: line_of_sight(elevation, grid, a, b)) if comms.line_of_sight else None
@@ -136,17 +134,12 @@ class Consensus:
         self.replanning, self.progress = replanning, progress
         self.exposure_for, self.avoid_margin_m = exposure_for, avoid_margin_m
         self.full_broadcast, self.silence, self.forget = full_broadcast, silence_checkpoints, forget_checkpoints
-        self.gone = set()                 # sub-swarms with no UAV left (the world's truth: for the revision only)
-        self.gone_at = {0: set()}         # history tick -> the sub-swarms gone then
-        self.dropped = {}
-        self.revisions = []
-        self.lost_by = {}
+        self.gone_at = {0: set()}         # history tick -> the sub-swarms gone then (the world's truth: the record's)
         self.pending = None               # (tick, Revision, changed, auction record) decided, not yet in force
         self.auctions = []                # a record per auction
         self.decisions = []               # a record per lead decision (its inputs, for the information check)
         self.search_planned = False
         self.told_gone = set()            # the sub-swarms gone the revisions in force say so of
-        n = len(mission.targets)
         takeoff = {int(t): "takeoff" for t in np.flatnonzero(~mission.hidden)}
         threats = {int(k): "takeoff" for k in monitor.known_threats}
         self.knowledge = {s: Knowledge(s, dict(takeoff), {}, dict(threats), heard={p: 0 for p in serving if p != s})
@@ -155,13 +148,6 @@ class Consensus:
         self.missed = {s: {p: 0 for p in serving if p != s} for s in serving}  # beacons expected, not heard
         self.overlaps = {s: set() for s in serving}     # (peer, target) both fly to, as each lead found
         self.last_auctioned = {s: (set(takeoff), set(threats), set()) for s in serving}
-        self.n_targets = n
-        self.elevation, self.grid = elevation, grid
-
-    @property
-    def serving(self):
-        n = self.n_targets
-        return {s: [t for t in nodes if t < n] for s, nodes in self.nodes.items()}
 
     # --- what each lead knows -------------------------------------------------------------------
     def eligible(self, s) -> set:
@@ -244,16 +230,7 @@ class Consensus:
     def decide(self, tick, flying, setup, declared=()) -> Decision:
         monitor = self.monitor
         happened = monitor.check(tick, setup, flying, self.serving)
-        lost = []
-        for h in happened:
-            if h.kind in ("shot_down", "lost"):
-                lost += [u for u in h.uavs if u not in lost]
-                self.lost_by[LOSS_CAUSE[h.kind]] = self.lost_by.get(LOSS_CAUSE[h.kind], 0) + len(h.uavs)
-        if len(declared):
-            self.lost_by["host"] = self.lost_by.get("host", 0) + len(declared)
-        still = flying.copy()
-        still[lost] = False
-        live = {s for s in self.knowledge if np.any(still & (setup.layout.subswarm == s))}
+        lost, still, live = self.losses(happened, flying, setup, declared)
         self.gone |= set(self.knowledge) - live
         self._perceive(happened, live, tick)
         revision = None
@@ -293,7 +270,7 @@ class Consensus:
         they know riding on their messages); the allocation is in force from the first
         checkpoint after the rounds it took."""
         f, mission = setup.formation, self.mission
-        xy, value, demand = self._nodes()
+        xy, value, demand = self.node_table()
         tasks = Tasks(np.arange(len(xy)), xy, value, demand)
         bidders = []
         for s in sorted(live):
@@ -343,7 +320,7 @@ class Consensus:
         self.pending = None
         f, mission = setup.formation, self.mission
         n, areas = self.n_targets, self.monitor.world.search_areas
-        xy, value, demand = self._nodes()
+        xy, value, demand = self.node_table()
         out = Replanned()
         cruise = {s: setup.timing.cruise[s] if setup.timing is not None else f.uavSpeed for s in live}
         radius = max((turn_radius(setup, s, cruise[s]) for s in live), default=0.0)
@@ -399,25 +376,6 @@ class Consensus:
         """Demand sub-swarm s has served (its lead knows its own)."""
         demand = self.mission.demand[1:]
         return sum(int(demand[t]) for t, by in self.knowledge[s].reached.items() if by == s)
-
-    def _nodes(self):
-        """(xy, value, demand) of the nodes: the targets, then the search areas (demand 0)."""
-        mission, areas = self.mission, self.monitor.world.search_areas
-        xy = np.vstack([mission.targets, areas[:, :2]]) if len(areas) else np.asarray(mission.targets, float)
-        value = np.concatenate([mission.value, np.full(len(areas), SEARCH_PRIZE * mission.value.min())])
-        demand = np.concatenate([mission.demand[1:], np.zeros(len(areas), dtype=np.int64)])
-        return xy, value, demand
-
-    def _done_by(self, node):
-        n = self.n_targets
-        done = self.monitor.reached.get(node) if node < n else self.monitor.searched.get(node - n)
-        return done[0] if done else None
-
-    def _survival(self, known):
-        if not self.monitor.world.attrition:
-            return None
-        known = sorted(known)
-        return lambda xy: self.monitor.survival_along(xy, known)
 
     # --- the check ------------------------------------------------------------------------------
     def information_violations(self) -> list:

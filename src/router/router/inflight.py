@@ -17,7 +17,6 @@ centre lies within a known threat's kill radius and the formation's avoid margin
 and no straight leg over a known kill zone leads to or from an area. Its centre is a fly-over
 waypoint of no target."""
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,62 +26,37 @@ from uav_agent.reference import centred_slots, turn_radius_m
 from uav_agent.revision import reference_pose
 from uav_agent.swarm import build_swarm, subswarm_body
 
+from .decider import Decider, Decision
 from .replan import Fleet, replan, revision_of
 from .retask import DROP_UNREACHABLE, exposure_matrix
 
 REPLAN_ON = ("target_found", "threat_revealed")     # and a sub-swarm gone
-SEARCH_PRIZE = 1e-3       # a search area's value, times the least target's: trimmed for endurance before any target
-LOSS_CAUSE = {"shot_down": "threat", "lost": "scripted", "host": "host"}
 
 
-@dataclass
-class Decision:
-    lost: list = field(default_factory=list)     # UAVs to remove at this tick
-    revision: object = None                      # uav_agent.revision.Revision in force from this tick
-    happened: list = field(default_factory=list)  # the monitor's events
-
-
-class InFlight:
+class InFlight(Decider):
     """paths_for(known threat indices) -> the `paths` function of router.replan for the
     layers with those threats known (the planner core in process, or the pool);
     exposure_for(known threat indices), if given, -> replan's `exposure`."""
 
     def __init__(self, mission, monitor, serving, paths_for, cell_size, replanning=True, progress=None,
                  exposure_for=None, avoid_margin_m=0.0):
-        self.mission = mission
-        self.monitor = monitor
-        # sub-swarm -> the nodes its route in force flies over, in order: target ids, and
-        # len(targets) + a for search area a (the monitor's world holds the areas searched for)
-        self.nodes = {s: list(t) for s, t in serving.items()}
+        super().__init__(mission, monitor, serving)
         self.search_planned = False
         self.areas_unreachable = set()
-        self.history = [(0, {s: list(t) for s, t in serving.items()})]
         self.paths_for = paths_for
         self.exposure_for = exposure_for      # known threats -> replan's exposure(points), or None
         self.cell_size = cell_size
         self.avoid_margin_m = avoid_margin_m  # beyond a kill radius the formation keeps clear (avoid_margin)
         self.replanning = replanning
         self.progress = progress
-        self.gone = set()
-        self.dropped = {}            # target -> reason, of the latest re-plan
-        self.revisions = []          # a record per revision
-        self.lost_by = {}            # cause -> UAVs
 
     def decide(self, tick, flying, setup, declared=()) -> Decision:
         """flying: (n,) bool, the UAVs flying at `tick`; declared: UAVs the clock declared lost
         since the last checkpoint (a host killed), already out of `flying`."""
         mission, monitor = self.mission, self.monitor
         happened = monitor.check(tick, setup, flying, self.serving)
-        lost = []
-        for h in happened:
-            if h.kind in ("shot_down", "lost"):
-                lost += [u for u in h.uavs if u not in lost]
-                self._count(LOSS_CAUSE[h.kind], len(h.uavs))
-        if len(declared):
-            self._count("host", len(declared))
-        still = flying.copy()
-        still[lost] = False
-        gone = {s for s in self.serving if s not in self.gone and not np.any(still & (setup.layout.subswarm == s))}
+        lost, still, live = self.losses(happened, flying, setup, declared)
+        gone = set(self.serving) - self.gone - live
         self.gone |= gone
         for s in gone:
             self.nodes[s] = [t for t in self.nodes[s] if self._done_by(t) == s]
@@ -107,16 +81,13 @@ class InFlight:
                                uavs=int(np.sum(still & (setup.layout.subswarm == s)))))
         never = {t for t, why in self.dropped.items() if why == DROP_UNREACHABLE}
         open_targets = sorted(monitor.known_targets - set(monitor.reached) - never)
-        # the nodes: the targets, then the search areas (demand 0)
-        n, areas = len(mission.targets), monitor.world.search_areas
-        nodes_xy = np.vstack([mission.targets, areas[:, :2]])
-        node_demand = np.concatenate([demand, np.zeros(len(areas), dtype=demand.dtype)])
-        node_value = np.concatenate([mission.value, np.full(len(areas), SEARCH_PRIZE * mission.value.min())])
+        n, areas = self.n_targets, monitor.world.search_areas
+        nodes_xy, node_value, node_demand = self.node_table()
         radius = max((turn_radius(setup, fl.subswarm, fl.cruise) for fl in fleet), default=0.0)
         out = replan(fleet, open_targets + [n + a for a in self._open_areas()], nodes_xy, node_demand, node_value,
                      np.asarray(mission.depot, float), self.paths_for(monitor.known_threats), setup, self.cell_size,
                      radius, self.exposure_for(monitor.known_threats) if self.exposure_for else None,
-                     search=set(range(n, n + len(areas))), survival=self._survival())
+                     search=set(range(n, n + len(areas))), survival=self._survival(monitor.known_threats))
         self.areas_unreachable |= {t - n for t, why in out.dropped.items() if t >= n and why == DROP_UNREACHABLE}
         before, self.dropped = self.dropped, {t: why for t, why in out.dropped.items() if t < n}
         revealed = [monitor.world.threats[h.threat] for h in happened if h.kind == "threat_revealed"]
@@ -139,23 +110,8 @@ class InFlight:
                           f"{changed} re-planned, dropped {self.dropped or 'none'}")
         return Decision(lost, revision, happened)
 
-    @property
-    def serving(self):
-        """sub-swarm -> the targets it serves in the plan in force (its nodes less the areas)."""
-        n = len(self.mission.targets)
-        return {s: [t for t in nodes if t < n] for s, nodes in self.nodes.items()}
-
-    def _count(self, cause, count):
-        self.lost_by[cause] = self.lost_by.get(cause, 0) + count
-
     def _remaining(self, s):
         return [t for t in self.nodes.get(s, []) if self._done_by(t) is None]
-
-    def _done_by(self, node):
-        """The sub-swarm that reached this node of self.nodes (a target, or searched an area), or None."""
-        n = len(self.mission.targets)
-        done = self.monitor.reached.get(node) if node < n else self.monitor.searched.get(node - n)
-        return done[0] if done else None
 
     def _open_areas(self):
         """The search areas neither searched yet nor found unreachable, nor where a known
@@ -168,13 +124,6 @@ class InFlight:
             safe &= ~in_kill_reach(w.threats[k], centres, self.avoid_margin_m)
         return [a for a in np.flatnonzero(safe).tolist()
                 if a not in self.monitor.searched and a not in self.areas_unreachable]
-
-    def _survival(self):
-        """replan's survival odds along a reference under the known threats, when they shoot."""
-        if not self.monitor.world.attrition:
-            return None
-        known = sorted(self.monitor.known_threats)
-        return lambda xy: self.monitor.survival_along(xy, known)
 
     def ahead(self, s):
         """The nodes sub-swarm s's revised route flies over from the revision's tick, in its
