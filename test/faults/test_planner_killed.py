@@ -86,7 +86,7 @@ def plan_once(tmp, kill_after_first_job=False, restart_terrain=False, env_local=
                 procs[0] = NodeProcess(names.TERRAIN_SERVER, names.TERRAIN_SERVER, [
                     "--ros-args", "--params-file", str(tmp / "terrain.yaml")], env=env,
                     log_path=str(tmp / "terrain_restarted.log"))
-                ready = board.wait_for(names.TERRAIN_SERVER, READY, 120.0, proc=procs[0])
+                ready = board.wait_for(names.TERRAIN_SERVER, READY, 120.0, proc=procs[0], pid=procs[0].pid)
                 assert ready["layers_from_cache"], ready
             if kill_after_first_job:
                 # on the planner's own progress: its first job solved (it says so on the announce topic)

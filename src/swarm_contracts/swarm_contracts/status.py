@@ -111,16 +111,20 @@ class StatusBoard:
         """node -> detail of every node that sent `event`."""
         return {n: d for (n, e), d in self.events.items() if e == event}
 
-    def wait_for(self, node: str, event: str, timeout: float, proc=None, spin=None) -> dict:
+    def wait_for(self, node: str, event: str, timeout: float, proc=None, spin=None, pid=None) -> dict:
         """Spin (spin(timeout_sec), default rclpy.spin_once of the board's node) until `node`
         has said `event`; its detail. TimeoutError after `timeout` s, or at once when `proc`
-        (a swarm_processes.NodeProcess) has exited without saying it, with the end of its log."""
+        (a swarm_processes.NodeProcess) has exited without saying it, with the end of its log.
+        With `pid`, only that process's event counts (every event carries its pid): a
+        restarted node's predecessor may still be heard late."""
         if spin is None:
             import rclpy
             spin = lambda timeout_sec: rclpy.spin_once(self.node, timeout_sec=timeout_sec)  # noqa: E731
         deadline = time.monotonic() + timeout
         exited = None
-        while self.get(node, event) is None:
+        said = lambda: (d := self.get(node, event)) is not None and (  # noqa: E731
+            pid is None or d.get("pid") == pid)
+        while not said():
             if proc is not None and exited is None and not proc.alive():
                 exited = time.monotonic()             # it may have said so just before it exited:
             if exited is not None and time.monotonic() - exited > EXITED_GRACE_S:   # what it sent is still queued
