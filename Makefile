@@ -6,12 +6,13 @@ MISSION ?= config/missions/default.yaml
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission bench-terrain bench-planner bench-router bench-router-turns \
-	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security bench-replay bench-liveness bench-consensus keystore test-faults test-faults-repeat clean
+.PHONY: help setup test mission study bench-terrain bench-planner bench-router bench-router-turns \
+	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security bench-replay bench-liveness bench-consensus bench-study keystore test-faults test-faults-repeat clean
 
 help:
 	@echo "make mission        run the main job on the default scenario (sets itself up first)"
 	@echo "                    [MISSION=config/missions/FILE.yaml|.geojson] [TERRAIN=DEM] [ARGS='--hosts 3 ...']"
+	@echo "make study STUDY=F  a Monte Carlo study (Dask): draws of missions x policies x sweep points, draws.parquet + report.html"
 	@echo "make test           run every test (sets itself up first)"
 	@echo "make test-faults    the fault-injection system tests alone (test/faults)"
 	@echo "make test-faults-repeat [N=10]  each fault test N times in a row, idle and under load"
@@ -31,6 +32,7 @@ help:
 	@echo "make bench-security  default mission and 320 x 1200 swarm on Fast DDS, Cyclone DDS and Cyclone with DDS Security (JSON last line)"
 	@echo "make bench-replay BAG=bags/<bag>  the bag replayed at rate 400 and recorded again, 5 times: states and acks lost (JSON last line)"
 	@echo "make bench-consensus  100 seeded missions (2 terrains, 4-16 sub-swarms, 12-60 targets): consensus at link loss 0/10/30 % vs the central re-planner, 3 through the graph (JSON last line)"
+	@echo "make bench-study    1,000 draws of a seeded study on Dask: throughput on 1 and 2 workers, a scheduler and workers as processes, a killed worker, a resumed study, draws flown again through the graph (JSON last line)"
 	@echo "make bench-liveness  10 long and 10 default missions per middleware, idle and under load: spurious losses (JSON last line)"
 	@echo "make keystore       a DDS Security keystore for the mission's graph in keystore/ [MISSION=... ARGS='--hosts 2 --planners 2']"
 	@echo "make bench-thesis-planner  the thesis' planner validation 6.1.1-6.1.3: plateau climb, front extremes and a TFO-like baseline on Nevada (JSON last line)"
@@ -48,6 +50,10 @@ test-faults: setup
 test-faults-repeat: setup
 	@bash tools/repeat_tests.sh -n $(or $(N),10) test/faults
 	@bash tools/repeat_tests.sh -n $(or $(N),10) --load test/faults
+
+# a Monte Carlo study on Dask (STUDY=config/studies/default_odds.yaml; ARGS='--scheduler tcp://HOST:8786')
+study: setup
+	@$(RUN) install/swarm_bringup/lib/swarm_bringup/study $(or $(STUDY),config/studies/default_odds.yaml) $(ARGS)
 
 mission: setup
 	@$(RUN) install/swarm_bringup/lib/swarm_bringup/mission $(MISSION) $(if $(TERRAIN),--terrain $(TERRAIN),) $(ARGS)
@@ -95,6 +101,9 @@ bench-fleet: setup
 
 bench-consensus: setup
 	@$(RUN) python benchmarks/consensus $(ARGS)
+
+bench-study: setup
+	@$(RUN) python benchmarks/study $(ARGS)
 
 bench-adaptive: setup
 	@$(RUN) python benchmarks/adaptive $(ARGS)

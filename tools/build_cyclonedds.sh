@@ -17,16 +17,16 @@ if [[ "${ROS_DISTRO:-}" == "jazzy" ]]; then
   if ros2 pkg prefix rmw_cyclonedds_cpp >/dev/null 2>&1; then
     echo "setup: using the sourced ROS 2 Jazzy's rmw_cyclonedds_cpp"
   else
-    echo "setup: the sourced ROS 2 Jazzy has no rmw_cyclonedds_cpp: install ros-jazzy-rmw-cyclonedds-cpp" \
-         "for --rmw cyclonedds and --secure" >&2
+    echo "setup: the sourced ROS 2 Jazzy has no rmw_cyclonedds_cpp: everything runs on Fast DDS" \
+         "(install ros-jazzy-rmw-cyclonedds-cpp for Cyclone DDS, the default, and --secure)" >&2
   fi
   exit 0
 fi
 
 if ! dpkg -s cyclonedds-dev >/dev/null 2>&1; then
   if [[ $(id -u) -ne 0 ]] && ! command -v sudo >/dev/null; then
-    echo "setup: cyclonedds-dev (Debian) is missing and this user cannot install it:" \
-         "\`apt-get install cyclonedds-dev\` as root for --rmw cyclonedds and --secure" >&2
+    echo "setup: cyclonedds-dev (Debian) is missing and this user cannot install it: everything runs on" \
+         "Fast DDS (\`apt-get install cyclonedds-dev\` as root, then make setup, for Cyclone DDS and --secure)" >&2
     exit 0
   fi
   echo "setup: apt-get install cyclonedds-dev (Cyclone DDS with DDS Security)"

@@ -26,5 +26,6 @@ setup(
         "reindex = swarm_bringup.bag:main",
         "export = swarm_bringup.export_bag:main",
         "keystore = swarm_bringup.keystore:main",
+        "study = swarm_bringup.study:main",
     ]},
 )

@@ -209,8 +209,8 @@ class _Reader:
     """One mission file read section by section: each parser takes its section, checks it and
     names the field at fault (`where`: the file); positions are placed on `grid`."""
 
-    def __init__(self, path, grid, unplaced):
-        self.doc = load_mission_doc(path)
+    def __init__(self, path, grid, unplaced, doc=None):
+        self.doc = load_mission_doc(path) if doc is None else doc
         self.where = f"mission {path}"
         self.grid, self.unplaced = grid, unplaced
         self.frame = MapFrame.of(grid) if grid is not None else None
@@ -355,13 +355,14 @@ def mission_defaults() -> dict:
     return out
 
 
-def load_mission(path, grid=None, unplaced=False) -> Mission:
+def load_mission(path, grid=None, unplaced=False, doc=None) -> Mission:
     """The mission of a file, every section checked. grid: the terrain's planning Grid
     (terrain_server.grid), which places lat/lon positions (on a georeferenced terrain) and
     refuses positions off the map; without it, positions must be map x/y metres and are not
     checked against a map (unplaced: lat/lon positions are checked as degrees and left NaN,
-    for check_mission)."""
-    r = _Reader(path, grid, unplaced)
+    for check_mission). doc: the file's mapping already read (and changed: a study's draw),
+    `path` then only names it in errors."""
+    r = _Reader(path, grid, unplaced, doc)
     name = r.top_level()
     depot = r.depot()
     xy, demand, values, hidden = r.targets()

@@ -66,6 +66,7 @@ class Flight:
     consensus: dict = None     # consensus: its auctions and the information check (Consensus.summary())
     history: list = field(default_factory=list)   # (tick, {sub-swarm: targets}) of every allocation in force
     reserves: int = 0          # sub-swarms of the mission the take-off plan left at the depot
+    flight_s: float = 0.0      # sim seconds flown, until every UAV was home or lost (or the duration)
 
 
 def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file="config/formation.yaml",
@@ -95,6 +96,20 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     overrides["NumInitUavs"] = int(sum(mission.subswarm_uavs))
     formation = load_formation(formation_file, overrides)
     return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file, formation))
+
+
+def take_off(inputs: Inputs, surface_of=None) -> tuple:
+    """The mission's take-off plan (serving, routes, sizes, fly_over), the same for every
+    policy and every draw of its stochastic parts (seeded): made once, kept in inputs."""
+    if inputs.take_off is None:
+        mission, layers = inputs.mission, inputs.layers
+        settings, vehicle, _ = inputs.planner
+        if surface_of is None:
+            probe = mission_layout(inputs.formation, mission.subswarm_uavs, mission.depot)
+            surface_of = KnownSurfaces(layers, avoid_margin(probe, layers.grid.cell_size))
+        inputs.take_off = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)), layers.grid,
+                                         settings, vehicle, inputs.formation)
+    return inputs.take_off
 
 
 def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_decisions=False, risk=True,
@@ -128,10 +143,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
 
     depot = np.asarray(mission.depot, dtype=float)
     xy = mission.targets
-    if inputs.take_off is None:
-        inputs.take_off = _take_off_plan(mission, surface_of(np.flatnonzero(~inputs.hidden_threats)), grid, settings,
-                                         vehicle, f)
-    serving, routes, sizes, fly_over = inputs.take_off
+    serving, routes, sizes, fly_over = take_off(inputs, surface_of)
     flown_ids = list(range(len(routes)))
     dt = f.simTimeInterval
     period = checkpoint_steps(f)
@@ -197,7 +209,7 @@ def fly(inputs: Inputs, policy: str, optimistic=False, progress=None, record_dec
                   sum(p.solved for p in paths.values()), time.perf_counter() - t0,
                   [h.__dict__ for h in monitor.log], (setup, decisions, duration) if record_decisions else None,
                   inflight.summary() if policy == "consensus" else None, history,
-                  len(mission.subswarm_uavs) - len(setup.route_len))
+                  len(mission.subswarm_uavs) - len(setup.route_len), float(ticks[-1]) * dt)
 
 
 def conflicts_in_force(flight):

@@ -28,6 +28,7 @@ from swarm_processes import (
     MIDDLEWARES,
     MiddlewareError,
     crash_safe_env,
+    default_middleware,
     enclave_args,
     executable,
     isolated_ros_env,
@@ -70,8 +71,9 @@ def parse_args(argv):
     parser.add_argument("--crash-safe", action="store_true",
                         help="Fast DDS over UDP on loopback, no shared memory, so that a process that dies cannot stall "
                              "the others (config/fastdds/crash_safe.xml; slower); always on with --chaos")
-    parser.add_argument("--rmw", choices=MIDDLEWARES, default="fastdds",
-                        help="the middleware of every process (cyclonedds: built by make setup)")
+    parser.add_argument("--rmw", choices=MIDDLEWARES,
+                        help="the middleware of every process (default cyclonedds, built by make setup; "
+                             "fastdds where it is not installed)")
     parser.add_argument("--secure", action="store_true",
                         help="DDS Security, enforced, on Cyclone DDS: every process in its enclave of --keystore")
     parser.add_argument("--keystore", default="keystore",
@@ -523,6 +525,10 @@ def _on_middleware(args, argv):
     loads the middleware at start (swarm_processes.middleware_env); returns only when done."""
     if args.secure:
         args.rmw = "cyclonedds"
+    if args.rmw is None:
+        args.rmw, why = default_middleware()
+        if why and MIDDLEWARE_SET not in os.environ:
+            print(f"mission: {why}", flush=True)
     wanted = f"{args.rmw}{':' + os.path.abspath(args.keystore) if args.secure else ''}"
     if os.environ.get(MIDDLEWARE_SET, "fastdds") == wanted:
         return

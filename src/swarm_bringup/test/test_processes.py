@@ -13,6 +13,7 @@ from swarm_processes import (
     RTPS_PORT_BASE,
     NodeProcess,
     crash_safe_env,
+    default_middleware,
     domains_in_use,
     executable,
     isolated_ros_env,
@@ -137,3 +138,36 @@ def test_a_started_node_is_stopped_by_its_pid(tmp_path):
     wait_ready(env, {names.TERRAIN_SERVER: proc}, 60.0)
     assert proc.stop() == 0
     assert not proc.alive()
+
+
+def _without_cyclonedds(env):
+    """`env` as on a machine where set-up could not build Cyclone DDS: no prefix holds it."""
+    env = dict(env)
+    env["AMENT_PREFIX_PATH"] = os.pathsep.join(
+        p for p in env.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if "rmw_cyclonedds" not in p)
+    return env
+
+
+def test_the_default_middleware_is_cyclonedds_where_it_is_built_else_fastdds_with_one_line(monkeypatch):
+    assert default_middleware() == ("cyclonedds", "")           # make setup builds it
+    monkeypatch.setattr(os, "environ", _without_cyclonedds(os.environ))
+    middleware, why = default_middleware()
+    assert middleware == "fastdds" and "\n" not in why and why.endswith("using Fast DDS"), why
+
+
+@pytest.mark.parametrize("cyclone_built", [True, False])
+def test_the_launcher_runs_on_the_default_middleware_or_says_why_not(tmp_path, cyclone_built):
+    """The launcher's first lines on a mission it then refuses (no such file): the middleware
+    it runs on, or the one line that says Cyclone DDS is missing and Fast DDS is used."""
+    env = isolated_ros_env()
+    env = env if cyclone_built else _without_cyclonedds(env)
+    out = subprocess.run([executable("swarm_bringup", "mission"), str(tmp_path / "none.yaml")], env=env,
+                         capture_output=True, text=True, timeout=60)
+    release_domain(env)
+    assert out.returncode != 0 and "none.yaml" in out.stderr, out.stderr
+    if cyclone_built:
+        assert "mission: middleware cyclonedds" in out.stdout, out.stdout
+    else:
+        lines = [line for line in out.stdout.splitlines() if "Cyclone DDS not available" in line]
+        assert len(lines) == 1 and "using Fast DDS" in lines[0], out.stdout
+        assert "middleware cyclonedds" not in out.stdout

@@ -153,6 +153,17 @@ def _cyclonedds_shim():
                           "cyclonedds-dev), or install ros-jazzy-rmw-cyclonedds-cpp on a ROS 2 system")
 
 
+def default_middleware():
+    """(middleware, why): Cyclone DDS where it is installed (faster here, and the one that
+    carries DDS Security: benchmarks/RESULTS.md, issue 41), else the wheels' Fast DDS, with the
+    one line that says why."""
+    try:
+        _cyclonedds_shim()
+    except MiddlewareError as exc:
+        return "fastdds", f"Cyclone DDS not available ({exc}): using Fast DDS"
+    return "cyclonedds", ""
+
+
 def middleware_env(env, middleware="fastdds", keystore=None):
     """`env` for processes on `middleware` (MIDDLEWARES); with `keystore` (Cyclone DDS only),
     DDS Security enforced with that keystore (each process then needs `--enclave /NAME`).
