@@ -5,6 +5,8 @@ import time
 from collections import Counter
 from dataclasses import replace
 
+import numba
+
 from router.mission import load_mission
 from router.retask import DROP_CAPACITY
 
@@ -20,6 +22,9 @@ def fly_draw(inputs, doc: dict, mission_label: str, draw, attrition: bool, polic
     """Draw `draw` of the mission (its document `doc` at a sweep point; `inputs` its terrain,
     formation, planner and take-off plan, made once) flown by `policy`: the row."""
     t0 = time.perf_counter()
+    # a worker is one core: the cluster spreads the draws, so a draw steps its UAVs on one
+    # thread (the batch engine's prange would otherwise take every core, for each worker)
+    numba.set_num_threads(1)
     mission = load_mission(mission_label, inputs.layers.grid, doc=drawn_doc(doc, draw, attrition, policy))
     flight = fly(replace(inputs, mission=mission), policy)
     dropped = Counter(e["reason"] for e in flight.targets.values() if not e["served"])
