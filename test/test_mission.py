@@ -238,9 +238,16 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
     assert {f["properties"]["kind"] for f in geojson["features"]} >= {"route", "target", "depot", "threat_kill"}
     assert types[names.subswarm_fix_topic(0)] == "sensor_msgs/msg/NavSatFix"
     assert types[names.MISSION_GEOJSON] == "foxglove_msgs/msg/GeoJSON"
-    layout = json.load(open(os.path.join(ROOT, "config", "foxglove", "mission_layout.json")))
-    panel = next(v for k, v in layout["configById"].items() if k.startswith("Map!"))
+    # the layout written beside the bag: the shipped one, its 3-D camera on this mission's depot
+    layout = json.load(open(os.path.join(bag, "foxglove_layout.json")))
+    panel = next(v for k, v in layout["configById"].items() if k.startswith("map!"))
     assert panel["followTopic"] in types
+    reader = open_reader(bag)
+    plan = next(deserialize_message(data, message_class(conn.msgtype)) for conn, _, data in reader.messages()
+                if conn.topic == names.PLAN)
+    reader.close()
+    camera = layout["configById"]["3D!mission"]["cameraState"]
+    assert camera["target"][:2] == [round(plan.depot.x, 1), round(plan.depot.y, 1)], camera
 
 
 def test_the_exports_give_the_plans_waypoints_to_a_ground_station_and_a_gis(mission_run):

@@ -231,6 +231,9 @@ def run_mission(args):
     with open(os.path.join(bag_path, "stages.json"), "w") as handle:
         json.dump(stages, handle, indent=1)
     print(f"mission: bag {bag_path}", flush=True)
+    from .foxglove_layout import write_mission_layout
+    layout = write_mission_layout(bag_path, mission.depot, terrain.grid.width, terrain.grid.height)
+    print(f"mission: Foxglove layout {layout} (the 3-D view on this mission's depot)", flush=True)
     from .report import Recording
     recording = None if args.no_report and args.no_export else Recording(bag_path)   # read once, for both
     if not args.no_report:

@@ -27,3 +27,17 @@ def test_the_recorders_markers_and_the_layouts_map_use_it():
     panel = next(v for k, v in layout["configById"].items() if "topicColors" in v)
     fixes = {t: c for t, c in panel["topicColors"].items() if t.startswith(names.subswarm_fix_topic(0)[:-len("0/fix")])}
     assert fixes and all(c == subswarm_hex(int(t.split("_")[-1].split("/")[0])) for t, c in fixes.items()), fixes
+
+
+def test_a_missions_layout_looks_at_its_depot_and_loads_the_map_panel_by_its_id(tmp_path):
+    from swarm_bringup.foxglove_layout import LAYOUT_FILE, write_mission_layout
+    path = write_mission_layout(str(tmp_path), (412000.0, 118000.0), 60000.0, 30000.0)
+    assert os.path.basename(path) == LAYOUT_FILE
+    with open(path) as handle:
+        layout = json.load(handle)
+    camera = layout["configById"]["3D!mission"]["cameraState"]
+    assert camera["target"][:2] == [412000.0, 118000.0] and camera["distance"] == 30000
+    # Foxglove Studio and Lichtblick register the Map panel as "map" ("Map" is an unknown panel)
+    panels = {k.split("!")[0] for k in layout["configById"]}
+    assert panels == {"3D", "Plot", "map"}, panels
+    assert "map!swarm" in json.dumps(layout["layout"])
