@@ -247,7 +247,7 @@ def test_the_bag_plays_at_the_missions_pace_with_each_sub_swarm_on_the_map(missi
                 if conn.topic == names.PLAN)
     reader.close()
     camera = layout["configById"]["3D!mission"]["cameraState"]
-    assert camera["target"][:2] == [round(plan.depot.x, 1), round(plan.depot.y, 1)], camera
+    assert camera["targetOffset"][:2] == [round(plan.depot.x, 1), round(plan.depot.y, 1)], camera
 
 
 def test_the_exports_give_the_plans_waypoints_to_a_ground_station_and_a_gis(mission_run):

@@ -25,9 +25,13 @@ def mission_layout(template: dict, depot, width_m: float, height_m: float) -> di
     out = copy.deepcopy(template)
     for key, panel in out["configById"].items():
         if key.startswith("3D!"):
+            # the app puts the camera at the followed frame's origin (here the map's, "target")
+            # plus the view's offset: the depot goes in the offset (Foxglove Studio 1.48 shows
+            # it as the 3-D settings' View target)
             camera = panel["cameraState"]
-            camera["target"] = [round(float(depot[0]), 1), round(float(depot[1]), 1), camera["target"][2]]
-            camera["targetOffset"] = [0, 0, 0]
+            height = camera["targetOffset"][2] or camera["target"][2]
+            camera["target"] = [0, 0, 0]
+            camera["targetOffset"] = [round(float(depot[0]), 1), round(float(depot[1]), 1), height]
             camera["distance"] = round(VIEW_OF_EXTENT * max(width_m, height_m))
     return out
 

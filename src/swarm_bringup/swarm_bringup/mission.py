@@ -25,6 +25,7 @@ from swarm_contracts.schedules import SCHEDULES
 from swarm_contracts.status import BAG_CLOSED, HOST_DONE, READY, SIMULATION_ENDED
 from swarm_processes import (
     CRASH_SAFE_PROFILE,
+    MIDDLEWARE_MARK,
     MIDDLEWARES,
     MiddlewareError,
     crash_safe_env,
@@ -33,8 +34,9 @@ from swarm_processes import (
     executable,
     isolated_ros_env,
     lease_domain,
-    middleware_env,
     release_domain,
+    run_again_on,
+    runs_on,
 )
 
 from .chaos import DEFAULT_FAULTS, FAULTS, ChaosError, chaos_plan
@@ -519,27 +521,22 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-MIDDLEWARE_SET = "_SWARM_MISSION_MIDDLEWARE"     # set in the launcher's environment once it runs on it
-
-
 def _on_middleware(args, argv):
     """--rmw and --secure: the keystore checked (made first, for this mission's graph, if it
     does not exist), then this launcher run again on the middleware, since its own node's rclpy
-    loads the middleware at start (swarm_processes.middleware_env); returns only when done."""
+    loads the middleware at start (swarm_processes.run_again_on); returns only when done."""
     if args.secure:
         args.rmw = "cyclonedds"
     if args.rmw is None:
         args.rmw, why = default_middleware()
-        if why and MIDDLEWARE_SET not in os.environ:
+        if why and MIDDLEWARE_MARK not in os.environ:
             print(f"mission: {why}", flush=True)
-    wanted = f"{args.rmw}{':' + os.path.abspath(args.keystore) if args.secure else ''}"
-    if os.environ.get(MIDDLEWARE_SET, "fastdds") == wanted:
+    keystore = args.keystore if args.secure else None
+    if runs_on(args.rmw, keystore):
         return
-    keystore = None
     if args.secure:
         from .keystore import KeystoreError, check_keystore, create_keystore, mission_shape
         from .security import graph_grants
-        keystore = args.keystore
         try:
             grants = graph_grants(mission_shape(args.mission_file, args.hosts, args.planners))
             if not os.path.exists(keystore):
@@ -548,15 +545,12 @@ def _on_middleware(args, argv):
             check_keystore(keystore, grants)
         except KeystoreError as exc:
             raise MissionFailed(f"--secure: {exc}") from None
-    try:
-        env = middleware_env(os.environ, args.rmw, keystore)
-    except MiddlewareError as exc:
-        raise MissionFailed(f"--rmw {args.rmw}: {exc}") from None
-    env[MIDDLEWARE_SET] = wanted
     print(f"mission: middleware {args.rmw}" + (f", DDS Security enforced (keystore {keystore})" if args.secure else ""),
           flush=True)
-    sys.stdout.flush()
-    os.execve(sys.executable, [sys.executable, executable("swarm_bringup", "mission"), *argv], env)
+    try:
+        run_again_on(args.rmw, [executable("swarm_bringup", "mission"), *argv], keystore)
+    except MiddlewareError as exc:
+        raise MissionFailed(f"--rmw {args.rmw}: {exc}") from None
 
 
 def main(argv=None):

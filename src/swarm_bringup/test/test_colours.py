@@ -36,7 +36,7 @@ def test_a_missions_layout_looks_at_its_depot_and_loads_the_map_panel_by_its_id(
     with open(path) as handle:
         layout = json.load(handle)
     camera = layout["configById"]["3D!mission"]["cameraState"]
-    assert camera["target"][:2] == [412000.0, 118000.0] and camera["distance"] == 30000
+    assert camera["targetOffset"][:2] == [412000.0, 118000.0] and camera["distance"] == 30000
     # Foxglove Studio and Lichtblick register the Map panel as "map" ("Map" is an unknown panel)
     panels = {k.split("!")[0] for k in layout["configById"]}
     assert panels == {"3D", "Plot", "map"}, panels

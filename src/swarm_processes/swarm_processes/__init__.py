@@ -153,6 +153,30 @@ def _cyclonedds_shim():
                           "cyclonedds-dev), or install ros-jazzy-rmw-cyclonedds-cpp on a ROS 2 system")
 
 
+MIDDLEWARE_MARK = "_SWARM_MIDDLEWARE"    # in a process's environment once it runs on its middleware
+
+
+def _wanted(middleware, keystore):
+    return f"{middleware}{':' + os.path.abspath(keystore) if keystore else ''}"
+
+
+def runs_on(middleware, keystore=None) -> bool:
+    """Whether this process already runs on `middleware` (with `keystore`): rclpy loads its
+    middleware when the process starts, so a program that wants another one starts again."""
+    return os.environ.get(MIDDLEWARE_MARK, "fastdds") == _wanted(middleware, keystore)
+
+
+def run_again_on(middleware, argv, keystore=None):
+    """This program (`sys.executable *argv`) started again in this process on `middleware`
+    (with `keystore`); MiddlewareError when it is not installed. Does not return."""
+    env = middleware_env(os.environ, middleware, keystore)
+    env[MIDDLEWARE_MARK] = _wanted(middleware, keystore)
+    import sys
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execve(sys.executable, [sys.executable, *argv], env)
+
+
 def default_middleware():
     """(middleware, why): Cyclone DDS where it is installed (faster here, and the one that
     carries DDS Security: benchmarks/RESULTS.md, issue 41), else the wheels' Fast DDS, with the
