@@ -6,7 +6,7 @@ MISSION ?= config/missions/default.yaml
 DEM ?= ../shared/terrain/srtm3/N38W115.hgt
 RUN := source tools/env.sh &&
 
-.PHONY: help setup test mission study bench-terrain bench-planner bench-router bench-router-turns \
+.PHONY: help setup test docs mission study bench-terrain bench-planner bench-router bench-router-turns \
 	bench-swarm-experiments bench-swarm-scale bench-formation bench-time-on-target bench-fleet bench-adaptive bench-geo bench-thesis-planner bench-plan-fidelity bench-security bench-replay bench-liveness bench-consensus bench-study keystore test-faults test-faults-repeat clean
 
 help:
@@ -14,6 +14,7 @@ help:
 	@echo "                    [MISSION=config/missions/FILE.yaml|.geojson] [TERRAIN=DEM] [ARGS='--hosts 3 ...']"
 	@echo "make study STUDY=F  a Monte Carlo study (Dask): draws of missions x policies x sweep points, draws.parquet + report.html"
 	@echo "make test           run every test (sets itself up first)"
+	@echo "make docs           the documentation site in site/ (MkDocs)"
 	@echo "make test-faults    the fault-injection system tests alone (test/faults)"
 	@echo "make test-faults-repeat [N=10]  each fault test N times in a row, idle and under load"
 	@echo "make setup          bootstrap .venv (ROS 2 Jazzy wheels, pinned) and colcon build"
@@ -42,6 +43,10 @@ setup:
 
 test: setup
 	@bash tools/run_tests.sh
+
+# the documentation site in site/ (MkDocs, Material theme; the reference pages generated from the code)
+docs: setup
+	@$(RUN) env NO_MKDOCS_2_WARNING=1 mkdocs build --strict -d site
 
 test-faults: setup
 	@$(RUN) python -m pytest -v test/faults

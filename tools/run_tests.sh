@@ -9,6 +9,8 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 status=0
 # The linter, configured once for the workspace (ruff.toml).
 ruff check . || status=1
+# The documentation: every page and link there, the reference pages generated from the code.
+NO_MKDOCS_2_WARNING=1 mkdocs build --strict -q -d log/site || status=1
 # The package tests run one package at a time beside the system tests: those mostly wait on
 # their graphs (about 0.7 of a core on this 2-core VM), so the two together take little longer
 # than the system tests alone. Each graph test leases a ROS domain of its own. The package
