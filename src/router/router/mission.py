@@ -138,16 +138,25 @@ class RouterSettings:
     seed: int = 1                    # the GA's seed, and the triplets' goal seeds
     turn_moves: int = 3              # turn-search candidates bought per child (0: none)
     triplets: str = "formation"      # what a triplet costs: as the sub-swarm's formation flies it, or one vehicle
+    # the take-off plan: the least cost (the GVR's own), or the candidate plan (risk weights
+    # scaled, swarm_bringup.choice) with the best expected value served, or the best quantile of it
+    choose: str = "cost"
+    choose_draws: int = 20           # draws of the mission's stochastic parts per candidate plan
+    choose_quantile: float = 0.1     # with choose: quantile, the quantile of value served compared
 
-    LEAST = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0}
-    CHOICES = {"triplets": ("formation", "single_vehicle")}
+    LEAST = {"population": 2, "generations": 0, "seed": 0, "turn_moves": 0, "choose_draws": 1}
+    CHOICES = {"triplets": ("formation", "single_vehicle"), "choose": ("cost", "expected_value", "quantile")}
+    FRACTIONS = ("choose_quantile",)
 
     def problem(self, key, value):
         """What is wrong with `value` for field `key`, or None."""
         if key in self.CHOICES:
             return None if value in self.CHOICES[key] else f"expected one of {', '.join(self.CHOICES[key])}, got {value!r}"
+        if key in self.FRACTIONS:
+            ok = not isinstance(value, bool) and isinstance(value, (int, float)) and 0.0 < value < 1.0
+            return None if ok else f"expected a number in (0, 1), got {value!r}"
         if key not in self.LEAST:
-            return f"unknown setting (known: {', '.join([*self.LEAST, *self.CHOICES])})"
+            return f"unknown setting (known: {', '.join([*self.LEAST, *self.CHOICES, *self.FRACTIONS])})"
         if isinstance(value, bool) or not isinstance(value, int) or not self.LEAST[key] <= value <= 10**9:
             return f"expected an integer >= {self.LEAST[key]}, got {value!r}"
         return None
@@ -308,7 +317,8 @@ class _Reader:
     def router(self):
         section = self.doc.get("router") or {}
         if not isinstance(section, dict):
-            self.fail(f"router: expected a mapping of {', '.join([*RouterSettings.LEAST, *RouterSettings.CHOICES])}")
+            known = [*RouterSettings.LEAST, *RouterSettings.CHOICES, *RouterSettings.FRACTIONS]
+            self.fail(f"router: expected a mapping of {', '.join(known)}")
         try:
             return RouterSettings().overridden(section)
         except ValueError as exc:

@@ -88,6 +88,11 @@ class RouterNode(Node):
         except ValueError as exc:
             raise MissionError(f"router parameters: {exc}") from None
         self.generations, self.population, self.seed = cfg.generations, cfg.population, cfg.seed
+        if cfg.choose != "cost":
+            # the choice flies candidate plans (the batch engine): the mission launcher makes it
+            # before the graph starts and gives this node the chosen mission
+            self.get_logger().warning(f"router.choose: {cfg.choose} is made by the mission launcher; this router "
+                                      "plans the mission's own weights (the least-cost plan)")
 
     def run(self):
         log = self.get_logger()

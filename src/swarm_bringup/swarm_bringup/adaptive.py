@@ -44,6 +44,7 @@ class Inputs:
     formation: object          # uav_agent Formation (NumInitUavs = the mission's UAVs)
     planner: tuple             # (PlannerSettings, VehicleModel, Weights)
     take_off: tuple = None     # the take-off plan, once made (the same for every policy: seeded)
+    choice: dict = None        # router.choose other than cost: the candidate plans compared (choice.py)
 
 
 @dataclass
@@ -95,7 +96,12 @@ def load_inputs(mission_file, terrain_file="config/terrain.yaml", formation_file
     overrides = dict(formation_overrides or {})
     overrides["NumInitUavs"] = int(sum(mission.subswarm_uavs))
     formation = load_formation(formation_file, overrides)
-    return Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file, formation))
+    inputs = Inputs(mission, layers, hidden, formation, load_planner_yaml(planner_file, formation))
+    if mission.router.choose != "cost":       # the take-off plan chosen for its odds, as the launcher does
+        from .choice import choose_plan
+        choice = choose_plan(inputs)
+        inputs.mission, inputs.take_off, inputs.choice = choice.mission, choice.take_off, choice.summary()
+    return inputs
 
 
 def take_off(inputs: Inputs, surface_of=None) -> tuple:

@@ -180,6 +180,38 @@ def mission_threats_file(mission, terrain, terrain_threats, base_file, path):
     return os.path.abspath(path)
 
 
+def _choose_plan(args, mission, log_dir):
+    """router.choose: the candidate take-off plans flown by the batch engine on the mission's
+    draws (swarm_bringup.choice), the chosen one's mission written to log_dir and given to
+    every node instead of the file (args.mission_file). (that mission, the comparison)."""
+    import yaml
+
+    from router.mission import MissionError, load_mission_doc
+
+    from .adaptive import load_inputs
+    from .choice import chosen_doc
+    print(f"mission: router.choose {mission.router.choose}: flying the candidate take-off plans "
+          f"({mission.router.choose_draws} draws each)", flush=True)
+    t0 = time.monotonic()
+    try:
+        inputs = load_inputs(args.mission_file, args.terrain_config, args.formation, args.planner_config,
+                             dem=args.terrain or None, formation_overrides=mission.formation)
+    except MissionError as exc:
+        raise MissionFailed(str(exc)) from None
+    for row in inputs.choice["candidates"]:
+        print(f"mission: choice: risk weights x {row['scale']:g}: value served mean {row['value_mean']:g}, "
+              f"score {row['score']:g}", flush=True)
+    scale = inputs.choice["chosen_scale"]
+    doc = chosen_doc(load_mission_doc(args.mission_file), inputs.mission)
+    os.makedirs(log_dir, exist_ok=True)
+    path = os.path.join(log_dir, "mission_chosen.yaml")
+    with open(path, "w") as handle:
+        yaml.safe_dump(doc, handle, sort_keys=False)
+    print(f"mission: chose the plan of risk weights x {scale:g} in {time.monotonic() - t0:.1f} s: {path}", flush=True)
+    args.mission_file = path
+    return read_mission(path, inputs.layers.grid), dict(inputs.choice, mission_file=path)
+
+
 def run_mission(args):
     terrain, terrain_threats, threats_file = planning_terrain(args)
     mission = read_mission(args.mission_file, terrain.grid)
@@ -196,6 +228,9 @@ def run_mission(args):
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     bag_name = f"{stamp}_{mission.name}"
     log_dir = args.log_dir or os.path.join("log", "mission", bag_name)
+    choice = None
+    if mission.router.choose != "cost":
+        mission, choice = _choose_plan(args, mission, log_dir)
     threats_file = mission_threats_file(mission, terrain, terrain_threats, threats_file,
                                         os.path.join(log_dir, "threats.yaml"))
     env = graph_env(args, chaos)
@@ -203,6 +238,8 @@ def run_mission(args):
           f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, discovery on loopback; logs in {log_dir}", flush=True)
     graph = Graph(env, log_dir, args.timeout, error=MissionFailed, say=lambda text: print(f"mission: {text}", flush=True))
     stages = {"ros_domain_id": int(env["ROS_DOMAIN_ID"])}
+    if choice is not None:
+        stages["choice"] = choice
     t0 = time.monotonic()
     import rclpy
     rclpy.init(args=["--ros-args", *enclave_args(env, names.LAUNCHER)])

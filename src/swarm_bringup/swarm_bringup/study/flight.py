@@ -26,6 +26,8 @@ def fly_draw(inputs, doc: dict, mission_label: str, draw, attrition: bool, polic
     # thread (the batch engine's prange would otherwise take every core, for each worker)
     numba.set_num_threads(1)
     mission = load_mission(mission_label, inputs.layers.grid, doc=drawn_doc(doc, draw, attrition, policy))
+    # the weights the take-off plan was made with (router.choose may have scaled them)
+    mission = replace(mission, weights=inputs.mission.weights, router=inputs.mission.router)
     flight = fly(replace(inputs, mission=mission), policy)
     dropped = Counter(e["reason"] for e in flight.targets.values() if not e["served"])
     reached = sum(1 for e in flight.targets.values() if e["served"])
