@@ -96,14 +96,6 @@ def test_wilson_interval_and_mean_interval():
     assert mean == 2.0 and math.isclose(hi - mean, 1.959964 * 1.0 / math.sqrt(3), rel_tol=1e-5) and lo < mean
 
 
-@pytest.fixture(scope="module")
-def terrain(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("terrain")
-    (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
-        terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
-        synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5, threats_file="",
-        clearance=60.0, hideability_radius=1000.0, layer_cache_dir=str(tmp / "cache"))}}))
-    return str(tmp / "terrain.yaml")
 
 
 def test_a_study_on_a_local_cluster_survives_a_killed_worker_and_resumes(tmp_path, terrain):
