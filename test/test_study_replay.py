@@ -50,7 +50,7 @@ def test_a_draw_flown_again_through_the_graph_gives_its_row(tmp_path):
                                                   dict(terrain=str(tmp_path / "terrain.yaml")))
     draw = draw_of(study, 2, len(MISSION["subswarm_uavs"]))
     key = draw_id(label, "adaptive", point, draw.k)
-    row = fly_draw(inputs, doc, path, draw, False, "adaptive", dict(draw_id=key))
+    row = fly_draw(inputs, doc, path, draw, study.draw, "adaptive", dict(draw_id=key))
     assert draw.lose_subswarm >= 0 and row["uavs_lost"] == MISSION["subswarm_uavs"][draw.lose_subswarm]
     written = subprocess.run([sys.executable, "-m", "swarm_bringup.study", str(tmp_path / "study.yaml"),
                               "--out", str(out), "--draw-mission", key], capture_output=True, text=True,

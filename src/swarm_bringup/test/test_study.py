@@ -80,7 +80,7 @@ def test_draw_k_is_the_same_whatever_else_and_the_loss_follows_its_odds(tmp_path
     assert 0.4 < len(lost) / 400 < 0.6
     assert all(60 <= d.lose_at_s <= 300 and 0 <= d.lose_subswarm < 3 for d in lost)
     assert {d.lose_subswarm for d in lost} == {0, 1, 2}
-    doc = drawn_doc(MISSION, lost[0], True, "frozen")
+    doc = drawn_doc(MISSION, lost[0], study.draw, "frozen")
     assert doc["adaptive"] == {"seed": lost[0].seed, "attrition": True, "replan": False}
     assert doc["events"] == [{"kind": "lose_subswarm", "subswarm": lost[0].lose_subswarm, "at_s": lost[0].lose_at_s}]
     assert "events" not in MISSION
@@ -123,7 +123,7 @@ def test_a_study_on_a_local_cluster_survives_a_killed_worker_and_resumes(tmp_pat
     # a row is the batch engine's flight of its draw, flown here without Dask
     row = next(r for r in rows if r["policy"] == "adaptive" and r["lose_subswarm"] >= 0)
     path = os.path.join(out, "missions", "mission.yaml")
-    doc = drawn_doc(load_mission_doc(path), draw_of(study, row["draw"], 3), True, "adaptive")
+    doc = drawn_doc(load_mission_doc(path), draw_of(study, row["draw"], 3), study.draw, "adaptive")
     (tmp_path / "draw.yaml").write_text(yaml.safe_dump(doc))
     alone = fly(load_inputs(str(tmp_path / "draw.yaml"), terrain, formation_overrides={"swarmHeight": 1}), "adaptive")
     assert (alone.value_served, sum(alone.lost.values()), len(alone.revisions)) == \
@@ -161,3 +161,31 @@ def test_the_command_refuses_a_bad_study_file_in_one_line_and_writes_a_draws_mis
     draw = draw_of(study, 3, 3)
     assert mission.adaptive.seed == draw.seed and mission.adaptive.attrition and not mission.adaptive.replan
     assert "make mission MISSION=" in out.stdout
+
+
+def test_targets_of_opportunity_are_drawn_within_the_search_areas(tmp_path):
+    import math
+
+    from router.mission import load_mission
+    mission = dict(MISSION, search_areas=[{"x": 5000.0, "y": 9000.0, "radius_m": 800.0},
+                                          {"lat": 38.4, "lon": -114.45, "radius_m": 500.0}],
+                   adaptive={"sensor_range_m": 2000.0})
+    study = load_study(write_study(tmp_path, STUDY.replace("  attrition: true", "  attrition: true\n"
+                                                           "  targets_of_opportunity: {count: [1, 3], value: 2}"),
+                                   mission))
+    draws = [draw_of(study, k, 3) for k in range(200)]
+    assert {len(d.opportunities) for d in draws} == {1, 2, 3}
+    assert draw_of(study, 5, 3) == draw_of(study, 5, 3)
+    placed = [drawn_doc(mission, d, study.draw, "adaptive")["targets"][len(MISSION["targets"]):] for d in draws]
+    flat = [t for p in placed for t in p]
+    assert all(t["hidden"] and t["value"] == 2.0 for t in flat)
+    xy = [t for t in flat if "x" in t]
+    assert xy and all(math.hypot(t["x"] - 5000.0, t["y"] - 9000.0) <= 800.0 + 0.1 for t in xy)
+    ll = [t for t in flat if "lat" in t]
+    assert ll and all(abs(t["lat"] - 38.4) * 111320.0 <= 500.0 + 0.1 for t in ll)
+    # a drawn mission (x/y areas only) is one the mission loader accepts, its new targets hidden
+    only_xy = dict(mission, search_areas=mission["search_areas"][:1])
+    doc = drawn_doc(only_xy, draws[0], study.draw, "adaptive")
+    (tmp_path / "drawn.yaml").write_text(yaml.safe_dump(doc))
+    loaded = load_mission(str(tmp_path / "drawn.yaml"))
+    assert loaded.hidden.sum() == len(draws[0].opportunities) and not loaded.hidden[:len(MISSION["targets"])].any()

@@ -66,7 +66,7 @@ def _write_draw_mission(study, text, out):
     path = os.path.join(out, "draws", f"{label}_{policy}{tag}_{k}.yaml")
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as handle:
-        yaml.safe_dump(drawn_doc(doc, draw, study.draw.attrition, policy), handle, sort_keys=False)
+        yaml.safe_dump(drawn_doc(doc, draw, study.draw, policy), handle, sort_keys=False)
     terrain = f" TERRAIN={entry.terrain}" if entry.terrain else ""
     print(f"study: draw {text}: mission {path}")
     print(f"study: fly it through the ROS graph: make mission MISSION={path}{terrain}")

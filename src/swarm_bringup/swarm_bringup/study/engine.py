@@ -84,6 +84,9 @@ def prepare(study, out_dir, say, configs=None):
                 take_off(inputs)
             except MissionError as exc:
                 raise StudyError(f"{where}: {exc}") from None
+            if study.draw.targets_of_opportunity is not None and not doc.get("search_areas"):
+                raise StudyError(f"study {study.path}: draw.targets_of_opportunity: {m.label} has no "
+                                 "search_areas to place them in")
             lose = study.draw.lose_subswarm
             if lose is not None and lose.at_s[1] >= inputs.mission.duration_s:
                 raise StudyError(f"study {study.path}: draw.lose_subswarm.at_s: {lose.at_s[1]:g} s is not within "
@@ -155,7 +158,7 @@ def run(study, out_dir, client, say=print, on_progress=None, draws=None, configs
                     continue
                 meta = dict(draw_id=key, study=study.name, mission=label, policy=policy, point=point_label(point))
                 futures.append(client.submit(fly_draw, shipped, doc, path, draw_of(study, k, subswarms),
-                                             study.draw.attrition, policy, meta, key=f"draw-{key}", retries=3))
+                                             study.draw, policy, meta, key=f"draw-{key}", retries=3))
     done = total - len(futures)
     if done:
         say(f"study: {done} of {total} draws already in {table.path}: the other {len(futures)} flown")

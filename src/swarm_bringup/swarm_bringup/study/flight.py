@@ -18,14 +18,15 @@ ROW_FIELDS = ("draw_id", "study", "mission", "policy", "point", "draw", "seed", 
               "dropped", "uavs", "uavs_home", "uavs_lost", "lost_by_cause", "flight_s", "revisions", "wall_s")
 
 
-def fly_draw(inputs, doc: dict, mission_label: str, draw, attrition: bool, policy: str, meta: dict) -> dict:
+def fly_draw(inputs, doc: dict, mission_label: str, draw, spec, policy: str, meta: dict) -> dict:
     """Draw `draw` of the mission (its document `doc` at a sweep point; `inputs` its terrain,
-    formation, planner and take-off plan, made once) flown by `policy`: the row."""
+    formation, planner and take-off plan, made once; spec: the study's DrawSpec) flown by
+    `policy`: the row."""
     t0 = time.perf_counter()
     # a worker is one core: the cluster spreads the draws, so a draw steps its UAVs on one
     # thread (the batch engine's prange would otherwise take every core, for each worker)
     numba.set_num_threads(1)
-    mission = load_mission(mission_label, inputs.layers.grid, doc=drawn_doc(doc, draw, attrition, policy))
+    mission = load_mission(mission_label, inputs.layers.grid, doc=drawn_doc(doc, draw, spec, policy))
     # the weights the take-off plan was made with (router.choose may have scaled them)
     mission = replace(mission, weights=inputs.mission.weights, router=inputs.mission.router)
     flight = fly(replace(inputs, mission=mission), policy)

@@ -10,6 +10,7 @@ import yaml
 from ..adaptive import POLICIES
 
 SECTIONS = ("name", "seed", "missions", "draws", "policies", "draw", "sweep")
+DRAWN = ("attrition", "lose_subswarm", "targets_of_opportunity")
 MISSION_KEYS = ("mission", "terrain")
 
 
@@ -26,10 +27,19 @@ class LoseSubswarm:
 
 
 @dataclass(frozen=True)
+class Opportunities:
+    """draw.targets_of_opportunity: `count` hidden targets (drawn in [least, most]) of `value`,
+    each placed uniformly within one of the mission's search areas (drawn)."""
+    count: tuple                    # (least, most)
+    value: float = 1.0
+
+
+@dataclass(frozen=True)
 class DrawSpec:
     """The draw: section: what each draw draws (seeded by the study's seed and the draw id)."""
     attrition: bool = False
     lose_subswarm: LoseSubswarm = None
+    targets_of_opportunity: Opportunities = None
 
 
 @dataclass(frozen=True)
@@ -128,8 +138,8 @@ def _draw(section, where):
     if not isinstance(section, dict):
         raise StudyError(f"{where}: draw: expected a mapping of attrition, lose_subswarm")
     for key in section:
-        if key not in ("attrition", "lose_subswarm"):
-            raise StudyError(f"{where}: draw.{key}: unknown entry (known: attrition, lose_subswarm)")
+        if key not in DRAWN:
+            raise StudyError(f"{where}: draw.{key}: unknown entry (known: {', '.join(DRAWN)})")
     attrition = section.get("attrition", False)
     if not isinstance(attrition, bool):
         raise StudyError(f"{where}: draw.attrition: expected true or false, got {attrition!r}")
@@ -148,7 +158,24 @@ def _draw(section, where):
             raise StudyError(f"{label}.at_s: expected [EARLIEST, LATEST] sim seconds, 0 < EARLIEST <= LATEST, "
                              f"got {at!r}")
         lose = LoseSubswarm(float(p), (float(at[0]), float(at[1])))
-    return DrawSpec(attrition, lose)
+    return DrawSpec(attrition, lose, _opportunities(section.get("targets_of_opportunity"), where))
+
+
+def _opportunities(section, where):
+    if section is None:
+        return None
+    label = f"{where}: draw.targets_of_opportunity"
+    if not isinstance(section, dict) or set(section) - {"count", "value"} or "count" not in section:
+        raise StudyError(f"{label}: expected {{count: N or [LEAST, MOST], value: V}}, got {section!r}")
+    count = section["count"]
+    count = [count, count] if isinstance(count, int) and not isinstance(count, bool) else count
+    if (not isinstance(count, list) or len(count) != 2 or any(isinstance(c, bool) or not isinstance(c, int)
+                                                             for c in count) or not 0 <= count[0] <= count[1]):
+        raise StudyError(f"{label}.count: expected N or [LEAST, MOST], 0 <= LEAST <= MOST, got {section['count']!r}")
+    value = section.get("value", 1.0)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise StudyError(f"{label}.value: expected a number > 0, got {value!r}")
+    return Opportunities((count[0], count[1]), float(value))
 
 
 def _sweep(section, where):
