@@ -161,6 +161,17 @@ def test_the_command_refuses_a_bad_study_file_in_one_line_and_writes_a_draws_mis
     draw = draw_of(study, 3, 3)
     assert mission.adaptive.seed == draw.seed and mission.adaptive.attrition and not mission.adaptive.replan
     assert "make mission MISSION=" in out.stdout
+    # a scheduler nobody runs: one line, no traceback
+    out = subprocess.run([executable("swarm_bringup", "study"), good, "--out", str(tmp_path / "r"),
+                          "--scheduler", "tcp://127.0.0.1:9"], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 1 and out.stderr.strip().count("\n") == 0, out.stderr
+    assert out.stderr.startswith("study: error: --scheduler tcp://127.0.0.1:9: no Dask scheduler answers there")
+    # a mission that cannot be flown (a target off the map): one line naming it
+    off = write_study(tmp_path, STUDY, dict(MISSION, targets=MISSION["targets"] + [{"x": 1e7, "y": 1e7}]))
+    out = subprocess.run([executable("swarm_bringup", "study"), off, "--out", str(tmp_path / "off"), "--workers", "1"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 1 and out.stderr.strip().count("\n") == 0, out.stderr
+    assert "targets[4]" in out.stderr and "outside the map" in out.stderr, out.stderr
 
 
 def test_targets_of_opportunity_are_drawn_within_the_search_areas(tmp_path):

@@ -103,7 +103,7 @@ def connect(scheduler=None, workers=None):
     from dask.distributed import Client, LocalCluster
     if scheduler:
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout="5s"), None
         except (OSError, TimeoutError) as exc:
             raise StudyError(f"--scheduler {scheduler}: no Dask scheduler answers there ({exc})") from None
     cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
