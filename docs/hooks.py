@@ -28,7 +28,7 @@ def node_tables() -> dict:
     router = {**table(RouterNodeSettings), **table(PoolSettings),
               **{f"router.{f.name}": ("(the mission's)", f"overrides the mission's router.{f.name} "
                                       f"(default {f.default!r})") for f in fields(RouterSettings)}}
-    formation = {name: (f.default, f"formation parameter (config/formation.yaml)") for name, f in FORMATION_FIELDS.items()}
+    formation = {name: (f.default, "formation parameter (config/formation.yaml)") for name, f in FORMATION_FIELDS.items()}
     return {"terrain_server/terrain_server": TERRAIN, "path_planner/planner": PLANNER, "router/router": router,
             "router/world": table(WorldNodeSettings), "sim_clock/sim_clock": CLOCK,
             "uav_agent/agent_host": {**HOST_PARAMETERS, **formation},
