@@ -12,6 +12,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
+from small_terrain import write_small_terrain
 
 from swarm_bringup.adaptive import graph_deviation, replay
 from swarm_bringup.report import Recording, read_result
@@ -42,10 +43,7 @@ MISSION = {
 @pytest.fixture(scope="module")
 def terrain_file(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("adaptive")
-    (tmp / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
-        terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
-        synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5, threats_file="",
-        clearance=60.0, hideability_radius=1000.0, layer_cache_dir=str(tmp / "cache"))}}))
+    write_small_terrain(tmp)
     (tmp / "mission.yaml").write_text(yaml.safe_dump(MISSION))
     return tmp
 

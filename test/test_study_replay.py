@@ -9,6 +9,7 @@ import sys
 import textwrap
 
 import yaml
+from small_terrain import write_small_terrain
 
 from swarm_bringup.report import read_result
 from swarm_bringup.study.draws import draw_id, draw_of
@@ -38,10 +39,7 @@ draw:
 
 
 def test_a_draw_flown_again_through_the_graph_gives_its_row(tmp_path):
-    (tmp_path / "terrain.yaml").write_text(yaml.safe_dump({"terrain_server": {"ros__parameters": dict(
-        terrain_source="synthetic", cell_size=250.0, synthetic_rows=48, synthetic_cols=48,
-        synthetic_relief=300.0, synthetic_base=200.0, synthetic_seed=5, threats_file="",
-        clearance=60.0, hideability_radius=1000.0, layer_cache_dir=str(tmp_path / "cache"))}}))
+    write_small_terrain(tmp_path)
     (tmp_path / "study_replay.yaml").write_text(yaml.safe_dump(MISSION))
     (tmp_path / "study.yaml").write_text(textwrap.dedent(STUDY))
     study = load_study(str(tmp_path / "study.yaml"))
